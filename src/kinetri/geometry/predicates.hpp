@@ -1,0 +1,77 @@
+// The two predicates of a regular (weighted Delaunay) triangulation, written once and
+// generic on the number type T: orient2d and the power test. For an exact T they are
+// exact; for a floating T they are the plain, unfiltered evaluation. Filtered double
+// versions with an exact fallback live in filtered_predicates.hpp.
+//
+// The power test lifts each disc to (x, y, x^2 + y^2 - r^2) *inside* the predicate, in
+// coordinates relative to the fourth disc, so that an exact T never sees a pre-rounded
+// height. Seed paper formula (1), with its sign typo corrected (see DESIGN.md).
+#pragma once
+
+#include "kinetri/number/number_traits.hpp"
+
+namespace kinetri::geometry {
+
+/// A disc as the predicates see it: centre and radius; its weight is r^2.
+template <class T>
+struct Disc {
+  T x, y, r;
+};
+
+/// Sign of the area of triangle (a, b, c): positive when counterclockwise.
+template <class T>
+Sign orient2d(const T& ax, const T& ay, const T& bx, const T& by, const T& cx, const T& cy) {
+  const T det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  return number::sign_of(det);
+}
+
+template <class T>
+Sign orient2d(const Disc<T>& a, const Disc<T>& b, const Disc<T>& c) {
+  return orient2d(a.x, a.y, b.x, b.y, c.x, c.y);
+}
+
+/// The power-test determinant: det of the 4x4 matrix with rows (x, y, x^2 + y^2 - r^2, 1)
+/// for p, q, r, s, computed as the 3x3 determinant relative to s. For p, q, r
+/// counterclockwise it is positive iff s lies strictly inside the power circle of p, q, r
+/// (s is in conflict with the triangle: the edge between them is illegal), zero iff the
+/// four discs are co-power-circular, negative iff s is outside.
+template <class T>
+T power_determinant(const Disc<T>& p, const Disc<T>& q, const Disc<T>& r, const Disc<T>& s) {
+  const T ax = p.x - s.x, ay = p.y - s.y;
+  const T bx = q.x - s.x, by = q.y - s.y;
+  const T cx = r.x - s.x, cy = r.y - s.y;
+  // Relative weights as a product of a difference and a sum: exact for exact T, and one
+  // rounding fewer than r*r - s*s for floating T.
+  const T aw = (p.r - s.r) * (p.r + s.r);
+  const T bw = (q.r - s.r) * (q.r + s.r);
+  const T cw = (r.r - s.r) * (r.r + s.r);
+  const T az = ax * ax + ay * ay - aw;
+  const T bz = bx * bx + by * by - bw;
+  const T cz = cx * cx + cy * cy - cw;
+  return ax * (by * cz - cy * bz) - bx * (ay * cz - cy * az) + cx * (ay * bz - by * az);
+}
+
+template <class T>
+Sign power_test(const Disc<T>& p, const Disc<T>& q, const Disc<T>& r, const Disc<T>& s) {
+  return number::sign_of(power_determinant(p, q, r, s));
+}
+
+/// The power test degenerated to three discs on a line (CGAL's
+/// power_side_of_oriented_power_circle for collinear p, q, t): the sign of
+/// pow(t, circle of p and q) compared along the line. Positive iff t is in conflict with
+/// the segment pq. Used by constructions when p, q and t are collinear.
+template <class T>
+Sign power_test_collinear(const Disc<T>& p, const Disc<T>& q, const Disc<T>& t) {
+  // Project on the axis where p and q differ, as CGAL does.
+  const bool use_x = p.x != q.x;
+  const T pa = use_x ? p.x : p.y, qa = use_x ? q.x : q.y, ta = use_x ? t.x : t.y;
+  const T dpx = p.x - t.x, dpy = p.y - t.y, dqx = q.x - t.x, dqy = q.y - t.y;
+  const T dpz = dpx * dpx + dpy * dpy - (p.r - t.r) * (p.r + t.r);
+  const T dqz = dqx * dqx + dqy * dqy - (q.r - t.r) * (q.r + t.r);
+  // Sign of (pa - ta) * dqz - (qa - ta) * dpz, oriented by the order of p and q.
+  const T det = (pa - ta) * dqz - (qa - ta) * dpz;
+  const Sign order = number::sign_of(T(qa - pa));
+  return -(number::sign_of(det) * order);
+}
+
+}  // namespace kinetri::geometry

@@ -1,0 +1,70 @@
+// Regular (weighted Delaunay) triangulation on a Tds: geometric tests on its edges, the
+// two constructions, and the full validity check. Generic on a Geometry that answers the
+// predicates for vertex ids (all finite; the infinite vertex is handled here):
+//
+//   struct Geometry {
+//     std::size_t size() const;                                  // vertex ids 0 .. size-1
+//     Sign orient(VertexId a, VertexId b, VertexId c) const;     // > 0: counterclockwise
+//     Sign power(VertexId p, VertexId q, VertexId r, VertexId s) const;
+//         // for ccw p, q, r: > 0 iff s is strictly inside their power circle (conflict)
+//     Sign power_collinear(VertexId p, VertexId q, VertexId t) const;
+//         // p, q, t collinear: > 0 iff t is in conflict with segment pq
+//     bool less_xy(VertexId a, VertexId b) const;               // lexicographic order
+//     double x(VertexId v) const; double y(VertexId v) const;   // approximate, for sorting
+//   };
+//
+// StaticGeometry (static_geometry.hpp) answers them exactly for doubles; the kinetic
+// engine answers them "just after now" for moving discs. Theory: Edelsbrunner & Shah,
+// "Incremental topological flipping works for regular triangulations", Algorithmica 1996.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "kinetri/number/sign.hpp"
+#include "kinetri/triangulation/tds.hpp"
+
+namespace kinetri::triangulation {
+
+/// Legality of the edge of half-edge h: positive when it is illegal (the apex of the
+/// twin's face is in conflict with h's face, or a hull vertex is reflex), zero when the
+/// four vertices are co-power-circular (both diagonals are regular), negative when legal.
+template <class Geometry>
+Sign edge_conflict(const Tds& tds, const Geometry& g, HalfEdge h);
+
+/// Whether flipping h's edge yields two properly oriented faces (convex quadrilateral).
+template <class Geometry>
+bool is_flippable(const Tds& tds, const Geometry& g, HalfEdge h);
+
+struct BuildResult {
+  bool ok = true;
+  std::string error;                 // set when !ok: what went wrong, naming the vertices
+  int dimension = 2;                 // 2 when a triangulation was built; < 2 if degenerate
+  std::vector<VertexId> hidden;      // redundant vertices, not in the Tds (sorted)
+  std::uint64_t flips = 0;           // 2-2 flips performed
+  std::uint64_t removals = 0;        // 3-1 flips performed (vertices that became hidden)
+};
+
+/// The seed paper's construction: sweep the centres left to right, connect each to the
+/// hull edges it sees, then Lawson-flip illegal edges from a stack until none is left.
+/// Requires no redundant vertex; an illegal edge that cannot be flipped makes it stop
+/// with !ok and an error naming the edge (it never loops).
+template <class Geometry>
+BuildResult build_sweep(Tds& tds, const Geometry& g);
+
+/// Incremental insertion with flips (Edelsbrunner & Shah): never gets stuck, hides
+/// redundant vertices exactly as CGAL's Regular_triangulation_2 does. Vertices are
+/// inserted in a spatially coherent order; `order` (if not empty) fixes it instead.
+template <class Geometry>
+BuildResult build_incremental(Tds& tds, const Geometry& g,
+                              const std::vector<VertexId>& order = {});
+
+/// Full check: combinatorial validity (Tds::is_valid), every finite face counterclockwise,
+/// every edge legal (edge_conflict <= 0), the hull convex, every non-hidden vertex present,
+/// all decided by the Geometry's (exact) predicates. Explains the first failure on *out.
+template <class Geometry>
+bool is_valid(const Tds& tds, const Geometry& g, std::ostream* out = nullptr);
+
+}  // namespace kinetri::triangulation

@@ -1,0 +1,74 @@
+#include "verify/cgal_oracle.hpp"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_2.h>
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace kinetri::verify {
+
+namespace {
+
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+template <class K>
+using Rt = CGAL::Regular_triangulation_2<K>;
+
+}  // namespace
+
+OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<double>> discs) {
+  using K = Epeck;
+  using Wp = K::Weighted_point_2;
+  Rt<K> rt;
+  std::unordered_map<Rt<K>::Vertex_handle, std::uint32_t> index;
+  std::vector<Rt<K>::Vertex_handle> handles(discs.size());
+  for (std::uint32_t i = 0; i < discs.size(); ++i) {
+    const K::FT r(discs[i].r);
+    const Wp wp(K::Point_2(discs[i].x, discs[i].y), r * r);
+    handles[i] = rt.insert(wp);
+  }
+  OracleTriangulation out;
+  out.dimension = rt.dimension();
+  // A hidden point's insert returns the vertex that hides it (or a null handle); map the
+  // live vertices back to their input index by comparing weighted points exactly.
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) index[v] = 0xFFFFFFFFu;
+  std::vector<bool> visible(discs.size(), false);
+  for (std::uint32_t i = 0; i < discs.size(); ++i) {
+    auto v = handles[i];
+    if (v == Rt<K>::Vertex_handle() || !index.count(v)) continue;
+    const K::FT r(discs[i].r);
+    if (v->point() == Wp(K::Point_2(discs[i].x, discs[i].y), r * r) && index[v] == 0xFFFFFFFFu) {
+      index[v] = i;
+      visible[i] = true;
+    }
+  }
+  for (std::uint32_t i = 0; i < discs.size(); ++i)
+    if (!visible[i]) out.hidden.push_back(i);
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    auto f = e->first;
+    const int k = e->second;
+    std::uint32_t a = index[f->vertex(Rt<K>::cw(k))], b = index[f->vertex(Rt<K>::ccw(k))];
+    if (a > b) std::swap(a, b);
+    out.edges.emplace_back(a, b);
+  }
+  std::sort(out.edges.begin(), out.edges.end());
+  return out;
+}
+
+template <class K>
+static std::size_t build(std::span<const geometry::Disc<double>> discs) {
+  using Wp = typename K::Weighted_point_2;
+  std::vector<Wp> pts;
+  pts.reserve(discs.size());
+  for (const auto& d : discs) pts.emplace_back(typename K::Point_2(d.x, d.y), d.r * d.r);
+  Rt<K> rt(pts.begin(), pts.end());
+  return rt.number_of_vertices();
+}
+
+std::size_t cgal_build_epick(std::span<const geometry::Disc<double>> discs) { return build<Epick>(discs); }
+std::size_t cgal_build_epeck(std::span<const geometry::Disc<double>> discs) { return build<Epeck>(discs); }
+
+}  // namespace kinetri::verify
