@@ -1,0 +1,128 @@
+#include "kinetri/io/svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "kinetri/io/atomic_file.hpp"
+
+namespace kinetri::io {
+namespace {
+
+// 10 significant digits: sub-micrometre detail in a metre box, and files stay small.
+void put(std::string& s, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  s += buf;
+}
+
+std::string escape(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void lines(std::string& s, const scene::Scene& sc, const std::vector<IndexPair>& pairs) {
+  for (const auto& [a, b] : pairs) {
+    if (a >= sc.discs.size() || b >= sc.discs.size()) continue;
+    s += "<line x1=\"";
+    put(s, sc.discs[a].x);
+    s += "\" y1=\"";
+    put(s, sc.discs[a].y);
+    s += "\" x2=\"";
+    put(s, sc.discs[b].x);
+    s += "\" y2=\"";
+    put(s, sc.discs[b].y);
+    s += "\"/>\n";
+  }
+}
+
+}  // namespace
+
+std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
+  const double W = sc.width, H = sc.height, L = std::max(W, H);
+  const double margin = 0.02 * L;
+  // Strokes scale with the scene: the box outline is 1/400 of its size, triangulation
+  // lines a fifth of the smallest radius (so they never hide a disc), capped by the box.
+  double rmin = L;
+  for (const auto& d : sc.discs) rmin = std::min(rmin, d.r);
+  const double box_w = L / 400, edge_w = std::min(L / 800, 0.2 * rmin), hull_w = 2 * edge_w;
+  const double px_w = std::max(1.0, opt.pixels * (W + 2 * margin) / (L + 2 * margin));
+  const double px_h = std::max(1.0, opt.pixels * (H + 2 * margin) / (L + 2 * margin));
+
+  std::string s;
+  s.reserve(200 + 90 * sc.discs.size() + 70 * (opt.edges.size() + opt.hull.size()));
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
+  put(s, std::round(px_w));
+  s += "\" height=\"";
+  put(s, std::round(px_h));
+  s += "\" viewBox=\"";
+  put(s, -margin);
+  s += " ";
+  put(s, -margin);
+  s += " ";
+  put(s, W + 2 * margin);
+  s += " ";
+  put(s, H + 2 * margin);
+  s += "\">\n<title>" + escape(opt.title.empty() ? sc.name : opt.title) + "</title>\n";
+  s += "<rect x=\"";
+  put(s, -margin);
+  s += "\" y=\"";
+  put(s, -margin);
+  s += "\" width=\"";
+  put(s, W + 2 * margin);
+  s += "\" height=\"";
+  put(s, H + 2 * margin);
+  s += "\" fill=\"white\"/>\n";
+  // y up: scene point (x, y) is drawn at (x, H - y).
+  s += "<g transform=\"matrix(1 0 0 -1 0 ";
+  put(s, H);
+  s += ")\">\n<g id=\"discs\" stroke=\"none\">\n";
+  for (const auto& d : sc.discs) {
+    s += "<circle cx=\"";
+    put(s, d.x);
+    s += "\" cy=\"";
+    put(s, d.y);
+    s += "\" r=\"";
+    put(s, d.r);
+    s += "\" fill=\"" + scene::colour_hex(d.colour) + "\"/>\n";
+  }
+  s += "</g>\n";
+  if (!opt.edges.empty()) {
+    s += "<g id=\"edges\" stroke=\"#202020\" stroke-opacity=\"0.6\" stroke-linecap=\"round\" stroke-width=\"";
+    put(s, edge_w);
+    s += "\">\n";
+    lines(s, sc, opt.edges);
+    s += "</g>\n";
+  }
+  if (!opt.hull.empty()) {
+    s += "<g id=\"hull\" stroke=\"#d04000\" stroke-linecap=\"round\" stroke-width=\"";
+    put(s, hull_w);
+    s += "\">\n";
+    lines(s, sc, opt.hull);
+    s += "</g>\n";
+  }
+  s += "<rect id=\"box\" x=\"0\" y=\"0\" width=\"";
+  put(s, W);
+  s += "\" height=\"";
+  put(s, H);
+  s += "\" fill=\"none\" stroke=\"black\" stroke-width=\"";
+  put(s, box_w);
+  s += "\"/>\n</g>\n</svg>\n";
+  return s;
+}
+
+std::string write_svg(const std::string& file, const scene::Scene& scene, const SvgOptions& options) {
+  return atomic_write(file, render_svg(scene, options));
+}
+
+}  // namespace kinetri::io

@@ -1,0 +1,78 @@
+// Scene generators: random (rejection sampling), grid, ring and gas (a lattice fill at a
+// given area fraction with Maxwell velocities). Parameters arrive validated by the reader;
+// generation is deterministic across machines (portable_random.hpp). Each returns an
+// error message (empty on success) and appends its discs; placement never overlaps
+// existing discs for random, while grid, ring and gas overlaps are left to validation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "kinetri/scene/scene.hpp"
+
+namespace kinetri::scene {
+
+/// Per-disc properties shared by all generators.
+struct DiscStyle {
+  double density = 1;   // kg/m^2, used when mass <= 0
+  double mass = 0;      // kg, > 0 overrides density
+  std::uint32_t colour = 0x5b7fa6;
+  double vx = 0, vy = 0;  // common velocity
+  double speed = 0;       // > 0: random direction of this magnitude (replaces v)
+  double w = 0;
+};
+
+struct RandomGen {
+  std::uint64_t count = 0;
+  double rmin = 0, rmax = 0;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // region (clipped to the box by containment)
+  std::uint64_t seed = 0;
+  std::uint64_t max_attempts = 0;
+  DiscStyle style;
+};
+
+struct GridGen {
+  std::uint64_t rows = 0, cols = 0;
+  double ox = 0, oy = 0, dx = 0, dy = 0, r = 0;
+  std::uint64_t seed = 0;
+  DiscStyle style;
+};
+
+struct RingGen {
+  std::uint64_t count = 0;
+  double cx = 0, cy = 0, ring_radius = 0, r = 0, phase = 0;
+  std::uint64_t seed = 0;
+  DiscStyle style;
+};
+
+struct GasGen {
+  std::uint64_t count = 0;
+  double packing_fraction = 0;  // > 0 when given
+  double rmin = 0, rmax = 0;    // 0: derived from packing_fraction
+  double kT = -1, speed = -1;   // at most one >= 0
+  std::uint64_t seed = 0;
+  DiscStyle style;
+};
+
+using Generator = std::variant<RandomGen, GridGen, RingGen, GasGen>;
+
+std::uint64_t generator_count(const Generator& g);
+
+/// Appends the generator's discs to scene.discs (origins are set by the caller).
+std::string run_generator(const Generator& g, Scene& scene);
+
+/// The chosen lattice of a gas fill (exposed for tests and documentation).
+struct GasLattice {
+  bool hexagonal = false;
+  std::uint64_t nx = 0, ny = 0;
+  double dx = 0, dy = 0;
+  double neighbour_distance = 0;  // smallest site-to-site distance
+  double wall_clearance = 0;      // smallest site-to-wall distance
+};
+/// The lattice with the most free room for `count` discs of radius up to rmax, or
+/// nx == 0 when none leaves room (neighbour distance > 2 rmax and clearance > rmax).
+GasLattice choose_gas_lattice(double width, double height, std::uint64_t count, double rmax);
+
+}  // namespace kinetri::scene

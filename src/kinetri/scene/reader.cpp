@@ -1,0 +1,695 @@
+#include "kinetri/scene/reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <cstdio>
+#include <cstdlib>
+#include <cctype>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinetri/scene/exact_checks.hpp"
+#include "kinetri/scene/generators.hpp"
+#include "kinetri/scene/portable_random.hpp"
+
+namespace kinetri::scene {
+
+std::string origin_path(const DiscOrigin& o) {
+  if (o.generator < 0) return "discs[" + std::to_string(o.index) + "]";
+  return "generators[" + std::to_string(o.generator) + "][" + std::to_string(o.index) + "]";
+}
+
+std::string colour_hex(std::uint32_t rgb) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%06x", rgb & 0xffffffu);
+  return buf;
+}
+
+namespace {
+
+using nlohmann::json;
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Shortest form that reads back the same, for readable messages.
+  for (int p = 1; p <= 17; ++p) {
+    char t[40];
+    std::snprintf(t, sizeof t, "%.*g", p, v);
+    if (std::strtod(t, nullptr) == v) return t;
+  }
+  return buf;
+}
+
+std::string show(const json& j) {
+  std::string s = j.is_number_float() ? num(j.get<double>()) : j.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+const char* type_name(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned: return "an integer";
+    case json::value_t::number_float: return "a number";
+    default: return "a value";
+  }
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+struct Named {
+  const char* name;
+  std::uint32_t rgb;
+};
+constexpr Named kColours[] = {
+    {"black", 0x000000}, {"white", 0xffffff}, {"grey", 0x808080}, {"gray", 0x808080},
+    {"red", 0xc03030},   {"green", 0x30a040}, {"blue", 0x3060c0}, {"yellow", 0xe0c020},
+    {"orange", 0xe08020}, {"purple", 0x8040a0}, {"brown", 0x8b5a2b}, {"cyan", 0x20a0c0},
+};
+
+// One reader per file: the first error is kept and every check after it is a no-op, so
+// parsing code reads straight through without nested error plumbing.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  bool failed() const { return err_.has_value(); }
+  SceneError error() const { return *err_; }
+
+  bool fail(const std::string& path, const std::string& msg) {
+    if (!err_) err_ = SceneError{file_, path, msg};
+    return false;
+  }
+
+  bool check_keys(const json& obj, const std::string& path, std::initializer_list<const char*> keys) {
+    for (const auto& [k, v] : obj.items()) {
+      if (std::find_if(keys.begin(), keys.end(), [&](const char* s) { return k == s; }) != keys.end())
+        continue;
+      std::string best;
+      std::size_t best_d = 3;
+      for (const char* s : keys) {
+        const std::size_t d = edit_distance(k, s);
+        if (d < best_d) best_d = d, best = s;
+      }
+      std::string msg = "unknown key '" + k + "'";
+      if (!best.empty()) msg += " (did you mean '" + best + "'?)";
+      else {
+        msg += "; known keys:";
+        for (const char* s : keys) msg += std::string(" ") + s;
+      }
+      return fail(join(path, k), msg);
+    }
+    return true;
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  bool is_object(const json& j, const std::string& path) {
+    if (j.is_object()) return true;
+    return fail(path, std::string("must be an object (got ") + type_name(j) + ")");
+  }
+
+  /// A finite real. Integers must be exactly representable as doubles.
+  std::optional<double> real(const json& j, const std::string& path) {
+    if (failed()) return std::nullopt;
+    if (j.is_number_float()) {
+      const double v = j.get<double>();
+      if (!std::isfinite(v)) {
+        fail(path, "must be a finite number (got " + num(v) + "; the literal overflows a double)");
+        return std::nullopt;
+      }
+      return v;
+    }
+    if (j.is_number_integer() && !j.is_number_unsigned()) {
+      const auto i = j.get<std::int64_t>();
+      const double d = static_cast<double>(i);
+      if (d >= 0x1p63 || static_cast<std::int64_t>(d) != i) {
+        fail(path, "integer " + std::to_string(i) + " is not exactly representable as a double");
+        return std::nullopt;
+      }
+      return d;
+    }
+    if (j.is_number_unsigned()) {
+      const auto u = j.get<std::uint64_t>();
+      const double d = static_cast<double>(u);
+      if (d >= 0x1p64 || static_cast<std::uint64_t>(d) != u) {
+        fail(path, "integer " + std::to_string(u) + " is not exactly representable as a double");
+        return std::nullopt;
+      }
+      return d;
+    }
+    fail(path, std::string("must be a number (got ") + type_name(j) + ")");
+    return std::nullopt;
+  }
+
+  std::optional<double> positive(const json& j, const std::string& path, const char* what) {
+    auto v = real(j, path);
+    if (v && !(*v > 0)) {
+      fail(path, std::string(what) + " must be positive and finite (got " + num(*v) + ")");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<std::uint64_t> uint(const json& j, const std::string& path, std::uint64_t lo,
+                                    std::uint64_t hi) {
+    if (failed()) return std::nullopt;
+    std::optional<std::uint64_t> v;
+    if (j.is_number_unsigned()) v = j.get<std::uint64_t>();
+    else if (j.is_number_integer()) {
+      fail(path, "must be a non-negative integer (got " + show(j) + ")");
+      return std::nullopt;
+    } else {
+      fail(path, std::string("must be an integer (got ") + type_name(j) +
+                     (j.is_number_float() ? " " + show(j) : std::string()) + ")");
+      return std::nullopt;
+    }
+    if (*v < lo || *v > hi) {
+      fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + " (got " +
+                     std::to_string(*v) + ")");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<std::string> string(const json& j, const std::string& path) {
+    if (failed()) return std::nullopt;
+    if (!j.is_string()) {
+      fail(path, std::string("must be a string (got ") + type_name(j) + ")");
+      return std::nullopt;
+    }
+    return j.get<std::string>();
+  }
+
+  /// An array of exactly n finite numbers.
+  std::optional<std::vector<double>> reals(const json& j, const std::string& path, std::size_t n) {
+    if (failed()) return std::nullopt;
+    if (!j.is_array() || j.size() != n) {
+      fail(path, "must be an array of " + std::to_string(n) + " numbers (got " +
+                     (j.is_array() ? std::to_string(j.size()) + " elements" : std::string(type_name(j))) + ")");
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto v = real(j[i], path + "[" + std::to_string(i) + "]");
+      if (!v) return std::nullopt;
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+  std::optional<std::uint32_t> colour(const json& j, const std::string& path) {
+    auto s = string(j, path);
+    if (!s) return std::nullopt;
+    if (s->size() == 7 && (*s)[0] == '#' &&
+        std::all_of(s->begin() + 1, s->end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); }))
+      return static_cast<std::uint32_t>(std::stoul(s->substr(1), nullptr, 16));
+    for (const auto& c : kColours)
+      if (*s == c.name) return c.rgb;
+    std::string names;
+    for (const auto& c : kColours) names += std::string(names.empty() ? "" : ", ") + c.name;
+    fail(path, "colour must be #rrggbb or one of " + names + " (got " + show(j) + ")");
+    return std::nullopt;
+  }
+
+  /// A radius: a positive number, or [rmin, rmax] with 0 < rmin <= rmax.
+  bool radius_range(const json& j, const std::string& path, double& lo, double& hi) {
+    if (j.is_array()) {
+      auto v = reals(j, path, 2);
+      if (!v) return false;
+      if (!((*v)[0] > 0) || !((*v)[1] >= (*v)[0]))
+        return fail(path, "radius range must satisfy 0 < rmin <= rmax (got [" + num((*v)[0]) + ", " +
+                              num((*v)[1]) + "])");
+      lo = (*v)[0];
+      hi = (*v)[1];
+      return true;
+    }
+    auto v = positive(j, path, "radius");
+    if (!v) return false;
+    lo = hi = *v;
+    return true;
+  }
+
+  /// density | mass, colour, v, speed, w (shared by discs and generators).
+  bool style(const json& obj, const std::string& path, DiscStyle& s, bool allow_speed) {
+    if (obj.contains("density") && obj.contains("mass"))
+      return fail(join(path, "mass"), "give density or mass, not both");
+    if (obj.contains("density")) {
+      auto v = positive(obj["density"], join(path, "density"), "density");
+      if (!v) return false;
+      s.density = *v;
+    }
+    if (obj.contains("mass")) {
+      auto v = positive(obj["mass"], join(path, "mass"), "mass");
+      if (!v) return false;
+      s.mass = *v;
+    }
+    if (obj.contains("colour")) {
+      auto c = colour(obj["colour"], join(path, "colour"));
+      if (!c) return false;
+      s.colour = *c;
+    }
+    if (obj.contains("v")) {
+      auto v = reals(obj["v"], join(path, "v"), 2);
+      if (!v) return false;
+      s.vx = (*v)[0];
+      s.vy = (*v)[1];
+    }
+    if (obj.contains("w")) {
+      auto v = real(obj["w"], join(path, "w"));
+      if (!v) return false;
+      s.w = *v;
+    }
+    if (allow_speed && obj.contains("speed")) {
+      if (obj.contains("v")) return fail(join(path, "speed"), "give v or speed, not both");
+      auto v = real(obj["speed"], join(path, "speed"));
+      if (!v) return false;
+      if (*v < 0) return fail(join(path, "speed"), "speed must be >= 0 (got " + num(*v) + ")");
+      s.speed = *v;
+    }
+    return true;
+  }
+
+  bool disc(const json& j, const std::string& path, SceneDisc& d) {
+    if (!is_object(j, path)) return false;
+    if (!check_keys(j, path, {"x", "y", "r", "density", "mass", "colour", "v", "w"})) return false;
+    for (const char* k : {"x", "y", "r"})
+      if (!j.contains(k)) return fail(join(path, k), "missing required field");
+    auto x = real(j["x"], join(path, "x"));
+    auto y = real(j["y"], join(path, "y"));
+    auto r = positive(j["r"], join(path, "r"), "radius");
+    DiscStyle s;
+    if (!x || !y || !r || !style(j, path, s, false)) return false;
+    d.x = *x;
+    d.y = *y;
+    d.r = *r;
+    d.mass = s.mass > 0 ? s.mass : s.density * std::numbers::pi * *r * *r;
+    if (!(d.mass > 0) || !std::isfinite(d.mass))
+      return fail(join(path, "density"), "mass density * pi * r^2 = " + num(d.mass) + " is not positive and finite");
+    d.colour = s.colour;
+    d.vx = s.vx;
+    d.vy = s.vy;
+    d.w = s.w;
+    return true;
+  }
+
+  std::uint64_t seed_of(const json& g, const std::string& path, std::uint64_t scene_seed, std::size_t index) {
+    if (g.contains("seed")) {
+      auto v = uint(g["seed"], join(path, "seed"), 0, UINT64_MAX);
+      return v ? *v : 0;
+    }
+    return mix_seed(scene_seed, index);  // distinct streams for generators without seeds
+  }
+
+  std::optional<Generator> generator(const json& g, const std::string& path, const Scene& sc, std::size_t index) {
+    if (!is_object(g, path)) return std::nullopt;
+    if (!g.contains("type")) {
+      fail(join(path, "type"), "missing required field (random, grid, ring or gas)");
+      return std::nullopt;
+    }
+    auto type = string(g["type"], join(path, "type"));
+    if (!type) return std::nullopt;
+    auto need = [&](const char* k) {
+      if (g.contains(k)) return true;
+      return fail(join(path, k), std::string("missing required field for a ") + *type + " generator");
+    };
+    const std::uint64_t seed = seed_of(g, path, sc.seed, index);
+    if (*type == "random") {
+      if (!check_keys(g, path, {"type", "count", "radius", "region", "seed", "density", "mass", "colour",
+                                "v", "speed", "w", "max_attempts"}) ||
+          !need("count") || !need("radius"))
+        return std::nullopt;
+      RandomGen r;
+      auto c = uint(g["count"], join(path, "count"), 0, kMaxDiscs);
+      if (!c) return std::nullopt;
+      r.count = *c;
+      if (!radius_range(g["radius"], join(path, "radius"), r.rmin, r.rmax)) return std::nullopt;
+      r.x0 = 0, r.y0 = 0, r.x1 = sc.width, r.y1 = sc.height;
+      if (g.contains("region")) {
+        auto v = reals(g["region"], join(path, "region"), 4);
+        if (!v) return std::nullopt;
+        if (!((*v)[0] < (*v)[2] && (*v)[1] < (*v)[3])) {
+          fail(join(path, "region"), "region [x0, y0, x1, y1] needs x0 < x1 and y0 < y1");
+          return std::nullopt;
+        }
+        r.x0 = (*v)[0], r.y0 = (*v)[1], r.x1 = (*v)[2], r.y1 = (*v)[3];
+      }
+      r.max_attempts = std::max<std::uint64_t>(10000, 100 * r.count);
+      if (g.contains("max_attempts")) {
+        auto m = uint(g["max_attempts"], join(path, "max_attempts"), 1, std::uint64_t{1} << 40);
+        if (!m) return std::nullopt;
+        r.max_attempts = *m;
+      }
+      r.seed = seed;
+      if (!style(g, path, r.style, true)) return std::nullopt;
+      return r;
+    }
+    if (*type == "grid") {
+      if (!check_keys(g, path, {"type", "rows", "cols", "origin", "spacing", "radius", "seed", "density",
+                                "mass", "colour", "v", "speed", "w"}) ||
+          !need("rows") || !need("cols") || !need("origin") || !need("spacing") || !need("radius"))
+        return std::nullopt;
+      GridGen r;
+      auto rows = uint(g["rows"], join(path, "rows"), 1, kMaxDiscs);
+      auto cols = uint(g["cols"], join(path, "cols"), 1, kMaxDiscs);
+      auto o = reals(g["origin"], join(path, "origin"), 2);
+      if (!rows || !cols || !o) return std::nullopt;
+      r.rows = *rows, r.cols = *cols, r.ox = (*o)[0], r.oy = (*o)[1];
+      if (g["spacing"].is_array()) {
+        auto s = reals(g["spacing"], join(path, "spacing"), 2);
+        if (!s) return std::nullopt;
+        r.dx = (*s)[0], r.dy = (*s)[1];
+      } else {
+        auto s = real(g["spacing"], join(path, "spacing"));
+        if (!s) return std::nullopt;
+        r.dx = r.dy = *s;
+      }
+      if (!(r.dx > 0 && r.dy > 0)) {
+        fail(join(path, "spacing"), "spacing must be positive (got " + num(r.dx) + ", " + num(r.dy) + ")");
+        return std::nullopt;
+      }
+      auto rad = positive(g["radius"], join(path, "radius"), "radius");
+      if (!rad) return std::nullopt;
+      r.r = *rad;
+      r.seed = seed;
+      if (!style(g, path, r.style, true)) return std::nullopt;
+      return r;
+    }
+    if (*type == "ring") {
+      if (!check_keys(g, path, {"type", "count", "centre", "ring_radius", "radius", "phase", "seed",
+                                "density", "mass", "colour", "v", "speed", "w"}) ||
+          !need("count") || !need("centre") || !need("ring_radius") || !need("radius"))
+        return std::nullopt;
+      RingGen r;
+      auto c = uint(g["count"], join(path, "count"), 1, kMaxDiscs);
+      auto ce = reals(g["centre"], join(path, "centre"), 2);
+      auto R = positive(g["ring_radius"], join(path, "ring_radius"), "ring_radius");
+      auto rad = positive(g["radius"], join(path, "radius"), "radius");
+      if (!c || !ce || !R || !rad) return std::nullopt;
+      r.count = *c, r.cx = (*ce)[0], r.cy = (*ce)[1], r.ring_radius = *R, r.r = *rad;
+      if (g.contains("phase")) {
+        auto p = real(g["phase"], join(path, "phase"));
+        if (!p) return std::nullopt;
+        if (std::abs(*p) > 1e3) {
+          fail(join(path, "phase"), "phase (radians) must be within [-1000, 1000] (got " + num(*p) + ")");
+          return std::nullopt;
+        }
+        r.phase = *p;
+      }
+      r.seed = seed;
+      if (!style(g, path, r.style, true)) return std::nullopt;
+      return r;
+    }
+    if (*type == "gas") {
+      if (!check_keys(g, path, {"type", "count", "packing_fraction", "radius", "kT", "speed", "seed",
+                                "density", "mass", "colour", "w"}) ||
+          !need("count"))
+        return std::nullopt;
+      GasGen r;
+      auto c = uint(g["count"], join(path, "count"), 1, kMaxDiscs);
+      if (!c) return std::nullopt;
+      r.count = *c;
+      const bool has_phi = g.contains("packing_fraction"), has_r = g.contains("radius");
+      if (!has_phi && !has_r) {
+        fail(join(path, "packing_fraction"), "a gas needs packing_fraction or radius");
+        return std::nullopt;
+      }
+      if (has_phi) {
+        auto p = real(g["packing_fraction"], join(path, "packing_fraction"));
+        if (!p) return std::nullopt;
+        if (!(*p > 0 && *p < 0.9069)) {
+          fail(join(path, "packing_fraction"),
+               "packing_fraction must be in (0, 0.9069), the hexagonal close packing (got " + num(*p) + ")");
+          return std::nullopt;
+        }
+        r.packing_fraction = *p;
+      }
+      if (has_r) {
+        if (has_phi && !g["radius"].is_array()) {
+          fail(join(path, "radius"),
+               "with packing_fraction, radius must be a range [rmin, rmax] (the size ratio); a single "
+               "radius over-determines the gas");
+          return std::nullopt;
+        }
+        if (!radius_range(g["radius"], join(path, "radius"), r.rmin, r.rmax)) return std::nullopt;
+      } else {
+        r.rmin = r.rmax = 1;  // scaled to the packing fraction
+      }
+      if (g.contains("kT") && g.contains("speed")) {
+        fail(join(path, "speed"), "give kT or speed, not both");
+        return std::nullopt;
+      }
+      for (const char* k : {"kT", "speed"}) {
+        if (!g.contains(k)) continue;
+        auto v = real(g[k], join(path, k));
+        if (!v) return std::nullopt;
+        if (*v < 0) {
+          fail(join(path, k), std::string(k) + " must be >= 0 (got " + num(*v) + ")");
+          return std::nullopt;
+        }
+        if (*v > 0 && r.count < 2) {
+          fail(join(path, k), "one disc with zero total momentum cannot move; use count >= 2");
+          return std::nullopt;
+        }
+        (std::string(k) == "kT" ? r.kT : r.speed) = *v;
+      }
+      r.seed = seed;
+      if (!style(g, path, r.style, false)) return std::nullopt;
+      return r;
+    }
+    fail(join(path, "type"), "unknown generator type '" + *type + "' (random, grid, ring or gas)");
+    return std::nullopt;
+  }
+
+  Result<Scene> scene(const json& root) {
+    Scene sc;
+    auto done = [&]() -> Result<Scene> { return error(); };
+    if (!root.is_object()) {
+      fail("", std::string("a scene must be a JSON object (got ") + type_name(root) + ")");
+      return done();
+    }
+    if (!root.contains("kinetri_scene")) {
+      fail("kinetri_scene", "missing required field: the format version (1); is this a kinetri scene?");
+      return done();
+    }
+    const json& ver = root["kinetri_scene"];
+    if (!ver.is_number_integer() || ver.get<std::int64_t>() != kSceneFormatVersion) {
+      fail("kinetri_scene", "unsupported format version " + show(ver) + " (this kinetri reads version " +
+                                std::to_string(kSceneFormatVersion) + ")");
+      return done();
+    }
+    if (!check_keys(root, "", {"kinetri_scene", "name", "description", "box", "gravity", "restitution",
+                               "seed", "discs", "generators"}))
+      return done();
+    for (const char* k : {"name", "description"})
+      if (root.contains(k)) {
+        auto s = string(root[k], k);
+        if (!s) return done();
+        (std::string(k) == "name" ? sc.name : sc.description) = *s;
+      }
+    if (!root.contains("box")) {
+      fail("box", "missing required field: {\"width\": W, \"height\": H} in metres");
+      return done();
+    }
+    const json& box = root["box"];
+    if (!is_object(box, "box") || !check_keys(box, "box", {"width", "height"})) return done();
+    for (const char* k : {"width", "height"})
+      if (!box.contains(k)) {
+        fail(join("box", k), "missing required field");
+        return done();
+      }
+    auto w = positive(box["width"], "box.width", "box width");
+    auto h = positive(box["height"], "box.height", "box height");
+    if (!w || !h) return done();
+    if (*w / *h > kMaxAspect || *h / *w > kMaxAspect) {
+      fail("box", "aspect ratio " + num(std::max(*w / *h, *h / *w)) + " exceeds 1e12");
+      return done();
+    }
+    sc.width = *w, sc.height = *h;
+    if (root.contains("gravity")) {
+      auto g = reals(root["gravity"], "gravity", 2);
+      if (!g) return done();
+      sc.gravity_x = (*g)[0], sc.gravity_y = (*g)[1];
+    }
+    if (root.contains("restitution")) {
+      auto e = real(root["restitution"], "restitution");
+      if (!e) return done();
+      if (!(*e >= 0 && *e <= 1)) {
+        fail("restitution", "restitution must be in [0, 1] (got " + num(*e) + ")");
+        return done();
+      }
+      sc.restitution = *e;
+    }
+    if (root.contains("seed")) {
+      auto s = uint(root["seed"], "seed", 0, UINT64_MAX);
+      if (!s) return done();
+      sc.seed = *s;
+    }
+    std::uint64_t total = 0;
+    if (root.contains("discs")) {
+      const json& ds = root["discs"];
+      if (!ds.is_array()) {
+        fail("discs", std::string("must be an array (got ") + type_name(ds) + ")");
+        return done();
+      }
+      if (ds.size() > kMaxDiscs) {
+        fail("discs", "too many discs (" + std::to_string(ds.size()) + " > 10 million)");
+        return done();
+      }
+      sc.discs.resize(ds.size());
+      sc.origins.resize(ds.size());
+      for (std::size_t i = 0; i < ds.size(); ++i) {
+        if (!disc(ds[i], "discs[" + std::to_string(i) + "]", sc.discs[i])) return done();
+        sc.origins[i] = {-1, static_cast<std::uint32_t>(i)};
+      }
+      total = ds.size();
+    }
+    std::vector<Generator> gens;
+    if (root.contains("generators")) {
+      const json& gs = root["generators"];
+      if (!gs.is_array()) {
+        fail("generators", std::string("must be an array (got ") + type_name(gs) + ")");
+        return done();
+      }
+      for (std::size_t i = 0; i < gs.size(); ++i) {
+        const std::string path = "generators[" + std::to_string(i) + "]";
+        auto g = generator(gs[i], path, sc, i);
+        if (!g || failed()) return done();
+        total += generator_count(*g);
+        if (total > kMaxDiscs) {
+          fail(path, "too many discs in the scene (" + std::to_string(total) + " > 10 million)");
+          return done();
+        }
+        gens.push_back(*g);
+      }
+    }
+    if (failed()) return done();
+    // Everything is checked: now the generators run, in order.
+    for (std::size_t i = 0; i < gens.size(); ++i) {
+      const std::size_t before = sc.discs.size();
+      const std::string msg = run_generator(gens[i], sc);
+      if (!msg.empty()) {
+        fail("generators[" + std::to_string(i) + "]", msg);
+        return done();
+      }
+      for (std::size_t k = before; k < sc.discs.size(); ++k)
+        sc.origins.push_back({static_cast<std::int32_t>(i), static_cast<std::uint32_t>(k - before)});
+    }
+    for (std::size_t i = 0; i < sc.discs.size(); ++i) {
+      const auto& d = sc.discs[i];
+      if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.vx) || !std::isfinite(d.vy) ||
+          !(d.mass > 0) || !std::isfinite(d.mass)) {
+        fail(origin_path(sc.origins[i]), "generated a non-finite value (the parameters are too large)");
+        return done();
+      }
+    }
+    auto v = validate_discs(sc, file_);
+    if (!v) return v.error();
+    return sc;
+  }
+
+ private:
+  std::string file_;
+  std::optional<SceneError> err_;
+};
+
+std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') ++line, col = 1;
+    else ++col;
+  }
+  return {line, col};
+}
+
+}  // namespace
+
+Result<bool> validate_discs(const Scene& sc, const std::string& file) {
+  auto err = [&](std::size_t i, const std::string& msg) {
+    return SceneError{file, i < sc.origins.size() ? origin_path(sc.origins[i]) : "disc " + std::to_string(i), msg};
+  };
+  double rsum = 0;
+  for (std::size_t i = 0; i < sc.discs.size(); ++i) {
+    const auto& d = sc.discs[i];
+    if (!inside_rect(d.x, d.y, d.r, 0, 0, sc.width, sc.height))
+      return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not inside the box [0, " +
+                        num(sc.width) + "] x [0, " + num(sc.height) + "]");
+    rsum += d.r;
+  }
+  if (sc.discs.empty()) return true;
+  DiscGrid grid(sc.width, sc.height, rsum / static_cast<double>(sc.discs.size()), sc.discs.size());
+  for (std::uint32_t i = 0; i < sc.discs.size(); ++i) {
+    const auto& a = sc.discs[i];
+    std::optional<std::uint32_t> hit;
+    grid.for_each_near(a.x, a.y, a.r, [&](std::uint32_t j) {
+      if (hit) return;
+      const auto& b = sc.discs[j];
+      if (discs_overlap(a.x, a.y, a.r, b.x, b.y, b.r)) hit = j;
+    });
+    if (hit) {
+      const auto& b = sc.discs[*hit];
+      const double depth = a.r + b.r - std::hypot(a.x - b.x, a.y - b.y);
+      const std::string pj = origin_path(sc.origins[*hit]), pi = origin_path(sc.origins[i]);
+      return SceneError{file, pj + " and " + pi,
+                        "discs overlap by " + num(depth) + " m (touching is allowed, overlap is not)"};
+    }
+    grid.insert(i, a.x, a.y, a.r);
+  }
+  return true;
+}
+
+Result<Scene> parse_scene(std::string_view text, const std::string& file) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    return SceneError{file, "", "empty file (expected a JSON object with \"kinetri_scene\": 1)"};
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    const auto [line, col] = line_col(text, e.byte == 0 ? 0 : e.byte - 1);
+    std::string what = e.what();
+    // nlohmann's message carries its own position prefix; keep only the explanation.
+    if (auto p = what.find(": "); p != std::string::npos) what = what.substr(p + 2);
+    return SceneError{file, "line " + std::to_string(line) + ", column " + std::to_string(col),
+                      "invalid JSON: " + what};
+  }
+  Reader r(file);
+  return r.scene(root);
+}
+
+Result<Scene> read_scene(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return SceneError{name, "", "no such file"};
+  if (std::filesystem::is_directory(file, ec)) return SceneError{name, "", "is a directory, not a scene file"};
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return SceneError{name, "", "cannot open for reading"};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return SceneError{name, "", "read error"};
+  return parse_scene(ss.str(), name);
+}
+
+}  // namespace kinetri::scene

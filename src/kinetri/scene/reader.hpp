@@ -1,0 +1,29 @@
+// Reading scene files (format version 1, docs/scene-format.md). The whole file is checked
+// before a Scene is returned: JSON syntax, types, ranges, unknown keys, then the
+// generators run, then every disc is checked exactly for containment and overlap.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "kinetri/scene/result.hpp"
+#include "kinetri/scene/scene.hpp"
+
+namespace kinetri::scene {
+
+inline constexpr int kSceneFormatVersion = 1;
+inline constexpr std::uint64_t kMaxDiscs = 10'000'000;
+inline constexpr double kMaxAspect = 1e12;
+
+/// Reads and validates a scene file; errors name the file as given.
+Result<Scene> read_scene(const std::filesystem::path& file);
+
+/// The same from text already in memory; `file` is only used in messages.
+Result<Scene> parse_scene(std::string_view text, const std::string& file);
+
+/// Checks containment and pairwise overlap of scene.discs exactly (grid accelerated).
+/// Returns the first problem, with the JSON paths of the discs involved.
+Result<bool> validate_discs(const Scene& scene, const std::string& file);
+
+}  // namespace kinetri::scene
