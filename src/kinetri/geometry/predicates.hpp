@@ -5,8 +5,14 @@
 //
 // The power test lifts each disc to (x, y, x^2 + y^2 - r^2) *inside* the predicate, in
 // coordinates relative to the fourth disc, so that an exact T never sees a pre-rounded
-// height. Seed paper formula (1), with its sign typo corrected (see DESIGN.md).
+// height. Seed paper formula (1), with its sign typo corrected (see DESIGN.md). The
+// semi-static error bounds for double (orient2d_semi_static, power_test_semi_static) sit
+// at the end, inline, so that callers can keep the fast path free of a call.
 #pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "kinetri/number/number_traits.hpp"
 
@@ -72,6 +78,61 @@ Sign power_test_collinear(const Disc<T>& p, const Disc<T>& q, const Disc<T>& t) 
   const T det = (pa - ta) * dqz - (qa - ta) * dpz;
   const Sign order = number::sign_of(T(qa - pa));
   return -(number::sign_of(det) * order);
+}
+
+/// A double evaluation with a certified bound on its error: |value - exact| <= bound
+/// whenever bound is finite (docs/predicates.md derives it). `decided` means |value| >
+/// bound, so sign(value) is the exact sign. Inputs that could overflow get bound = +inf.
+struct SemiStatic {
+  double value;
+  double bound;
+  bool decided;
+};
+
+/// orient2d relative to c: (a - c) x (b - c). Shewchuk's stage A with the constant raised
+/// from 3u + 16u^2 to 3u + 32u^2 to pay for the extra addition of the underflow term.
+inline SemiStatic orient2d_semi_static(double ax, double ay, double bx, double by, double cx,
+                                       double cy) {
+  const double left = (ax - cx) * (by - cy);
+  const double right = (ay - cy) * (bx - cx);
+  const double det = left - right;
+  constexpr double kRelative = (3.0 + 32.0 * 0x1p-53) * 0x1p-53;
+  constexpr double kUnderflow = 0x1p-1072;
+  const double bound = kRelative * (std::fabs(left) + std::fabs(right)) + kUnderflow;
+  // An overflowed product makes bound infinite (or NaN with det): never decided then.
+  if (!(bound <= std::numeric_limits<double>::max()))
+    return {det, std::numeric_limits<double>::infinity(), false};
+  return {det, bound, det > bound || -det > bound};
+}
+
+/// power_determinant<double> (bit for bit the same operations) with its error bound
+/// 8.0e-15 * alpha * beta * chat + 2^-1068 (1 + alpha)(1 + beta), where alpha and beta are
+/// the largest relative |x| and |y| and chat the largest x^2 + y^2 + |w|.
+inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<double>& q,
+                                         const Disc<double>& r, const Disc<double>& s) {
+  const double ax = p.x - s.x, ay = p.y - s.y;
+  const double bx = q.x - s.x, by = q.y - s.y;
+  const double cx = r.x - s.x, cy = r.y - s.y;
+  const double aw = (p.r - s.r) * (p.r + s.r);
+  const double bw = (q.r - s.r) * (q.r + s.r);
+  const double cw = (r.r - s.r) * (r.r + s.r);
+  const double as = ax * ax + ay * ay, bs = bx * bx + by * by, cs = cx * cx + cy * cy;
+  const double az = as - aw, bz = bs - bw, cz = cs - cw;
+  const double det = ax * (by * cz - cy * bz) - bx * (ay * cz - cy * az) + cx * (ay * bz - by * az);
+
+  const double alpha = std::max(std::max(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
+  const double beta = std::max(std::max(std::fabs(ay), std::fabs(by)), std::fabs(cy));
+  const double chat = std::max(std::max(as + std::fabs(aw), bs + std::fabs(bw)), cs + std::fabs(cw));
+  const double bc = beta * chat;
+  const double abc = alpha * bc;
+  // Overflow guard: with bc and abc at most 2^1000 no operation above overflows. A NaN
+  // (inf - inf, inf * 0) fails the comparison, or makes det NaN, which is never decided.
+  if (!(bc <= 0x1p1000 && abc <= 0x1p1000))
+    return {det, std::numeric_limits<double>::infinity(), false};
+  constexpr double kRelative = 8.0e-15;   // >= 72 u (1 + 24 u)
+  constexpr double kUnderflow = 0x1p-1068;  // >= 21 * 2^-1075, with room
+  const double bound = kRelative * abc + kUnderflow * (1.0 + alpha) * (1.0 + beta);
+  return {det, bound, det > bound || -det > bound};
 }
 
 }  // namespace kinetri::geometry
