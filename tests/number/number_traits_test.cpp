@@ -3,10 +3,44 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <concepts>
+#include <string>
+#include <type_traits>
 #include <limits>
 
 namespace kinetri::number {
 namespace {
+
+// What generic code may rely on, checked at compile time for every supported type. (A
+// type *without* a specialization cannot be tested here: the primary template's
+// static_assert fires on instantiation, which gtest cannot observe; the requires-expression
+// below is the positive half of that contract.)
+template <class T>
+concept HasNumberTraits = requires(const T& a, double d) {
+  { NumberTraits<T>::name() } -> std::convertible_to<std::string>;
+  { NumberTraits<T>::is_exact } -> std::convertible_to<bool>;
+  { NumberTraits<T>::is_interval } -> std::convertible_to<bool>;
+  { NumberTraits<T>::has_sqrt } -> std::convertible_to<bool>;
+  { NumberTraits<T>::sign(a) } -> std::same_as<Sign>;
+  { NumberTraits<T>::compare(a, a) } -> std::same_as<int>;
+  { NumberTraits<T>::from_double(d) } -> std::same_as<T>;
+  { NumberTraits<T>::to_double(a) } -> std::same_as<double>;
+  { NumberTraits<T>::abs(a) } -> std::convertible_to<T>;
+  { NumberTraits<T>::is_finite(a) } -> std::same_as<bool>;
+  { a + a } -> std::convertible_to<T>;
+  { a - a } -> std::convertible_to<T>;
+  { a * a } -> std::convertible_to<T>;
+};
+static_assert(HasNumberTraits<double>);
+static_assert(HasNumberTraits<long double>);
+static_assert(HasNumberTraits<Float128>);
+static_assert(HasNumberTraits<Mpfr>);
+static_assert(HasNumberTraits<Rational>);
+static_assert(HasNumberTraits<Interval>);
+// Expression templates are off (types.hpp): a product is a value of the type itself.
+static_assert(std::is_same_v<decltype(Rational() * Rational()), Rational>);
+static_assert(std::is_same_v<decltype(Mpfr() * Mpfr()), Mpfr>);
+static_assert(std::is_same_v<decltype(Interval() * Interval()), Interval>);
 
 template <class T>
 class NumberTraitsTest : public ::testing::Test {};
@@ -33,6 +67,28 @@ TYPED_TEST(NumberTraitsTest, SignAndCompare) {
   EXPECT_EQ(Tr::compare(a, b), -1);
   EXPECT_EQ(Tr::compare(b, a), 1);
   EXPECT_FALSE(Tr::name().empty());
+}
+
+TYPED_TEST(NumberTraitsTest, AbsAndFiniteness) {
+  using Tr = NumberTraits<TypeParam>;
+  set_mpfr_bits(256);
+  EXPECT_EQ(Tr::to_double(Tr::abs(Tr::from_double(-2.5))), 2.5);
+  EXPECT_TRUE(Tr::is_finite(Tr::from_double(1e300)));
+  // Sign of a tiny difference that double itself would round to zero: 1 + 2^-60 - 1.
+  const TypeParam one = Tr::from_double(1.0), tiny = Tr::from_double(0x1p-60);
+  const Sign s = Tr::sign(TypeParam((one + tiny) - one));
+  if constexpr (std::is_same_v<TypeParam, double>) {
+    EXPECT_EQ(s, Sign::zero);  // 53 bits: the sum rounds back to 1
+  } else if constexpr (std::is_same_v<TypeParam, long double>) {
+    EXPECT_EQ(s, Sign::positive);  // x87 64-bit significand keeps 2^-60
+  } else {
+    EXPECT_EQ(s, Sign::positive);
+  }
+}
+
+TEST(NumberTraits, RationalToDoubleRoundsToNearest) {
+  EXPECT_EQ(NumberTraits<Rational>::to_double(Rational(1) / Rational(3)), 1.0 / 3.0);
+  EXPECT_EQ(NumberTraits<Rational>::to_double(Rational(2) / Rational(3)), 2.0 / 3.0);
 }
 
 TEST(NumberTraits, ExactnessFlags) {
