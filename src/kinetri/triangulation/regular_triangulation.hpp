@@ -68,3 +68,18 @@ template <class Geometry>
 bool is_valid(const Tds& tds, const Geometry& g, std::ostream* out = nullptr);
 
 }  // namespace kinetri::triangulation
+
+#include "kinetri/triangulation/regular_triangulation_impl.hpp"
+#include "kinetri/triangulation/static_geometry.hpp"
+
+namespace kinetri::triangulation {
+
+// Instantiated once, in regular_triangulation.cpp.
+extern template Sign edge_conflict<StaticGeometry>(const Tds&, const StaticGeometry&, HalfEdge);
+extern template bool is_flippable<StaticGeometry>(const Tds&, const StaticGeometry&, HalfEdge);
+extern template BuildResult build_sweep<StaticGeometry>(Tds&, const StaticGeometry&);
+extern template BuildResult build_incremental<StaticGeometry>(Tds&, const StaticGeometry&,
+                                                              const std::vector<VertexId>&);
+extern template bool is_valid<StaticGeometry>(const Tds&, const StaticGeometry&, std::ostream*);
+
+}  // namespace kinetri::triangulation

@@ -104,6 +104,15 @@ FaceId Tds::remove_degree_3(VertexId p) {
   return keep;
 }
 
+void Tds::replace_vertex(VertexId v, VertexId p) {
+  const HalfEdge start = edge_of(v);
+  std::vector<HalfEdge> out;
+  for_each_outgoing(v, [&](HalfEdge h) { out.push_back(h); });
+  for (HalfEdge h : out) v_[h] = p;
+  set_edge_of(p, start);
+  set_edge_of(v, kNoEdge);
+}
+
 int Tds::degree(VertexId v) const {
   int d = 0;
   for_each_outgoing(v, [&](HalfEdge) { ++d; });

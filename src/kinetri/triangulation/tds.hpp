@@ -72,6 +72,10 @@ class Tds {
   /// Returns the merged face.
   FaceId remove_degree_3(VertexId p);
 
+  /// Renames vertex v (in the structure) to p (not in it): p takes v's place in every
+  /// face and v leaves the structure. Used when a heavier disc at v's centre hides v.
+  void replace_vertex(VertexId v, VertexId p);
+
   /// Degree of v (number of incident edges), v in the structure.
   int degree(VertexId v) const;
 
