@@ -31,6 +31,11 @@ namespace kinetri::triangulation {
 /// Legality of the edge of half-edge h: positive when it is illegal (the apex of the
 /// twin's face is in conflict with h's face, or a hull vertex is reflex), zero when the
 /// four vertices are co-power-circular (both diagonals are regular), negative when legal.
+/// With h in face (u, w, a) and its twin in (w, u, b): all finite -> power(u, w, a, b);
+/// a or b infinite (finite hull edge) -> negative; u or w infinite (spoke x - inf, faces
+/// (a', x, inf) and (x, b', inf)) -> orient(a', x, b'), and when that is zero (x flat on
+/// the hull) -power_collinear(a', b', x): positive iff x lies above the lifted chord a'b'
+/// (redundant), the decision CGAL's stack_flip takes. See docs/triangulation.md.
 template <class Geometry>
 Sign edge_conflict(const Tds& tds, const Geometry& g, HalfEdge h);
 
@@ -55,8 +60,11 @@ template <class Geometry>
 BuildResult build_sweep(Tds& tds, const Geometry& g);
 
 /// Incremental insertion with flips (Edelsbrunner & Shah): never gets stuck, hides
-/// redundant vertices exactly as CGAL's Regular_triangulation_2 does. Vertices are
-/// inserted in a spatially coherent order; `order` (if not empty) fixes it instead.
+/// redundant vertices exactly as CGAL's Regular_triangulation_2 does (its symbolic
+/// perturbation on four-point ties; equal weighted points keep the smaller id). Vertices
+/// are inserted in Hilbert order; `order` (if not empty) fixes it instead.
+/// Both builds: dimension < 2 (under 3 distinct centres, or all collinear) gives ok,
+/// that dimension, an empty Tds and no hidden list. The sweep rejects equal centres.
 template <class Geometry>
 BuildResult build_incremental(Tds& tds, const Geometry& g,
                               const std::vector<VertexId>& order = {});
