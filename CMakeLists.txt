@@ -64,6 +64,11 @@ if(KINETRI_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB_RECURSE KINETRI_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   list(FILTER KINETRI_TEST_SOURCES EXCLUDE REGEX ".*/tests/bench/.*")
+  # Developers may build a subset of the tests, e.g. -DKINETRI_TEST_ONLY=tests/kinetic/
+  set(KINETRI_TEST_ONLY "" CACHE STRING "Regex: build only the test sources matching it")
+  if(KINETRI_TEST_ONLY)
+    list(FILTER KINETRI_TEST_SOURCES INCLUDE REGEX "${KINETRI_TEST_ONLY}")
+  endif()
   add_executable(kinetri_tests ${KINETRI_TEST_SOURCES})
   target_include_directories(kinetri_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_compile_definitions(kinetri_tests PRIVATE

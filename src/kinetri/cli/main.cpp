@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = kinetri::cli::kExitOk;
   kinetri::cli::add_triangulate(app, exit_code);
+  kinetri::cli::add_run(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

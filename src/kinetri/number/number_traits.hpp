@@ -25,6 +25,12 @@ struct NumberTraits {
                 "sign, from_double, to_double, ...)");
 };
 
+/// Exact conversions of binary floating-point values to rationals (number_traits.cpp).
+Rational exact_rational(double x);
+Rational exact_rational(long double x);
+Rational exact_rational(const Float128& x);
+Rational exact_rational(const Mpfr& x);
+
 /// Members shared by the native IEEE types.
 template <class T>
 struct IeeeTraits {
@@ -34,6 +40,8 @@ struct IeeeTraits {
   static Sign sign(const T& x) { return x > 0 ? Sign::positive : x < 0 ? Sign::negative : Sign::zero; }
   static int compare(const T& a, const T& b) { return a < b ? -1 : (b < a ? 1 : 0); }
   static T from_double(double d) { return T(d); }  // exact: every double is a T
+  /// Exact value as a rational (every binary float is a dyadic rational).
+  static Rational to_rational(const T& x) { return exact_rational(x); }
   static double to_double(const T& x) { return static_cast<double>(x); }
   static T sqrt(const T& x) { using std::sqrt; return sqrt(x); }
   static T abs(const T& x) { using std::abs; return abs(x); }
@@ -62,6 +70,7 @@ struct NumberTraits<Float128> {
   static Sign sign(const Float128& x) { return x > 0 ? Sign::positive : x < 0 ? Sign::negative : Sign::zero; }
   static int compare(const Float128& a, const Float128& b) { return a < b ? -1 : (b < a ? 1 : 0); }
   static Float128 from_double(double d) { return Float128(d); }
+  static Rational to_rational(const Float128& x) { return exact_rational(x); }
   static double to_double(const Float128& x) { return x.convert_to<double>(); }
   static Float128 sqrt(const Float128& x) { return boost::multiprecision::sqrt(x); }
   static Float128 abs(const Float128& x) { return boost::multiprecision::abs(x); }
@@ -80,6 +89,7 @@ struct NumberTraits<Mpfr> {
   /// Exact as long as the precision is at least 53 bits (set_mpfr_bits enforces nothing:
   /// a lower precision is a user's deliberate experiment and rounds here).
   static Mpfr from_double(double d) { return Mpfr(d); }
+  static Rational to_rational(const Mpfr& x) { return exact_rational(x); }
   static double to_double(const Mpfr& x) { return x.convert_to<double>(); }
   static Mpfr sqrt(const Mpfr& x) { return boost::multiprecision::sqrt(x); }
   static Mpfr abs(const Mpfr& x) { return boost::multiprecision::abs(x); }
@@ -95,6 +105,7 @@ struct NumberTraits<Rational> {
   static Sign sign(const Rational& x) { int s = x.sign(); return s > 0 ? Sign::positive : s < 0 ? Sign::negative : Sign::zero; }
   static int compare(const Rational& a, const Rational& b) { int c = a.compare(b); return (c > 0) - (c < 0); }
   static Rational from_double(double d) { return Rational(d); }  // exact: GMP converts bit for bit
+  static Rational to_rational(const Rational& x) { return x; }
   static double to_double(const Rational& x) { return x.convert_to<double>(); }
   static Rational abs(const Rational& x) { return boost::multiprecision::abs(x); }
   static bool is_finite(const Rational&) { return true; }

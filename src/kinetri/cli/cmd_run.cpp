@@ -1,0 +1,170 @@
+// kinetri run: simulate a scene with the kinetic engine on a chosen number type and
+// write DIR/summary.json.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "kinetri/cli/commands.hpp"
+#include "kinetri/cli/number_dispatch.hpp"
+#include "kinetri/cli/progress.hpp"
+#include "kinetri/geometry/filtered_predicates.hpp"
+#include "kinetri/io/atomic_file.hpp"
+#include "kinetri/kinetic/engine.hpp"
+#include "kinetri/scene/reader.hpp"
+
+namespace kinetri::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string scene;
+  double until = std::numeric_limits<double>::infinity();
+  std::uint64_t max_events = std::numeric_limits<std::uint64_t>::max();
+  std::string number = "double";
+  std::optional<std::uint64_t> seed;
+  std::string out = "out";
+  bool quiet = false;
+};
+
+kinetic::EngineConfig engine_config(const scene::Scene& s) {
+  kinetic::EngineConfig c;
+  c.width = s.width;
+  c.height = s.height;
+  c.gx = s.gravity_x;
+  c.gy = s.gravity_y;
+  c.restitution = s.restitution;
+  c.discs.reserve(s.discs.size());
+  for (const scene::SceneDisc& d : s.discs) c.discs.push_back({d.x, d.y, d.r, d.mass, d.vx, d.vy});
+  return c;
+}
+
+const char* stop_name(kinetic::StopReason r) {
+  switch (r) {
+    case kinetic::StopReason::until_reached: return "until";
+    case kinetic::StopReason::max_events: return "max_events";
+    case kinetic::StopReason::no_more_events: return "no_more_events";
+    case kinetic::StopReason::error: return "error";
+  }
+  return "?";
+}
+
+struct Outcome {
+  nlohmann::json summary;
+  int exit_code;
+};
+
+template <class T>
+Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
+  using Traits = number::NumberTraits<T>;
+  const auto t0 = std::chrono::steady_clock::now();
+  kinetic::Engine<T> engine(engine_config(s));
+  const double e0 = Traits::to_double(engine.energy());
+  Progress progress(std::isfinite(opt.until) ? opt.until : 0, !opt.quiet);
+  const auto t_start = std::chrono::steady_clock::now();
+  const kinetic::StopReason stop = engine.run(opt.until, opt.max_events, [&](const kinetic::Engine<T>& e, const kinetic::Event<T>&) {
+    if ((e.counts().total & 1023) == 0) progress.update(Traits::to_double(e.now()), e.counts().total);
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  progress.finish();
+  const double setup = std::chrono::duration<double>(t_start - t0).count();
+  const double e1 = Traits::to_double(engine.energy());
+  const auto violations = engine.contact_edge_violations(1e-9);
+  const kinetic::EventCounts& c = engine.counts();
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(engine.event_hash()));
+  nlohmann::json j;
+  j["scene"] = opt.scene;
+  j["number"] = Traits::name();
+  j["discs"] = engine.size();
+  j["sim_time"] = Traits::to_double(engine.now());
+  j["wall_seconds"] = wall;
+  j["setup_seconds"] = setup;
+  j["stop_reason"] = stop_name(stop);
+  j["events"] = {{"total", c.total}, {"flip", c.flip}, {"hull", c.hull}, {"disc_disc", c.disc_disc}, {"disc_wall", c.disc_wall}};
+  j["collisions_per_second"] = wall > 0 ? c.disc_disc / wall : 0.0;
+  j["events_per_second"] = wall > 0 ? c.total / wall : 0.0;
+  j["energy"] = {{"initial", e0}, {"final", e1}, {"relative_change", e0 != 0 ? std::fabs(e1 - e0) / std::fabs(e0) : std::fabs(e1 - e0)}};
+  j["max_overlap"] = engine.max_overlap();
+  j["contact_edge_violations"] = violations.size();
+  j["event_hash"] = hash;
+  j["triangulated"] = engine.has_triangulation();
+  const geometry::FilterStats& fs = geometry::filter_stats();
+  j["filter"] = {{"power_calls", fs.power_calls}, {"power_exact", fs.power_exact},
+                 {"orient_calls", fs.orient_calls}, {"orient_exact", fs.orient_exact}};
+  if (!engine.error().empty()) j["error"] = engine.error();
+  if (!opt.quiet) {
+    std::cout << "kinetri run " << opt.scene << " (" << Traits::name() << ", " << engine.size() << " discs)\n"
+              << "  simulated " << j["sim_time"].get<double>() << " s in " << wall << " s wall ("
+              << stop_name(stop) << ")\n"
+              << "  events " << c.total << ": flip " << c.flip << ", hull " << c.hull << ", disc-disc "
+              << c.disc_disc << ", disc-wall " << c.disc_wall << "\n"
+              << "  " << j["events_per_second"].get<double>() << " events/s, "
+              << j["collisions_per_second"].get<double>() << " collisions/s\n"
+              << "  energy " << e0 << " -> " << e1 << ", max overlap " << engine.max_overlap()
+              << ", contact-edge violations " << violations.size() << ", event hash " << hash << "\n";
+    if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";
+  }
+  return {j, engine.error().empty() ? kExitOk : kExitInvariant};
+}
+
+}  // namespace
+
+void add_run(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<RunOptions>();
+  auto* cmd = app.add_subcommand("run", "Simulate a scene and write DIR/summary.json");
+  cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds (default: no limit)");
+  cmd->add_option("--max-events", opt->max_events, "Stop after this many events");
+  cmd->add_option("--number", opt->number, std::string("Number type: ") + kNumberNames);
+  cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)");
+  cmd->add_option("--out", opt->out, "Output directory (default: out)");
+  cmd->add_flag("--quiet", opt->quiet, "No progress bar and no summary on stdout");
+  cmd->callback([opt, &exit_code] {
+    if (!std::isfinite(opt->until) && opt->max_events == std::numeric_limits<std::uint64_t>::max()) {
+      std::cerr << "kinetri run: give --until T or --max-events N (a run needs an end)\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (!(opt->until >= 0)) {
+      std::cerr << "kinetri run: --until must be >= 0 (got " << opt->until << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    auto scene = scene::read_scene(opt->scene);  // TODO(seed): --seed override
+    if (!scene) {
+      std::cerr << scene.error().format() << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    std::optional<Outcome> outcome;
+    try {
+      outcome = with_number_type(opt->number, [&]<class T>() { return simulate<T>(*opt, scene.value()); });
+    } catch (const kinetic::UnsupportedScene& e) {
+      std::cerr << opt->scene << ": " << e.what() << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (!outcome) {
+      std::cerr << "kinetri run: --number: unknown number type '" << opt->number << "' (known: " << kNumberNames << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(opt->out, ec);
+    const std::filesystem::path file = std::filesystem::path(opt->out) / "summary.json";
+    const std::string write_error = ec ? "cannot create directory " + opt->out + ": " + ec.message()
+                                       : io::atomic_write(file, outcome->summary.dump(2) + "\n");
+    if (!write_error.empty()) {
+      std::cerr << "kinetri run: " << write_error << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    exit_code = outcome->exit_code;
+  });
+}
+
+}  // namespace kinetri::cli

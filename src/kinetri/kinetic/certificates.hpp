@@ -1,0 +1,86 @@
+// The engine's view of certificates: polynomials in the time since now (polynomial/),
+// built from the discs' states at now, and the times at which they fail. "Valid" is
+// positive. Contact and wall times follow the impact rules: an approaching pair found
+// touching or overlapping by round-off collides now; a receding one has no event.
+#pragma once
+
+#include <optional>
+
+#include "kinetri/kinetic/motion.hpp"
+#include "kinetri/polynomial/certificates.hpp"
+#include "kinetri/polynomial/roots.hpp"
+
+namespace kinetri::kinetic {
+
+template <class T>
+polynomial::MovingDisc<T> as_moving(const MovingDisc<T>& m) {
+  return {m.p.x, m.p.y, m.v.x, m.v.y, m.r};
+}
+
+template <class T>
+polynomial::Polynomial<T> power_certificate(const MovingDisc<T>& p, const MovingDisc<T>& q,
+                                            const MovingDisc<T>& r, const MovingDisc<T>& s) {
+  return polynomial::power_polynomial(as_moving(p), as_moving(q), as_moving(r), as_moving(s));
+}
+
+template <class T>
+polynomial::Polynomial<T> orient_certificate(const MovingDisc<T>& a, const MovingDisc<T>& b,
+                                             const MovingDisc<T>& c) {
+  return polynomial::orient_polynomial(as_moving(a), as_moving(b), as_moving(c));
+}
+
+/// The first failure of c after c turns positive, for a certificate that T's arithmetic
+/// sees as <= 0 just after now although it is mathematically valid from now on (an edge
+/// created by a flip at now; a disc touching a wall and leaving it). Read off one list
+/// of sign changes: re-solving from an approximate root could see that root again.
+template <class T>
+std::optional<T> failure_after_turning_valid(const polynomial::Polynomial<T>& c) {
+  const polynomial::Polynomial<T> q = polynomial::detail::normalized(c);
+  if (q.is_zero()) return std::nullopt;
+  const T zero(0);
+  const T hi = polynomial::detail::root_bound(q);
+  if (!(zero < hi)) return std::nullopt;
+  const polynomial::SignChanges<T> changes = polynomial::detail::sign_changes(q, zero, hi);
+  bool valid = false;
+  for (int k = 0; k < changes.size; ++k) {
+    const polynomial::SignChange<T>& change = changes.items[static_cast<std::size_t>(k)];
+    if (!valid) valid = change.after == Sign::positive;
+    else if (change.after == Sign::negative) return change.at;
+  }
+  return std::nullopt;
+}
+
+/// First time >= 0 at which certificate c goes from valid (> 0) to invalid.
+/// `just_became_valid`: c belongs to an edge created by a flip at now, so mathematically
+/// c(0) = 0 with c > 0 just after; when the arithmetic of T says otherwise, the failure
+/// sought is the first one after c turns positive, not "now", which would flip the edge
+/// straight back.
+template <class T>
+std::optional<T> first_failure_time(const polynomial::Polynomial<T>& c, bool just_became_valid) {
+  const T zero(0);
+  if (just_became_valid && polynomial::sign_after(c, zero) != Sign::positive)
+    return failure_after_turning_valid(c);
+  return polynomial::first_failure(c, zero, std::optional<T>());
+}
+
+/// Time from now until discs a and b touch while approaching.
+template <class T>
+std::optional<T> contact_time(const Vec2<T>& pa, const Vec2<T>& va, const T& ra, const Vec2<T>& pb,
+                              const Vec2<T>& vb, const T& rb) {
+  return polynomial::collision_time(pa.x - pb.x, pa.y - pb.y, va.x - vb.x, va.y - vb.y, ra + rb);
+}
+
+/// Time from now until the gap c0 + c1 t + c2 t^2 between a disc and a wall closes while
+/// the disc approaches the wall. A disc already touching or overlapping collides now if
+/// it approaches; if it recedes, the next contact is sought after the gap reopens.
+template <class T>
+std::optional<T> wall_contact_time(const T& c0, const T& c1, const T& c2) {
+  const polynomial::Polynomial<T> gap{c0, c1, c2};
+  const T zero(0);
+  if (number::sign_of(c0) == Sign::positive) return polynomial::first_failure(gap, zero, std::optional<T>());
+  // Touching or overlapping by round-off: approaching (the gap shrinking) collides now.
+  if (polynomial::sign_after(gap.derivative(), zero) == Sign::negative) return zero;
+  return failure_after_turning_valid(gap);
+}
+
+}  // namespace kinetri::kinetic

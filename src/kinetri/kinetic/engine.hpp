@@ -1,0 +1,128 @@
+// Engine<T>: the event-driven simulation of discs in a box, its collision detection a
+// kinetic regular triangulation (seed paper), generic on the number type T. One schedule
+// holds, per edge, the earlier of its flip (or hull) failure and its contact time, and
+// per disc its first wall contact. An event touches only its discs; the certificates
+// that depend on them are recomputed. Scenes with fewer than three discs, or with all
+// centres collinear, have no 2-D triangulation: they run with all-pairs detection.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinetri/geometry/predicates.hpp"
+#include "kinetri/kinetic/engine_config.hpp"
+#include "kinetri/kinetic/event_queue.hpp"
+#include "kinetri/kinetic/motion.hpp"
+#include "kinetri/triangulation/tds.hpp"
+
+namespace kinetri::kinetic {
+
+/// Called after every processed event (tests use it to check invariants; it must not
+/// change the engine).
+template <class T>
+class Engine;
+template <class T>
+using EventObserver = std::function<void(const Engine<T>&, const Event<T>&)>;
+
+template <class T>
+class Engine {
+ public:
+  using Traits = number::NumberTraits<T>;
+
+  /// Builds the initial triangulation and schedule. Throws UnsupportedScene for what
+  /// this engine cannot simulate yet (inelastic impacts under gravity: the physics issue).
+  explicit Engine(const EngineConfig& config);
+
+  /// Processes events in time order while their time is <= until and fewer than
+  /// max_events have been processed by this call; then advances the clock to `until`
+  /// if no event is left before it.
+  StopReason run(double until, std::uint64_t max_events, const EventObserver<T>& observer = {});
+
+  /// Processes the next event if its time is <= until. Returns false if there was none.
+  bool step(const T& until, const EventObserver<T>& observer = {});
+
+  const T& now() const { return now_; }
+  std::size_t size() const { return motion_.size(); }
+  const EventCounts& counts() const { return counts_; }
+  std::uint64_t event_hash() const { return hash_; }
+  /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
+  double max_overlap() const { return max_overlap_; }
+  bool has_triangulation() const { return triangulated_; }
+  const triangulation::Tds& tds() const { return tds_; }
+  const std::string& error() const { return error_; }
+
+  /// Kinetic + potential energy at now.
+  T energy() const;
+  /// Total momentum at now.
+  Vec2<T> momentum() const;
+  Vec2<T> position(std::uint32_t i) const { return motion_[i].position_at(now_, g_); }
+  Vec2<T> velocity(std::uint32_t i) const { return motion_[i].velocity_at(now_, g_); }
+  const T& radius(std::uint32_t i) const { return r_[i]; }
+  const T& mass(std::uint32_t i) const { return m_[i]; }
+  /// Time of the next scheduled event, if any.
+  std::optional<T> next_event_time() const;
+  /// Halfway between now and the next event (now + 1 if there is none): where the
+  /// invariants are checked. At an event time itself the edge just flipped is
+  /// co-power-circular up to the rounding of its root, so its exact sign there is noise.
+  T check_time() const;
+
+  /// Positions (at time t, default now) and radii, converted to double.
+  std::vector<geometry::Disc<double>> discs_as_double(const std::optional<T>& t = {}) const;
+  /// Positions (at time t, default now) and radii, converted exactly to rationals.
+  std::vector<geometry::Disc<number::Rational>> discs_exact(const std::optional<T>& t = {}) const;
+
+  /// Whether the triangulation is valid and regular for the positions at time t (default
+  /// now), decided with exact predicates on the positions converted exactly to rationals.
+  /// An observer: it changes nothing.
+  bool triangulation_is_valid(std::ostream* out = nullptr, const std::optional<T>& t = {}) const;
+  /// Pairs of discs whose gap (distance - r1 - r2) at time t is <= tolerance * (r1 + r2)
+  /// and that are not an edge of the triangulation; decided exactly.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_edge_violations(
+      double tolerance, const std::optional<T>& t = {}) const;
+  /// Largest overlap r1 + r2 - distance over all pairs at time t (0 if none).
+  double current_max_overlap(const std::optional<T>& t = {}) const;
+
+ private:
+  using Moving = MovingDisc<T>;
+  Moving moving(triangulation::VertexId v) const;
+  std::uint32_t wall_slot(std::uint32_t disc) const { return wall_slot0_ + disc; }
+  std::uint32_t edge_slot(triangulation::HalfEdge h) const { return std::min(h, tds_.twin(h)); }
+
+  void build_schedule();
+  void schedule_edge(triangulation::HalfEdge h, bool just_flipped);
+  void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
+  void schedule_wall(std::uint32_t i);
+  void reschedule_disc(std::uint32_t i);
+  void apply_flip(triangulation::HalfEdge h);
+  void apply_collision(std::uint32_t i, std::uint32_t j);
+  void apply_wall(std::uint32_t i, std::uint32_t wall);
+  void record(const Event<T>& e, std::uint32_t a, std::uint32_t b);
+
+  EngineConfig config_;
+  Vec2<T> g_;
+  T width_, height_, e_;
+  std::vector<Motion<T>> motion_;
+  std::vector<T> r_, m_;
+  triangulation::Tds tds_;
+  bool triangulated_ = false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // all-pairs mode
+  EventQueue<T> queue_;
+  std::uint32_t wall_slot0_ = 0;
+  T now_;
+  EventCounts counts_;
+  std::uint64_t hash_ = 1469598103934665603ull;  // FNV-1a offset basis
+  double max_overlap_ = 0;
+  std::uint64_t same_time_events_ = 0;
+  std::string error_;
+};
+
+extern template class Engine<double>;
+extern template class Engine<long double>;
+extern template class Engine<number::Float128>;
+extern template class Engine<number::Mpfr>;
+
+}  // namespace kinetri::kinetic

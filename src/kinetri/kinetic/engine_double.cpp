@@ -1,0 +1,4 @@
+// Engine instantiated for double, in its own translation unit.
+#include "kinetri/kinetic/engine_impl.hpp"
+
+template class kinetri::kinetic::Engine<double>;

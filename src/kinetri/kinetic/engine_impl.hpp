@@ -1,0 +1,425 @@
+// Engine<T> member definitions. Included only by the per-type instantiation files
+// (engine_<type>.cpp), so the template is compiled once per number type.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <ostream>
+#include <unordered_set>
+
+#include "kinetri/kinetic/certificates.hpp"
+#include "kinetri/kinetic/engine.hpp"
+#include "kinetri/kinetic/exact_geometry.hpp"
+#include "kinetri/triangulation/regular_triangulation.hpp"
+#include "kinetri/triangulation/static_geometry.hpp"
+
+namespace kinetri::kinetic {
+
+using triangulation::HalfEdge;
+using triangulation::kInfinite;
+using triangulation::VertexId;
+
+template <class T>
+Engine<T>::Engine(const EngineConfig& config) : config_(config) {
+  if (config.restitution < 1 && (config.gx != 0 || config.gy != 0))
+    throw UnsupportedScene(
+        "restitution < 1 under gravity leads to inelastic collapse (infinitely many impacts "
+        "in finite time); it needs the TC model of the physics issue, not implemented yet");
+  if (!(config.restitution >= 0 && config.restitution <= 1))
+    throw UnsupportedScene("restitution must be in [0, 1]");
+  g_ = {Traits::from_double(config.gx), Traits::from_double(config.gy)};
+  width_ = Traits::from_double(config.width);
+  height_ = Traits::from_double(config.height);
+  e_ = Traits::from_double(config.restitution);
+  now_ = T(0);
+  const std::size_t n = config.discs.size();
+  motion_.reserve(n);
+  for (const DiscInit& d : config.discs) {
+    motion_.push_back({Traits::from_double(d.x), Traits::from_double(d.y), Traits::from_double(d.vx),
+                       Traits::from_double(d.vy), T(0)});
+    r_.push_back(Traits::from_double(d.r));
+    m_.push_back(Traits::from_double(d.mass));
+  }
+  // The initial positions are doubles for every T, so the initial triangulation is the
+  // same exact one for every number type.
+  if (n >= 3) {
+    std::vector<geometry::Disc<double>> discs(n);
+    for (std::size_t i = 0; i < n; ++i) discs[i] = {config.discs[i].x, config.discs[i].y, config.discs[i].r};
+    const triangulation::StaticGeometry geometry(discs);
+    const triangulation::BuildResult built = triangulation::build_incremental(tds_, geometry);
+    if (!built.ok) throw UnsupportedScene("initial triangulation failed: " + built.error);
+    if (!built.hidden.empty())
+      throw UnsupportedScene("initial triangulation hides disc " + std::to_string(built.hidden[0]) +
+                             ": discs overlap");
+    triangulated_ = built.dimension == 2;
+  }
+  std::size_t edge_slots = 0;
+  if (triangulated_) {
+    edge_slots = 3 * tds_.face_capacity();
+  } else {
+    tds_.clear(0);
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t j = i + 1; j < n; ++j) pairs_.emplace_back(i, j);
+    edge_slots = pairs_.size();
+  }
+  wall_slot0_ = static_cast<std::uint32_t>(edge_slots);
+  queue_.resize(edge_slots + n);
+  build_schedule();
+}
+
+template <class T>
+typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
+  return {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
+}
+
+template <class T>
+void Engine<T>::build_schedule() {
+  if (triangulated_) {
+    tds_.for_each_edge([&](HalfEdge h) { schedule_edge(h, false); });
+  } else {
+    for (std::uint32_t s = 0; s < pairs_.size(); ++s) schedule_pair(s, pairs_[s].first, pairs_[s].second);
+  }
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) schedule_wall(i);
+}
+
+template <class T>
+void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j) {
+  const Moving a = moving(i), b = moving(j);
+  const std::optional<T> tc = contact_time(a.p, a.v, a.r, b.p, b.v, b.r);
+  if (tc) queue_.set({now_ + *tc, EventKind::disc_disc, slot, 0});
+  else queue_.erase(slot);
+}
+
+template <class T>
+void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped) {
+  const HalfEdge slot = edge_slot(h);
+  const HalfEdge tw = tds_.twin(slot);
+  queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
+  const VertexId u = tds_.origin(slot), w = tds_.target(slot);
+  const VertexId a = tds_.apex(slot), b = tds_.apex(tw);
+
+  std::optional<T> t_cert;
+  EventKind kind = EventKind::flip;
+  if (u == kInfinite || w == kInfinite) {
+    // A spoke x -> infinity: the hull, in counterclockwise order p -> x -> q, must stay
+    // convex at x: orient(p, x, q) > 0 while valid.
+    kind = EventKind::hull;
+    const VertexId x = u == kInfinite ? w : u;
+    const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
+    t_cert = first_failure_time(orient_certificate(moving(p), moving(x), moving(q)), just_flipped);
+  } else if (a == kInfinite || b == kInfinite) {
+    // A hull edge: its finite face must stay counterclockwise.
+    kind = EventKind::hull;
+    t_cert = b == kInfinite
+                 ? first_failure_time(orient_certificate(moving(u), moving(w), moving(a)), just_flipped)
+                 : first_failure_time(orient_certificate(moving(w), moving(u), moving(b)), just_flipped);
+  } else {
+    // An interior edge stays legal while b is outside the power circle of (u, w, a).
+    t_cert = first_failure_time(-power_certificate(moving(u), moving(w), moving(a), moving(b)), just_flipped);
+  }
+  std::optional<T> t_contact;
+  if (u != kInfinite && w != kInfinite) {
+    const Moving mu = moving(u), mw = moving(w);
+    t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+  }
+  if (t_contact && (!t_cert || *t_contact < *t_cert)) {
+    queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
+  } else if (t_cert) {
+    queue_.set({now_ + *t_cert, kind, slot, 0});
+  } else {
+    queue_.erase(slot);
+  }
+}
+
+template <class T>
+void Engine<T>::schedule_wall(std::uint32_t i) {
+  const Moving d = moving(i);
+  // Gap to each wall as a quadratic in the time since now: c0 + c1 t + c2 t^2.
+  const T half(0.5);
+  const T gaps[4][3] = {
+      {d.p.x - d.r, d.v.x, g_.x * half},                  // left, x = 0
+      {width_ - d.r - d.p.x, -d.v.x, -g_.x * half},       // right, x = width
+      {d.p.y - d.r, d.v.y, g_.y * half},                  // bottom, y = 0
+      {height_ - d.r - d.p.y, -d.v.y, -g_.y * half},      // top, y = height
+  };
+  std::optional<T> best;
+  std::uint32_t best_wall = 0;
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const std::optional<T> t = wall_contact_time(gaps[k][0], gaps[k][1], gaps[k][2]);
+    if (t && (!best || *t < *best)) {
+      best = t;
+      best_wall = k;
+    }
+  }
+  if (best) queue_.set({now_ + *best, EventKind::disc_wall, wall_slot(i), best_wall});
+  else queue_.erase(wall_slot(i));
+}
+
+template <class T>
+void Engine<T>::reschedule_disc(std::uint32_t i) {
+  if (triangulated_) {
+    // Every certificate that reads disc i: edges at i, and edges opposite i in its faces.
+    tds_.for_each_outgoing(i, [&](HalfEdge h) {
+      schedule_edge(h, false);
+      schedule_edge(triangulation::next(h), false);
+    });
+  } else {
+    for (std::uint32_t s = 0; s < pairs_.size(); ++s)
+      if (pairs_[s].first == i || pairs_[s].second == i) schedule_pair(s, pairs_[s].first, pairs_[s].second);
+  }
+  schedule_wall(i);
+}
+
+template <class T>
+void Engine<T>::apply_flip(HalfEdge h) {
+  using triangulation::next;
+  using triangulation::prev;
+  const HalfEdge g = tds_.twin(h);
+  const HalfEdge around[4] = {next(h), prev(h), next(g), prev(g)};
+  queue_.erase(h);
+  queue_.erase(g);
+  for (HalfEdge k : around) {
+    queue_.erase(k);
+    queue_.erase(tds_.twin(k));
+  }
+  const HalfEdge diagonal = tds_.flip(h);
+  // The new diagonal's certificate is the old one negated: it just became valid.
+  schedule_edge(diagonal, true);
+  schedule_edge(h, false);
+  schedule_edge(g, false);
+  schedule_edge(around[0], false);
+  schedule_edge(around[2], false);
+}
+
+template <class T>
+void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
+  motion_[i].advance_to(now_, g_);
+  motion_[j].advance_to(now_, g_);
+  Motion<T>& a = motion_[i];
+  Motion<T>& b = motion_[j];
+  const T dx = a.x - b.x, dy = a.y - b.y;
+  const T dvx = a.vx - b.vx, dvy = a.vy - b.vy;
+  const T d2 = dx * dx + dy * dy;
+  const T sigma = r_[i] + r_[j];
+  {
+    const double d2d = Traits::to_double(d2), sd = Traits::to_double(sigma);
+    const double overlap = sd - std::sqrt(d2d);
+    max_overlap_ = std::max(max_overlap_, overlap);
+  }
+  // Frictionless impulse along the line of centres, without a square root:
+  // dv.n n = (dv.d) d / |d|^2.
+  const T approach = dvx * dx + dvy * dy;
+  if (!(approach < T(0))) return;  // receding by round-off: nothing to exchange
+  const T k = (T(1) + e_) * approach / (d2 * (m_[i] + m_[j]));
+  a.vx -= k * m_[j] * dx;
+  a.vy -= k * m_[j] * dy;
+  b.vx += k * m_[i] * dx;
+  b.vy += k * m_[i] * dy;
+}
+
+template <class T>
+void Engine<T>::apply_wall(std::uint32_t i, std::uint32_t wall) {
+  motion_[i].advance_to(now_, g_);
+  Motion<T>& d = motion_[i];
+  const T gap = wall == 0 ? d.x - r_[i] : wall == 1 ? width_ - r_[i] - d.x
+              : wall == 2 ? d.y - r_[i] : height_ - r_[i] - d.y;
+  max_overlap_ = std::max(max_overlap_, -Traits::to_double(gap));
+  if (wall < 2) d.vx = -e_ * d.vx;
+  else d.vy = -e_ * d.vy;
+}
+
+template <class T>
+void Engine<T>::record(const Event<T>& e, std::uint32_t a, std::uint32_t b) {
+  auto mix = [&](std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) {
+      hash_ ^= (v >> (8 * k)) & 0xFFu;
+      hash_ *= 1099511628211ull;  // FNV-1a prime
+    }
+  };
+  mix(static_cast<std::uint64_t>(e.kind));
+  mix((static_cast<std::uint64_t>(a) << 32) | b);
+  mix(std::bit_cast<std::uint64_t>(Traits::to_double(e.time)));
+  ++counts_.total;
+  switch (e.kind) {
+    case EventKind::flip: ++counts_.flip; break;
+    case EventKind::hull: ++counts_.hull; break;
+    case EventKind::disc_disc: ++counts_.disc_disc; break;
+    case EventKind::disc_wall: ++counts_.disc_wall; break;
+  }
+}
+
+template <class T>
+bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
+  if (queue_.empty() || until < queue_.top().time) return false;
+  const Event<T> e = queue_.top();
+  same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
+  if (same_time_events_ > 1000 + 100 * motion_.size()) {
+    error_ = "event cycle: more than " + std::to_string(same_time_events_) +
+             " events at the same time t = " + std::to_string(Traits::to_double(now_)) +
+             " (the arithmetic of " + Traits::name() + " contradicts itself here)";
+    return false;
+  }
+  now_ = e.time;
+  std::uint32_t a = 0, b = 0;
+  switch (e.kind) {
+    case EventKind::flip:
+    case EventKind::hull:
+      a = tds_.origin(e.slot);
+      b = tds_.target(e.slot);
+      apply_flip(e.slot);
+      break;
+    case EventKind::disc_disc:
+      if (triangulated_) {
+        a = tds_.origin(e.slot);
+        b = tds_.target(e.slot);
+      } else {
+        a = pairs_[e.slot].first;
+        b = pairs_[e.slot].second;
+      }
+      queue_.erase(e.slot);
+      apply_collision(a, b);
+      reschedule_disc(a);
+      reschedule_disc(b);
+      break;
+    case EventKind::disc_wall:
+      a = e.slot - wall_slot0_;
+      b = e.data;
+      queue_.erase(e.slot);
+      apply_wall(a, b);
+      reschedule_disc(a);
+      break;
+  }
+  record(e, a, b);
+  if (observer) observer(*this, e);
+  return true;
+}
+
+template <class T>
+StopReason Engine<T>::run(double until, std::uint64_t max_events, const EventObserver<T>& observer) {
+  const T t_end = Traits::from_double(until);
+  for (std::uint64_t k = 0; k < max_events; ++k) {
+    if (!step(t_end, observer)) {
+      if (!error_.empty()) return StopReason::error;
+      if (now_ < t_end) now_ = t_end;
+      return queue_.empty() ? StopReason::no_more_events : StopReason::until_reached;
+    }
+  }
+  return StopReason::max_events;
+}
+
+template <class T>
+T Engine<T>::energy() const {
+  T e(0);
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+    const Vec2<T> p = position(i), v = velocity(i);
+    e += m_[i] * (v.x * v.x + v.y * v.y) / T(2) - m_[i] * (g_.x * p.x + g_.y * p.y);
+  }
+  return e;
+}
+
+template <class T>
+Vec2<T> Engine<T>::momentum() const {
+  Vec2<T> sum{T(0), T(0)};
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+    const Vec2<T> v = velocity(i);
+    sum.x += m_[i] * v.x;
+    sum.y += m_[i] * v.y;
+  }
+  return sum;
+}
+
+template <class T>
+std::optional<T> Engine<T>::next_event_time() const {
+  if (queue_.empty()) return std::nullopt;
+  return queue_.top().time;
+}
+
+template <class T>
+T Engine<T>::check_time() const {
+  const std::optional<T> next = next_event_time();
+  return next ? T(now_ + (*next - now_) / T(2)) : T(now_ + T(1));
+}
+
+template <class T>
+std::vector<geometry::Disc<double>> Engine<T>::discs_as_double(const std::optional<T>& t) const {
+  std::vector<geometry::Disc<double>> out(motion_.size());
+  const T& at = t ? *t : now_;
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+    const Vec2<T> p = motion_[i].position_at(at, g_);
+    out[i] = {Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(r_[i])};
+  }
+  return out;
+}
+
+template <class T>
+std::vector<geometry::Disc<number::Rational>> Engine<T>::discs_exact(const std::optional<T>& t) const {
+  std::vector<geometry::Disc<number::Rational>> out(motion_.size());
+  const T& at = t ? *t : now_;
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+    const Vec2<T> p = motion_[i].position_at(at, g_);
+    out[i] = {Traits::to_rational(p.x), Traits::to_rational(p.y), Traits::to_rational(r_[i])};
+  }
+  return out;
+}
+
+template <class T>
+bool Engine<T>::triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
+  if (!triangulated_) return true;
+  const ExactGeometry geometry(discs_exact(t));
+  return triangulation::is_valid(tds_, geometry, out);
+}
+
+template <class T>
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::contact_edge_violations(
+    double tolerance, const std::optional<T>& t) const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
+  if (!triangulated_) return bad;
+  std::unordered_set<std::uint64_t> edges;
+  tds_.for_each_edge([&](HalfEdge h) {
+    const VertexId u = tds_.origin(h), w = tds_.target(h);
+    if (u != kInfinite && w != kInfinite)
+      edges.insert((static_cast<std::uint64_t>(std::min(u, w)) << 32) | std::max(u, w));
+  });
+  const std::vector<geometry::Disc<double>> d = discs_as_double(t);
+  const std::vector<geometry::Disc<number::Rational>> exact = discs_exact(t);
+  std::vector<std::uint32_t> order(d.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return d[a].x < d[b].x; });
+  double r_max = 0;
+  for (const auto& c : d) r_max = std::max(r_max, c.r);
+  const number::Rational factor = number::Rational(1) + number::Rational(tolerance);
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    const std::uint32_t i = order[s];
+    for (std::size_t t = s + 1; t < order.size(); ++t) {
+      const std::uint32_t j = order[t];
+      if (d[j].x - d[i].x > (d[i].r + r_max) * (1 + 2 * tolerance) + 1e-300) break;
+      // Candidate by doubles (generously), then decided exactly:
+      // |ci - cj|^2 <= ((ri + rj)(1 + tol))^2.
+      const double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y, s2 = (d[i].r + d[j].r) * (1 + 2 * tolerance);
+      if (dx * dx + dy * dy > 1.0001 * s2 * s2) continue;
+      const number::Rational ex = exact[i].x - exact[j].x, ey = exact[i].y - exact[j].y;
+      const number::Rational reach = (exact[i].r + exact[j].r) * factor;
+      if (ex * ex + ey * ey <= reach * reach &&
+          !edges.count((static_cast<std::uint64_t>(std::min(i, j)) << 32) | std::max(i, j)))
+        bad.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  }
+  return bad;
+}
+
+template <class T>
+double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
+  const std::vector<geometry::Disc<double>> d = discs_as_double(t);
+  double worst = 0;
+  for (std::uint32_t i = 0; i < d.size(); ++i)
+    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
+      const double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y, s = d[i].r + d[j].r;
+      const double dist2 = dx * dx + dy * dy;
+      if (dist2 < s * s) worst = std::max(worst, s - std::sqrt(dist2));
+    }
+  return worst;
+}
+
+}  // namespace kinetri::kinetic
