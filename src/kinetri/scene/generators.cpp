@@ -133,9 +133,9 @@ std::string run(const GasGen& g, Scene& scene) {
   const std::size_t first = scene.discs.size();
   for (std::uint64_t k = 0; k < g.count; ++k) {
     const std::uint64_t i = sites[k] % L.nx, j = sites[k] / L.nx;
-    const double shift = (L.hexagonal && j % 2 == 1) ? 1.0 : 0.5;
-    const double sx = (static_cast<double>(i) + shift) * L.dx;
-    const double sy = (static_cast<double>(j) + 0.5) * L.dy;
+    const double shift = (L.hexagonal && j % 2 == 1) ? 0.5 : 0.0;
+    const double sx = L.mx + (static_cast<double>(i) + shift) * L.dx;
+    const double sy = L.my + static_cast<double>(j) * L.dy;
     // Free room: disc i moves at most 0.49 min(d - 2 r_i, 2 (c - r_i)) (d: neighbour
     // distance, c: wall clearance; docs/scene-format.md), so
     // two neighbours keep d - delta_i - delta_j >= r_i + r_j and walls stay >= r_i away.
@@ -179,28 +179,42 @@ std::string run(const GasGen& g, Scene& scene) {
 }  // namespace
 
 GasLattice choose_gas_lattice(double W, double H, std::uint64_t count, double rmax) {
+  // For a lattice with nx sites a row and ny rows, D is the largest spacing that fits:
+  // sites at least D apart and at least D/2 from every wall. Square: D = min(W/nx, H/ny).
+  // Hexagonal (odd rows shifted by dx/2): dx = (W - D)/(nx - 1/2) >= D and the diagonal
+  // hypot(dx/2, dy) >= D and 2 dy >= D with dy = (H - D)/(ny - 1), by bisection (monotone).
   GasLattice best;
-  double best_room = 0;
-  // nx sites per row; try every row length (count <= 1e7 keeps this cheap).
-  for (std::uint64_t nx = 1; nx <= count; ++nx) {
+  double best_d = 2 * rmax;  // must beat touching: room = D - 2 rmax > 0
+  const double n0 = std::sqrt(static_cast<double>(count) * W / H);
+  const auto lo = static_cast<std::uint64_t>(std::clamp(n0 / 3, 1.0, static_cast<double>(count)));
+  const auto hi = static_cast<std::uint64_t>(std::clamp(3 * n0 + 3, 1.0, static_cast<double>(count)));
+  for (std::uint64_t nx = lo; nx <= hi; ++nx) {
     const std::uint64_t ny = (count + nx - 1) / nx;
     if (nx > 1 && (nx - 1) * ny >= count) continue;  // a shorter row holds them as well
-    for (int hex = 0; hex < 2; ++hex) {
-      if (hex && ny < 2) continue;
-      GasLattice L;
-      L.hexagonal = hex;
-      L.nx = nx;
-      L.ny = ny;
-      L.dx = W / (static_cast<double>(nx) + (hex ? 0.5 : 0.0));
-      L.dy = H / static_cast<double>(ny);
-      const double along = nx > 1 ? L.dx : INFINITY;
-      const double across = ny > 1 ? (hex ? std::hypot(0.5 * L.dx, L.dy) : L.dy) : INFINITY;
-      L.neighbour_distance = std::min(along, across);
-      L.wall_clearance = 0.5 * std::min(L.dx, L.dy);
-      const double room = std::min(L.neighbour_distance - 2 * rmax, 2 * (L.wall_clearance - rmax));
-      if (room > best_room) {
-        best_room = room;
-        best = L;
+    const double fx = static_cast<double>(nx), fy = static_cast<double>(ny);
+    {
+      const double D = std::min(W / fx, H / fy);
+      if (D > best_d) {
+        best_d = D;
+        best = {false, nx, ny, nx > 1 ? (W - D) / (fx - 1) : 0, ny > 1 ? (H - D) / (fy - 1) : 0,
+                nx > 1 ? D / 2 : W / 2, ny > 1 ? D / 2 : H / 2, D, D / 2};
+      }
+    }
+    if (nx >= 2 && ny >= 2) {
+      auto fits = [&](double D) {
+        const double dx = (W - D) / (fx - 0.5), dy = (H - D) / (fy - 1);
+        return dx >= D && 2 * dy >= D && std::hypot(0.5 * dx, dy) >= D;  // rows j, j+2 too
+      };
+      double a = 0, b = std::min(W / (fx + 0.5), H);
+      if (fits(b)) a = b;
+      else
+        for (int it = 0; it < 60; ++it) {
+          const double m = 0.5 * (a + b);
+          (fits(m) ? a : b) = m;
+        }
+      if (a > best_d) {
+        best_d = a;
+        best = {true, nx, ny, (W - a) / (fx - 0.5), (H - a) / (fy - 1), a / 2, a / 2, a, a / 2};
       }
     }
   }

@@ -67,12 +67,13 @@ std::string run_generator(const Generator& g, Scene& scene);
 struct GasLattice {
   bool hexagonal = false;
   std::uint64_t nx = 0, ny = 0;
-  double dx = 0, dy = 0;
-  double neighbour_distance = 0;  // smallest site-to-site distance
-  double wall_clearance = 0;      // smallest site-to-wall distance
+  double dx = 0, dy = 0;           // site (i, j) is at (mx + (i + s_j) dx, my + j dy),
+  double mx = 0, my = 0;           // s_j = 1/2 on odd rows of a hexagonal lattice, else 0
+  double neighbour_distance = 0;   // lower bound on the site-to-site distance
+  double wall_clearance = 0;       // lower bound on the site-to-wall distance
 };
-/// The lattice with the most free room for `count` discs of radius up to rmax, or
-/// nx == 0 when none leaves room (neighbour distance > 2 rmax and clearance > rmax).
+/// The lattice (square or hexagonal, any row length) with the largest spacing for
+/// `count` sites, or nx == 0 when none leaves room (spacing > 2 rmax, clearance > rmax).
 GasLattice choose_gas_lattice(double width, double height, std::uint64_t count, double rmax);
 
 }  // namespace kinetri::scene

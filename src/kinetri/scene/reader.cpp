@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinetri/number/types.hpp"
 #include "kinetri/scene/exact_checks.hpp"
 #include "kinetri/scene/generators.hpp"
 #include "kinetri/scene/portable_random.hpp"
@@ -651,10 +652,18 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
     });
     if (hit) {
       const auto& b = sc.discs[*hit];
-      const double depth = a.r + b.r - std::hypot(a.x - b.x, a.y - b.y);
+      // (s^2 - d^2) / (s + d) with the numerator exact: an overlap found only by exact
+      // arithmetic still gets a meaningful (tiny) depth instead of 0.
+      using number::Rational;
+      const Rational ex = Rational(a.x) - Rational(b.x), ey = Rational(a.y) - Rational(b.y);
+      const Rational es = Rational(a.r) + Rational(b.r);
+      const double depth = static_cast<double>(Rational(es * es - ex * ex - ey * ey)) /
+                           (a.r + b.r + std::hypot(a.x - b.x, a.y - b.y));
+      char depth_s[32];
+      std::snprintf(depth_s, sizeof depth_s, "%.3g", depth);
       const std::string pj = origin_path(sc.origins[*hit]), pi = origin_path(sc.origins[i]);
       return SceneError{file, pj + " and " + pi,
-                        "discs overlap by " + num(depth) + " m (touching is allowed, overlap is not)"};
+                        std::string("discs overlap by ") + depth_s + " m (touching is allowed, overlap is not)"};
     }
     grid.insert(i, a.x, a.y, a.r);
   }
@@ -674,6 +683,20 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file) {
     if (auto p = what.find(": "); p != std::string::npos) what = what.substr(p + 2);
     return SceneError{file, "line " + std::to_string(line) + ", column " + std::to_string(col),
                       "invalid JSON: " + what};
+  } catch (const json::out_of_range& e) {
+    // A number literal beyond the double range (1e999): nlohmann names the literal but
+    // not its position, so find it to point at the line.
+    std::string what = e.what(), lit;
+    if (auto a = what.find('\''), b = what.rfind('\''); a != std::string::npos && b > a)
+      lit = what.substr(a + 1, b - a - 1);
+    std::string where;
+    if (auto at = lit.empty() ? std::string_view::npos : text.find(lit); at != std::string_view::npos) {
+      const auto [line, col] = line_col(text, at);
+      where = "line " + std::to_string(line) + ", column " + std::to_string(col);
+    }
+    return SceneError{file, where, "number " + lit + " overflows a double (values must be finite)"};
+  } catch (const json::exception& e) {
+    return SceneError{file, "", std::string("invalid JSON: ") + e.what()};
   }
   Reader r(file);
   return r.scene(root);

@@ -1,0 +1,77 @@
+// `kinetri triangulate` on the shipped scenes: exit 0, a valid triangulation that agrees
+// with CGAL (--check), both constructions, the summary's numbers, and the SVG file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "cli/run_command.hpp"
+#include "kinetri/scene/reader.hpp"
+
+namespace kinetri {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kScenes = fs::path(KINETRI_SOURCE_DIR) / "data" / "scenes";
+
+long field(const std::string& out, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex("(^|\\n)" + name + " +([0-9]+)"))) return -1;
+  return std::stol(m[2]);
+}
+
+struct Case {
+  std::string scene, method;
+};
+
+class Triangulate : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Triangulate, ValidAgreesWithCgalAndDraws) {
+  const auto& [name, method] = GetParam();
+  const fs::path file = kScenes / (name + ".json");
+  const fs::path svg = fs::temp_directory_path() / ("kinetri-tri-" + std::to_string(::getpid()) + "-" + name + "-" + method + ".svg");
+  fs::remove(svg);
+  const auto r = testing::run_kinetri("triangulate '" + file.string() + "' --check --method " + method + " --svg '" + svg.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("valid     yes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cgal      agrees"), std::string::npos) << r.out;
+  auto sc = scene::read_scene(file);
+  ASSERT_TRUE(sc.ok());
+  const long n = static_cast<long>(sc.value().discs.size());
+  EXPECT_EQ(field(r.out, "discs"), n);
+  EXPECT_EQ(field(r.out, "vertices"), n);  // non-overlapping discs: none is hidden
+  EXPECT_EQ(field(r.out, "hidden"), 0);
+  // Euler for a triangulation of n points with h on the hull (no hidden point):
+  // edges = 3n - 3 - h, when the hull counts every collinear boundary point.
+  EXPECT_EQ(field(r.out, "edges"), 3 * n - 3 - field(r.out, "hull")) << r.out;
+  const std::string pic = testing::read_all(svg);
+  std::size_t circles = 0;
+  for (auto p = pic.find("<circle "); p != std::string::npos; p = pic.find("<circle ", p + 1)) ++circles;
+  EXPECT_EQ(static_cast<long>(circles), n);
+  EXPECT_NE(pic.find("id=\"edges\""), std::string::npos);
+  fs::remove(svg);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Triangulate,
+                         ::testing::Values(Case{"default", "incremental"}, Case{"default", "sweep"},
+                                           Case{"gas-1024", "incremental"}, Case{"gas-1024", "sweep"},
+                                           Case{"grid", "incremental"}, Case{"grid", "sweep"},
+                                           Case{"ring", "incremental"}, Case{"ring", "sweep"}),
+                         [](const auto& info) {
+                           std::string n = info.param.scene + "_" + info.param.method;
+                           for (auto& c : n) if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST(TriangulateCli, QuietPrintsNothing) {
+  const auto svg = fs::temp_directory_path() / ("kinetri-quiet-" + std::to_string(::getpid()) + ".svg");
+  const auto r = testing::run_kinetri("triangulate '" + (kScenes / "ring.json").string() + "' --quiet --svg '" + svg.string() + "'");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(fs::exists(svg));
+  fs::remove(svg);
+}
+
+}  // namespace
+}  // namespace kinetri
