@@ -72,7 +72,8 @@ class Engine {
 
   /// Positions (at time t, default now) and radii, converted to double.
   std::vector<geometry::Disc<double>> discs_as_double(const std::optional<T>& t = {}) const;
-  /// Positions (at time t, default now) and radii, converted exactly to rationals.
+  /// Positions at time t (default now) on the exact trajectories of the engine's state,
+  /// and radii, as rationals.
   std::vector<geometry::Disc<number::Rational>> discs_exact(const std::optional<T>& t = {}) const;
 
   /// Whether the triangulation is valid and regular for the positions at time t (default

@@ -355,11 +355,20 @@ std::vector<geometry::Disc<double>> Engine<T>::discs_as_double(const std::option
 
 template <class T>
 std::vector<geometry::Disc<number::Rational>> Engine<T>::discs_exact(const std::optional<T>& t) const {
-  std::vector<geometry::Disc<number::Rational>> out(motion_.size());
-  const T& at = t ? *t : now_;
+  // The exact trajectory of the state the engine holds: reference position, velocity and
+  // time converted exactly, then moved to t in rational arithmetic (no rounding, so even
+  // a motion far below the resolution of T's positions is seen).
+  using R = number::Rational;
+  const R at = Traits::to_rational(t ? *t : now_);
+  const R gx = Traits::to_rational(g_.x), gy = Traits::to_rational(g_.y);
+  std::vector<geometry::Disc<R>> out(motion_.size());
   for (std::uint32_t i = 0; i < motion_.size(); ++i) {
-    const Vec2<T> p = motion_[i].position_at(at, g_);
-    out[i] = {Traits::to_rational(p.x), Traits::to_rational(p.y), Traits::to_rational(r_[i])};
+    const Motion<T>& m = motion_[i];
+    const R dt = at - Traits::to_rational(m.t_ref);
+    const R half_dt2 = dt * dt / R(2);
+    out[i] = {Traits::to_rational(m.x) + Traits::to_rational(m.vx) * dt + gx * half_dt2,
+              Traits::to_rational(m.y) + Traits::to_rational(m.vy) * dt + gy * half_dt2,
+              Traits::to_rational(r_[i])};
   }
   return out;
 }
