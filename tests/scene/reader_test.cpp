@@ -6,6 +6,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -196,12 +197,38 @@ TEST(SceneReader, HundredThousandDiscsValidateWellUnderASecond) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(ok.ok()) << ok.error().format();
   EXPECT_LT(secs, 1.0);
-  RecordProperty("validate_1e5_seconds", std::to_string(secs));
+  std::printf("validate_discs, %zu discs: %.3f s\n", s.discs.size(), secs);
   // One disc moved onto its neighbour must be found, named by both paths.
   s.discs[50000].x = s.discs[50001].x - 1.5 * r;
   auto bad = validate_discs(s, "grid");
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().path, "discs[50000] and discs[50001]");
+}
+
+TEST(SceneReader, HundredThousandDiscFileParsesAndValidatesUnderASecond) {
+  std::string text = R"({"kinetri_scene": 1, "box": {"width": 1, "height": 1}, "discs": [)";
+  const int n = 316;
+  const double h = 0x1p-9;  // binary spacing: neighbours touch exactly, every pair is a tie
+  char buf[128];
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      std::snprintf(buf, sizeof buf, "%s{\"x\": %.17g, \"y\": %.17g, \"r\": %.17g}", i + j ? ", " : "",
+                    (i + 0.5) * h, (j + 0.5) * h, 0.5 * h);  // touching neighbours: exact ties
+      text += buf;
+    }
+  text += "]}";
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = parse_scene(text, "big.json");
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r.ok()) << r.error().format();
+  EXPECT_EQ(r.value().discs.size(), 99856u);
+  EXPECT_LT(secs, 1.0);
+  const std::uint64_t before = exact_check_fallbacks();
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(validate_discs(r.value(), "big.json").ok());
+  const double vsecs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("parse_scene, 99856 discs (%zu bytes): %.3f s, of which validation %.3f s (%llu rational)\n",
+              text.size(), secs, vsecs, static_cast<unsigned long long>(exact_check_fallbacks() - before));
 }
 
 }  // namespace

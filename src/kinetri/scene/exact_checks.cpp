@@ -1,3 +1,11 @@
+// The error-free transformations below assume each + and * is rounded on its own: no
+// FMA contraction (it would also void the filter's error bound).
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include "kinetri/scene/exact_checks.hpp"
 
 #include <algorithm>
@@ -41,6 +49,19 @@ bool discs_overlap(double xa, double ya, double ra, double xb, double yb, double
   if (std::isfinite(diff) && std::isfinite(margin) && lhs + rhs > 0x1p-900) {
     if (diff > margin) return true;
     if (-diff > margin) return false;
+  }
+  // Exact ties (touching discs on binary coordinates, common in generated scenes) often
+  // have every operation exact; error-free transformations prove that cheaply.
+  if (std::isfinite(lhs) && std::isfinite(rhs)) {
+    auto exact_sum = [](double a, double b, double r) {  // Knuth's TwoSum error is zero
+      const double bb = r - a;
+      return (a - (r - bb)) + (b - bb) == 0;
+    };
+    const double dx2 = dx * dx, dy2 = dy * dy;
+    if (exact_sum(xa, -xb, dx) && exact_sum(ya, -yb, dy) && exact_sum(ra, rb, s) &&
+        std::fma(dx, dx, -dx2) == 0 && std::fma(dy, dy, -dy2) == 0 && std::fma(s, s, -lhs) == 0 &&
+        exact_sum(dx2, dy2, rhs) && lhs + rhs > 0x1p-900)
+      return lhs > rhs;  // both sides exact, so the comparison is too
   }
   ++fallbacks;
   const Rational ex = Rational(xa) - Rational(xb), ey = Rational(ya) - Rational(yb);
