@@ -117,43 +117,77 @@ T horner_error_bound(const Polynomial<T>& q, const T& x) {
 }
 
 /// The root of q in (a, b), where q(a) and q(b) are nonzero with opposite signs and q is
-/// monotone on [a, b]. Illinois regula falsi, with a bisection whenever two steps did not
-/// halve the bracket; it stops when the bracket has no T strictly inside. Returns a point
-/// where q is exactly 0, or else b, the first T value seen with the sign after the root.
+/// monotone on [a, b]. Brent's method (inverse quadratic interpolation, secant, and
+/// bisection whenever those do not shrink the bracket fast enough; Brent, "Algorithms
+/// for Minimization without Derivatives", 1973, ch. 4) down to a few ulps, then bisection
+/// until no T lies strictly inside the bracket. Returns a point where q is exactly 0, or
+/// else the bracket's right end: the first T value seen with the sign after the root.
 template <class T>
 T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb) {
-  const Sign sa = number::sign_of(fa);
-  int side = 0;
-  T width_before_last = b - a, width_last = b - a;
-  bool force_bisect = false;
-  for (;;) {
-    const T m = midpoint(a, b);
-    if (!(a < m && m < b)) break;
-    T c = m;
-    if (!force_bisect) {
-      const T secant = b - fb * ((b - a) / (fb - fa));
-      if (a < secant && secant < b) c = secant;
+  using Tr = number::NumberTraits<T>;
+  const T lo0 = a, hi0 = b;
+  const Sign s_lo = number::sign_of(fa);
+  const T u = unit_roundoff<T>();
+  const T tiny = std::numeric_limits<T>::min();
+  T c = a, fc = fa, d = b - a, e = d;
+  for (int iter = 0; iter < 200; ++iter) {
+    if (number::sign_of(fb) == number::sign_of(fc)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
     }
-    const T fc = q(c);
-    const Sign sc = number::sign_of(fc);
-    if (sc == Sign::zero) return c;
-    if (sc == sa) {
-      a = c;
-      fa = fc;
-      if (side == -1) fb = fb / T(2);  // b kept twice: Illinois halves its weight
-      side = -1;
+    if (Tr::abs(fc) < Tr::abs(fb)) {
+      a = b; b = c; c = a;
+      fa = fb; fb = fc; fc = fa;
+    }
+    const T tol = T(2) * u * Tr::abs(b) + tiny;
+    const T m = (c - b) / T(2);
+    if (number::sign_of(fb) == Sign::zero) return b;
+    if (!(Tr::abs(m) > tol)) break;
+    if (!(Tr::abs(e) < tol) && Tr::abs(fb) < Tr::abs(fa)) {
+      const T s = fb / fa;
+      T p, qq;
+      if (a == c) {
+        p = T(2) * m * s;
+        qq = T(1) - s;
+      } else {
+        const T qa = fa / fc, r = fb / fc;
+        p = s * (T(2) * m * qa * (qa - r) - (b - a) * (r - T(1)));
+        qq = (qa - T(1)) * (r - T(1)) * (s - T(1));
+      }
+      if (p > T(0)) qq = -qq; else p = -p;
+      const T lim1 = T(3) * m * qq - Tr::abs(T(tol * qq)), lim2 = Tr::abs(T(e * qq));
+      if (T(2) * p < (lim1 < lim2 ? lim1 : lim2)) {
+        e = d;
+        d = p / qq;
+      } else {
+        d = m;
+        e = m;
+      }
     } else {
-      b = c;
-      fb = fc;
-      if (side == +1) fa = fa / T(2);
-      side = +1;
+      d = m;
+      e = m;
     }
-    const T width = b - a;
-    force_bisect = !(width < width_before_last / T(2));
-    width_before_last = width_last;
-    width_last = width;
+    a = b;
+    fa = fb;
+    if (Tr::abs(d) > tol) b = b + d;
+    else b = b + (m > T(0) ? tol : T(-tol));
+    fb = q(b);
   }
-  return b;
+  // The bracket is now a few ulps wide between b and c; close it by bisection.
+  T lo = b < c ? b : c, hi = b < c ? c : b;
+  if (lo < lo0) lo = lo0;
+  if (hi0 < hi) hi = hi0;
+  if (number::sign_of(q(lo)) != s_lo) lo = lo0;  // keep the invariant robustly
+  if (number::sign_of(q(hi)) == s_lo) hi = hi0;
+  for (;;) {
+    const T mid = midpoint(lo, hi);
+    if (!(lo < mid && mid < hi)) break;
+    const Sign sm = number::sign_of(q(mid));
+    if (sm == Sign::zero) return mid;
+    if (sm == s_lo) lo = mid; else hi = mid;
+  }
+  return hi;
 }
 
 /// Real roots r1 < r2 of a quadratic q (degree 2) by the cancellation-free pair q/a,
@@ -221,8 +255,9 @@ std::optional<T> first_failure_quadratic(const Polynomial<T>& q, const T& t_now)
 /// Points in the open interval (lo, hi) where q changes sign, increasing, with the sign
 /// after each. Degree <= 2: closed forms; degree 3-4: the sign changes of q' cut (lo, hi)
 /// into pieces where q is monotone, and each piece has at most one root.
+/// With first_only, stops after the first change (what first_failure needs).
 template <class T>
-SignChanges<T> sign_changes(const Polynomial<T>& q, const T& lo, const T& hi) {
+SignChanges<T> sign_changes(const Polynomial<T>& q, const T& lo, const T& hi, bool first_only = false) {
   if (q.degree() <= 2) return sign_changes_closed(q, lo, hi);
   const SignChanges<T> crit = sign_changes(q.derivative(), lo, hi);
   const int m = crit.size + 1;  // number of pieces
@@ -248,10 +283,14 @@ SignChanges<T> sign_changes(const Polynomial<T>& q, const T& lo, const T& hi) {
   for (int i = 0; i < m; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     // An interior cut point that is itself a root (a triple root, or an exact hit).
-    if (i > 0 && sgn(i) == Sign::zero && to_int(right(i - 1)) * to_int(left(i)) < 0)
+    if (i > 0 && sgn(i) == Sign::zero && to_int(right(i - 1)) * to_int(left(i)) < 0) {
       out.push(x[ui], left(i));
-    if (to_int(left(i)) * to_int(right(i)) < 0)
+      if (first_only) return out;
+    }
+    if (to_int(left(i)) * to_int(right(i)) < 0) {
       out.push(refine_root(q, x[ui], x[ui + 1], v[ui], v[ui + 1]), right(i));
+      if (first_only) return out;
+    }
   }
   return out;
 }
@@ -279,7 +318,7 @@ std::optional<T> first_failure(const Polynomial<T>& p, const T& t_now,
   }
   T hi = horizon ? *horizon : detail::root_bound(q);
   if (!horizon && hi < t_now) return std::nullopt;
-  const SignChanges<T> changes = detail::sign_changes(q, t_now, hi);
+  const SignChanges<T> changes = detail::sign_changes(q, t_now, hi, true);
   if (changes.size == 0) return std::nullopt;
   const SignChange<T>& first = changes.items[0];
   // A first change towards positive means T saw p negative before it although the
