@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "cli/run_command.hpp"
@@ -71,6 +72,25 @@ TEST(TriangulateCli, QuietPrintsNothing) {
   EXPECT_EQ(r.out, "");
   EXPECT_TRUE(fs::exists(svg));
   fs::remove(svg);
+}
+
+TEST(TriangulateCli, CollinearAndTinyScenesAgreeWithCgal) {
+  // Fewer than three discs, or all centres on a line: no 2-D triangulation, the edges
+  // are the chain along the line, and CGAL reports the same dimension and edges.
+  for (int n : {0, 1, 2, 5}) {
+    const fs::path f = fs::temp_directory_path() / ("kinetri-line-" + std::to_string(::getpid()) + ".json");
+    std::string text = R"({"kinetri_scene": 1, "box": {"width": 1, "height": 1}, "discs": [)";
+    for (int i = 0; i < n; ++i)
+      text += (i ? ", " : "") + std::string(R"({"x": )") + std::to_string(0.1 + 0.2 * i) + R"(, "y": 0.5, "r": 0.05})";
+    text += "]}";
+    { std::ofstream(f) << text; }
+    const auto r = testing::run_kinetri("triangulate '" + f.string() + "' --check --svg ''");
+    EXPECT_EQ(r.exit_code, 0) << n << "\n" << r.out << r.err;
+    EXPECT_EQ(field(r.out, "edges"), std::max(0, n - 1)) << r.out;
+    EXPECT_EQ(field(r.out, "vertices"), n) << r.out;
+    EXPECT_NE(r.out.find("cgal      agrees"), std::string::npos) << r.out;
+    fs::remove(f);
+  }
 }
 
 }  // namespace

@@ -59,6 +59,17 @@ int run_triangulate(const TriangulateOptions& o) {
       edge_of[p] = h;
       if (tds.is_infinite(tri::face_of(h)) || tds.is_infinite(tri::face_of(tds.twin(h)))) hull.push_back(p);
     });
+    if (br.dimension < 2) {
+      // All centres collinear (or fewer than three): no 2-D faces exist, and the regular
+      // triangulation is the chain of visible vertices in lexicographic order.
+      std::vector<tri::VertexId> chain;
+      for (tri::VertexId v = 0; v < discs.size(); ++v)
+        if (!std::binary_search(br.hidden.begin(), br.hidden.end(), v)) chain.push_back(v);
+      std::sort(chain.begin(), chain.end(), [&](auto a, auto b) { return geom.less_xy(a, b); });
+      for (std::size_t k = 1; k < chain.size(); ++k)
+        edges.push_back({std::min(chain[k - 1], chain[k]), std::max(chain[k - 1], chain[k])});
+      hull = edges;
+    }
     std::sort(edges.begin(), edges.end());
     std::sort(hull.begin(), hull.end());
   }
@@ -77,12 +88,17 @@ int run_triangulate(const TriangulateOptions& o) {
     // disagreement.
     std::size_t degenerate = 0;
     for (const auto& p : only_ours)
-      if (tri::edge_conflict(tds, geom, edge_of[p]) == Sign::zero) ++degenerate;
+      if (edge_of.count(p) && tri::edge_conflict(tds, geom, edge_of[p]) == Sign::zero) ++degenerate;
     std::vector<tri::VertexId> hidden(br.hidden.begin(), br.hidden.end());
     const bool same_hidden = std::vector<std::uint32_t>(hidden.begin(), hidden.end()) == ref.hidden;
-    cgal_ok = same_hidden && only_ours.size() == only_cgal.size() && degenerate == only_ours.size();
+    const bool same_dim = std::min(br.dimension, 2) == ref.dimension ||
+                          (discs.empty() && ref.dimension < 0);
+    cgal_ok = same_dim && same_hidden && only_ours.size() == only_cgal.size() &&
+              degenerate == only_ours.size();
     char buf[256];
-    if (only_ours.empty() && same_hidden)
+    if (!same_dim)
+      std::snprintf(buf, sizeof buf, "DISAGREES: dimension %d here, %d in CGAL", br.dimension, ref.dimension);
+    else if (only_ours.empty() && only_cgal.empty() && same_hidden)
       std::snprintf(buf, sizeof buf, "agrees (%zu edges, %zu hidden)", ref.edges.size(), ref.hidden.size());
     else
       std::snprintf(buf, sizeof buf,
@@ -104,8 +120,10 @@ int run_triangulate(const TriangulateOptions& o) {
   if (!o.quiet) {
     std::size_t vertices = 0;
     for (std::size_t v = 0; v < discs.size(); ++v) vertices += tds.contains(static_cast<tri::VertexId>(v));
+    if (br.ok && br.dimension < 2) vertices = discs.size() - br.hidden.size();  // no faces to hold them
     std::printf("scene     %s (%s)\n", o.scene.c_str(), sc->name.c_str());
     std::printf("method    %s\n", o.method.c_str());
+    std::printf("dimension %d\n", br.dimension);
     std::printf("discs     %zu\nvertices  %zu\nhidden    %zu\nedges     %zu\nhull      %zu\n", discs.size(),
                 vertices, br.hidden.size(), edges.size(), hull.size());
     std::printf("flips     %llu (2-2), %llu removals (3-1)\n", static_cast<unsigned long long>(br.flips),
