@@ -82,32 +82,38 @@ Sign power_test_collinear(const Disc<T>& p, const Disc<T>& q, const Disc<T>& t) 
 
 /// A double evaluation with a certified bound on its error: |value - exact| <= bound
 /// whenever bound is finite (docs/predicates.md derives it). `decided` means |value| >
-/// bound, so sign(value) is the exact sign. Inputs that could overflow get bound = +inf.
+/// bound, so sign(value) is the exact sign. Inputs outside the range where the bound is
+/// proved (overflow possible, or magnitudes small enough for underflow to matter) get
+/// bound = +inf and are never decided.
 struct SemiStatic {
   double value;
   double bound;
   bool decided;
 };
 
-/// orient2d relative to c: (a - c) x (b - c). Shewchuk's stage A with the constant raised
-/// from 3u + 16u^2 to 3u + 32u^2 to pay for the extra addition of the underflow term.
+/// orient2d relative to c: (a - c) x (b - c), with Shewchuk's stage-A bound
+/// (3u + 16u^2)(|l| + |r|). Instead of an additive underflow term (a subnormal constant:
+/// slow on x86, and one more rounding than 16u^2 pays for), |l| + |r| >= 2^-900 is
+/// required, which makes underflow errors smaller than the bound's spare u^2 (|l| + |r|).
 inline SemiStatic orient2d_semi_static(double ax, double ay, double bx, double by, double cx,
                                        double cy) {
   const double left = (ax - cx) * (by - cy);
   const double right = (ay - cy) * (bx - cx);
   const double det = left - right;
-  constexpr double kRelative = (3.0 + 32.0 * 0x1p-53) * 0x1p-53;
-  constexpr double kUnderflow = 0x1p-1072;
-  const double bound = kRelative * (std::fabs(left) + std::fabs(right)) + kUnderflow;
-  // An overflowed product makes bound infinite (or NaN with det): never decided then.
-  if (!(bound <= std::numeric_limits<double>::max()))
+  const double sum = std::fabs(left) + std::fabs(right);
+  // An overflowed product makes sum infinite; NaN fails both comparisons.
+  if (!(sum >= 0x1p-900 && sum <= std::numeric_limits<double>::max())) [[unlikely]]
     return {det, std::numeric_limits<double>::infinity(), false};
+  constexpr double kRelative = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
+  const double bound = kRelative * sum;
   return {det, bound, det > bound || -det > bound};
 }
 
-/// power_determinant<double> (bit for bit the same operations) with its error bound
-/// 8.0e-15 * alpha * beta * chat + 2^-1068 (1 + alpha)(1 + beta), where alpha and beta are
-/// the largest relative |x| and |y| and chat the largest x^2 + y^2 + |w|.
+/// power_determinant<double> (bit for bit the same operations) with the bound
+/// 8.0e-15 * alpha * beta * chat, where alpha and beta are the largest relative |x| and |y|
+/// and chat the largest x^2 + y^2 + |w|, proved when chat, beta * chat and
+/// alpha * beta * chat lie in [2^-900, 2^1000] (no overflow; underflow errors are paid
+/// for by the constant's spare room).
 inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<double>& q,
                                          const Disc<double>& r, const Disc<double>& s) {
   const double ax = p.x - s.x, ay = p.y - s.y;
@@ -125,13 +131,13 @@ inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<doubl
   const double chat = std::max(std::max(as + std::fabs(aw), bs + std::fabs(bw)), cs + std::fabs(cw));
   const double bc = beta * chat;
   const double abc = alpha * bc;
-  // Overflow guard: with bc and abc at most 2^1000 no operation above overflows. A NaN
-  // (inf - inf, inf * 0) fails the comparison, or makes det NaN, which is never decided.
-  if (!(bc <= 0x1p1000 && abc <= 0x1p1000))
+  // A NaN (inf - inf, inf * 0) fails a comparison, or is lost by max but then makes det
+  // NaN, which is never decided.
+  if (!(chat >= 0x1p-900 && bc >= 0x1p-900 && abc >= 0x1p-900 && bc <= 0x1p1000 && abc <= 0x1p1000))
+      [[unlikely]]
     return {det, std::numeric_limits<double>::infinity(), false};
-  constexpr double kRelative = 8.0e-15;   // >= 72 u (1 + 24 u)
-  constexpr double kUnderflow = 0x1p-1068;  // >= 21 * 2^-1075, with room
-  const double bound = kRelative * abc + kUnderflow * (1.0 + alpha) * (1.0 + beta);
+  constexpr double kRelative = 8.0e-15;  // >= 72 u (1 + 24 u) + room for underflow errors
+  const double bound = kRelative * abc;
   return {det, bound, det > bound || -det > bound};
 }
 
