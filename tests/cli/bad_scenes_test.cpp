@@ -22,6 +22,7 @@ const std::map<std::string, std::string>& expected() {
       {"box_zero_width.json", "box.width"},
       {"density_and_mass.json", "discs[0].mass"},
       {"discs_not_array.json", "discs"},
+      {"duplicate_key.json", ""},
       {"empty.json", ""},
       {"gas_too_dense.json", "generators[0]"},
       {"gravity_length.json", "gravity"},

@@ -109,6 +109,13 @@ TEST(SceneReader, TypesAndRanges) {
             "generators[0].radius");
 }
 
+TEST(SceneReader, DuplicateKeysAreErrors) {
+  EXPECT_EQ(expect_error(box_with(R"(, "discs": [{"x": 0.5, "y": 0.5, "r": 0.1, "r": 0.2}])")).message,
+            "duplicate key 'r' in an object (JSON keeps only one)");
+  // The same key in different objects is fine.
+  EXPECT_TRUE(parse_scene(box_with(R"(, "discs": [{"x": 0.2, "y": 0.5, "r": 0.1}, {"x": 0.7, "y": 0.5, "r": 0.1}])"), "t").ok());
+}
+
 TEST(SceneReader, EmptyMissingAndDirectory) {
   EXPECT_EQ(expect_error("  \n").message.substr(0, 10), "empty file");
   auto r = read_scene(kData + "does-not-exist.json");

@@ -617,6 +617,46 @@ class Reader {
   std::optional<SceneError> err_;
 };
 
+struct DuplicateKey {
+  std::string key;
+};
+
+class DuplicateCheckingSax {
+ public:
+  explicit DuplicateCheckingSax(json& root) : dom_(root, true) {}
+  bool null() { return dom_.null(); }
+  bool boolean(bool v) { return dom_.boolean(v); }
+  bool number_integer(json::number_integer_t v) { return dom_.number_integer(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return dom_.number_unsigned(v); }
+  bool number_float(json::number_float_t v, const json::string_t& s) { return dom_.number_float(v, s); }
+  bool string(json::string_t& v) { return dom_.string(v); }
+  bool binary(json::binary_t& v) { return dom_.binary(v); }
+  bool start_object(std::size_t n) {
+    starts_.push_back(keys_.size());
+    return dom_.start_object(n);
+  }
+  bool key(json::string_t& k) {
+    for (std::size_t i = starts_.back(); i < keys_.size(); ++i)
+      if (keys_[i] == k) throw DuplicateKey{k};
+    keys_.push_back(k);
+    return dom_.key(k);
+  }
+  bool end_object() {
+    keys_.resize(starts_.back());
+    starts_.pop_back();
+    return dom_.end_object();
+  }
+  bool start_array(std::size_t n) { return dom_.start_array(n); }
+  bool end_array() { return dom_.end_array(); }
+  template <class E>
+  bool parse_error(std::size_t pos, const std::string& tok, const E& e) { return dom_.parse_error(pos, tok, e); }
+
+ private:
+  nlohmann::detail::json_sax_dom_parser<json> dom_;
+  std::vector<std::string> keys_;    // keys of all open objects, innermost last
+  std::vector<std::size_t> starts_;  // where each open object's keys begin
+};
+
 std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
   std::size_t line = 1, col = 1;
   for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
@@ -674,8 +714,14 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     return SceneError{file, "", "empty file (expected a JSON object with \"kinetri_scene\": 1)"};
   json root;
+  // nlohmann keeps the last of duplicate keys silently; a scene with two "r" for one disc
+  // is a mistake. A SAX wrapper around nlohmann's own DOM builder tracks the keys of
+  // each open object (a parser callback would do it too, but ten times slower).
+  DuplicateCheckingSax sax(root);
   try {
-    root = json::parse(text);
+    json::sax_parse(text, &sax);
+  } catch (const DuplicateKey& d) {
+    return SceneError{file, "", "duplicate key '" + d.key + "' in an object (JSON keeps only one)"};
   } catch (const json::parse_error& e) {
     const auto [line, col] = line_col(text, e.byte == 0 ? 0 : e.byte - 1);
     std::string what = e.what();
