@@ -4,6 +4,8 @@
 // touching or overlapping by round-off collides now; a receding one has no event.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <optional>
 
 #include "kinetri/kinetic/motion.hpp"
@@ -61,6 +63,31 @@ std::optional<T> first_failure_time(const polynomial::Polynomial<T>& c, bool jus
   if (just_became_valid && polynomial::sign_after(c, zero) != Sign::positive)
     return failure_after_turning_valid(c);
   return polynomial::first_failure(c, zero, std::optional<T>());
+}
+
+/// A time tau >= 0 before which the certificate c (c(0) > 0) certainly has no root, from
+/// c(tau) >= c0 - sum over negative c_k of |c_k| tau^k: each such term is kept below
+/// c0 / (4 m) (m of them), so c >= c0 / 2 on [0, tau] whatever the rounding. Infinity when
+/// no coefficient is negative (Descartes: no positive root). Computed in double (a bound,
+/// not a decision: the exact solve happens at tau if the certificate is still alive);
+/// 0 when double cannot say.
+template <class T>
+double no_root_before(const polynomial::Polynomial<T>& c) {
+  using Tr = number::NumberTraits<T>;
+  const double c0 = Tr::to_double(c[0]);
+  if (!(c0 > 0) || !std::isfinite(c0)) return 0;
+  int m = 0;
+  for (int k = 1; k <= c.degree(); ++k) m += number::sign_of(c[k]) == Sign::negative;
+  if (m == 0) return std::numeric_limits<double>::infinity();
+  double bound = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= c.degree(); ++k) {
+    if (number::sign_of(c[k]) != Sign::negative) continue;
+    const double x = c0 / (4.0 * m * -Tr::to_double(c[k]));
+    if (!(x >= 0)) return 0;
+    const double root = k == 1 ? x : k == 2 ? std::sqrt(x) : k == 3 ? std::cbrt(x) : std::sqrt(std::sqrt(x));
+    bound = std::min(bound, root * (1 - 0x1p-40));
+  }
+  return std::isfinite(bound) || bound == std::numeric_limits<double>::infinity() ? bound : 0;
 }
 
 /// Time from now until discs a and b touch while approaching.

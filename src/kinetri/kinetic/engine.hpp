@@ -48,6 +48,8 @@ class Engine {
   const T& now() const { return now_; }
   std::size_t size() const { return motion_.size(); }
   const EventCounts& counts() const { return counts_; }
+  /// Flip certificates solved exactly because their no-root bound ran out (not events).
+  std::uint64_t rechecks() const { return rechecks_; }
   std::uint64_t event_hash() const { return hash_; }
   /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
   double max_overlap() const { return max_overlap_; }
@@ -94,7 +96,10 @@ class Engine {
   std::uint32_t edge_slot(triangulation::HalfEdge h) const { return std::min(h, tds_.twin(h)); }
 
   void build_schedule();
-  void schedule_edge(triangulation::HalfEdge h, bool just_flipped);
+  /// Schedules the earlier of the edge's certificate failure and its contact.
+  /// exact_flip: solve an interior edge's certificate now instead of scheduling a recheck.
+  void schedule_edge(triangulation::HalfEdge h, bool just_flipped, bool exact_flip = false);
+  static constexpr std::uint32_t kRecheck = 1;  // Event::data of a flip recheck
   void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
   void schedule_wall(std::uint32_t i);
   void reschedule_disc(std::uint32_t i);
@@ -118,6 +123,7 @@ class Engine {
   std::uint64_t hash_ = 1469598103934665603ull;  // FNV-1a offset basis
   double max_overlap_ = 0;
   std::uint64_t same_time_events_ = 0;
+  std::uint64_t rechecks_ = 0;
   std::string error_;
 };
 

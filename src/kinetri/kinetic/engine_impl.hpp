@@ -93,7 +93,7 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 }
 
 template <class T>
-void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped) {
+void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, bool exact_flip) {
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
   queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
@@ -102,6 +102,7 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped) {
 
   std::optional<T> t_cert;
   EventKind kind = EventKind::flip;
+  bool tentative = false;
   if (u == kInfinite || w == kInfinite) {
     // A spoke x -> infinity: the hull, in counterclockwise order p -> x -> q, must stay
     // convex at x: orient(p, x, q) > 0 while valid.
@@ -117,7 +118,17 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped) {
                  : first_failure_time(orient_certificate(moving(w), moving(u), moving(b)), just_flipped);
   } else {
     // An interior edge stays legal while b is outside the power circle of (u, w, a).
-    t_cert = first_failure_time(-power_certificate(moving(u), moving(w), moving(a), moving(b)), just_flipped);
+    // Most such certificates are replaced (a disc of the four collides) long before they
+    // fail, so unless asked for the exact time, schedule a recheck at a cheap bound
+    // before which the certificate cannot fail; the exact solve runs only if it survives.
+    const polynomial::Polynomial<T> c = -power_certificate(moving(u), moving(w), moving(a), moving(b));
+    const double bound = exact_flip ? 0.0 : no_root_before(c);
+    if (bound > 0) {
+      tentative = true;
+      if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
+    } else {
+      t_cert = first_failure_time(c, just_flipped);
+    }
   }
   std::optional<T> t_contact;
   if (u != kInfinite && w != kInfinite) {
@@ -127,7 +138,7 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped) {
   if (t_contact && (!t_cert || *t_contact < *t_cert)) {
     queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
   } else if (t_cert) {
-    queue_.set({now_ + *t_cert, kind, slot, 0});
+    queue_.set({now_ + *t_cert, kind, slot, tentative ? kRecheck : 0u});
   } else {
     queue_.erase(slot);
   }
@@ -252,6 +263,14 @@ void Engine<T>::record(const Event<T>& e, std::uint32_t a, std::uint32_t b) {
 
 template <class T>
 bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
+  // A recheck is no event: the certificate's bound ran out, solve it exactly now.
+  while (!queue_.empty() && !(until < queue_.top().time) && queue_.top().data == kRecheck &&
+         queue_.top().kind == EventKind::flip) {
+    const Event<T> r = queue_.top();
+    now_ = r.time;
+    ++rechecks_;
+    schedule_edge(r.slot, false, true);
+  }
   if (queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;

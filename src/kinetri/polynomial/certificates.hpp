@@ -30,21 +30,36 @@ Polynomial<T> relative_y(const MovingDisc<T>& a, const MovingDisc<T>& s) {
 /// power_determinant(p(t), q(t), r(t), s(t)) as a polynomial: det of the rows
 /// (x_i - x_s, y_i - y_s, |.|^2 - (r_i - r_s)(r_i + r_s)) for i = p, q, r. Positive iff s
 /// is strictly inside the power circle of counterclockwise p, q, r (the edge is illegal).
+/// Written out coefficient by coefficient (this is the engine's hot path); the constant
+/// term is computed with exactly the operations of the static power_determinant.
 template <class T>
 Polynomial<T> power_polynomial(const MovingDisc<T>& p, const MovingDisc<T>& q,
                                const MovingDisc<T>& r, const MovingDisc<T>& s) {
-  const Polynomial<T> ax = relative_x(p, s), ay = relative_y(p, s);
-  const Polynomial<T> bx = relative_x(q, s), by = relative_y(q, s);
-  const Polynomial<T> cx = relative_x(r, s), cy = relative_y(r, s);
-  // Relative weights as (difference) * (sum), as the static predicate does.
-  const auto weight = [&s](const MovingDisc<T>& d) {
-    return Polynomial<T>::constant((d.r - s.r) * (d.r + s.r));
+  struct Row {
+    T x, u, y, v, z0, z1, z2;  // X = x + u t, Y = y + v t, Z = z0 + z1 t + z2 t^2
   };
-  const Polynomial<T> az = ax * ax + ay * ay - weight(p);
-  const Polynomial<T> bz = bx * bx + by * by - weight(q);
-  const Polynomial<T> cz = cx * cx + cy * cy - weight(r);
-  // Cofactor expansion along the first column, the same as power_determinant.
-  return ax * (by * cz - cy * bz) - bx * (ay * cz - cy * az) + cx * (ay * bz - by * az);
+  const auto row = [&s](const MovingDisc<T>& d) {
+    Row o{d.x - s.x, d.vx - s.vx, d.y - s.y, d.vy - s.vy, T(0), T(0), T(0)};
+    o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
+    o.z1 = T(2) * (o.x * o.u + o.y * o.v);
+    o.z2 = o.u * o.u + o.v * o.v;
+    return o;
+  };
+  const Row a = row(p), b = row(q), c = row(r);
+  // X_i * (Y_j Z_k - Y_k Z_j), a degree-4 polynomial, accumulated into d with sign.
+  T d[5] = {T(0), T(0), T(0), T(0), T(0)};
+  const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
+    const T m0 = j.y * k.z0 - k.y * j.z0;
+    const T m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
+    const T m2 = j.y * k.z2 + j.v * k.z1 - k.y * j.z2 - k.v * j.z1;
+    const T m3 = j.v * k.z2 - k.v * j.z2;
+    const T t[5] = {i.x * m0, i.x * m1 + i.u * m0, i.x * m2 + i.u * m1, i.x * m3 + i.u * m2, i.u * m3};
+    for (int n = 0; n < 5; ++n) d[n] = negate ? T(d[n] - t[n]) : T(d[n] + t[n]);
+  };
+  term(a, b, c, false);
+  term(b, a, c, true);
+  term(c, a, b, false);
+  return Polynomial<T>{d[0], d[1], d[2], d[3], d[4]};
 }
 
 /// orient2d's determinant of the moving centres a, b, c: positive when counterclockwise.
