@@ -31,6 +31,20 @@ TEST(Engine, SingleDiscBouncesWithPeriodOfFreeFall) {
   EXPECT_EQ(impact, 10);
 }
 
+TEST(Engine, DiscsBouncingOnTheFloorNeverSinkIntoIt) {
+  // Regression: a disc that left the floor after touching it lost its next floor event.
+  EngineConfig c = testing::lattice_gas(60, 1.0, 0.01, 0.03, 1.0, 21, -9.81);
+  Engine<double> engine(c);
+  std::uint64_t seen = 0;
+  engine.run(1e9, 20000, [&](const Engine<double>& e, const Event<double>&) {
+    ++seen;
+    const double t = e.check_time();
+    if (t > e.now()) ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen;
+  });
+  EXPECT_GT(engine.counts().disc_wall, 1000u);
+  EXPECT_LE(engine.max_overlap(), 1e-12);
+}
+
 TEST(Engine, HeadOnCollisionExchangesVelocities) {
   EngineConfig c;
   c.width = 2;
@@ -187,11 +201,11 @@ TEST(Engine, RunsOnEveryNumberType) {
   Engine<long double> a(c);
   a.run(1e9, 500);
   EXPECT_EQ(a.counts().total, 500u);
-  EXPECT_TRUE(a.triangulation_is_valid());
+  EXPECT_TRUE(a.triangulation_is_valid(nullptr, a.check_time()));
   Engine<number::Float128> b(c);
   b.run(1e9, 500);
   EXPECT_EQ(b.counts().total, 500u);
-  EXPECT_TRUE(b.triangulation_is_valid());
+  EXPECT_TRUE(b.triangulation_is_valid(nullptr, b.check_time()));
 }
 
 TEST(Engine, RefusesInelasticImpactsUnderGravity) {

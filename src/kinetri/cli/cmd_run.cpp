@@ -79,6 +79,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   nlohmann::json j;
   j["scene"] = opt.scene;
   j["number"] = Traits::name();
+  if (opt.seed) j["seed"] = *opt.seed;
   j["discs"] = engine.size();
   j["sim_time"] = Traits::to_double(engine.now());
   j["wall_seconds"] = wall;
@@ -134,7 +135,7 @@ void add_run(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
-    auto scene = scene::read_scene(opt->scene);  // TODO(seed): --seed override
+    auto scene = scene::read_scene(opt->scene, opt->seed);
     if (!scene) {
       std::cerr << scene.error().format() << "\n";
       exit_code = kExitBadInput;

@@ -43,7 +43,9 @@ std::optional<T> failure_after_turning_valid(const polynomial::Polynomial<T>& c)
   const T hi = polynomial::detail::root_bound(q);
   if (!(zero < hi)) return std::nullopt;
   const polynomial::SignChanges<T> changes = polynomial::detail::sign_changes(q, zero, hi);
-  bool valid = false;
+  // Valid from the start when c is zero at now and positive just after (a disc leaving a
+  // wall it touches): then the first change to negative is the failure.
+  bool valid = polynomial::sign_after(q, zero) == Sign::positive;
   for (int k = 0; k < changes.size; ++k) {
     const polynomial::SignChange<T>& change = changes.items[static_cast<std::size_t>(k)];
     if (!valid) valid = change.after == Sign::positive;

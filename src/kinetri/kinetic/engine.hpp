@@ -86,7 +86,8 @@ class Engine {
   /// and that are not an edge of the triangulation; decided exactly.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_edge_violations(
       double tolerance, const std::optional<T>& t = {}) const;
-  /// Largest overlap r1 + r2 - distance over all pairs at time t (0 if none).
+  /// Largest overlap at time t (0 if none): r1 + r2 - distance over all pairs, and how
+  /// far a disc reaches past a wall.
   double current_max_overlap(const std::optional<T>& t = {}) const;
 
  private:

@@ -441,6 +441,9 @@ template <class T>
 double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
   const std::vector<geometry::Disc<double>> d = discs_as_double(t);
   double worst = 0;
+  const double w = config_.width, h = config_.height;
+  for (const auto& c : d)
+    worst = std::max({worst, c.r - c.x, c.x + c.r - w, c.r - c.y, c.y + c.r - h});
   for (std::uint32_t i = 0; i < d.size(); ++i)
     for (std::uint32_t j = i + 1; j < d.size(); ++j) {
       const double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y, s = d[i].r + d[j].r;

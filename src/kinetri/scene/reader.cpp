@@ -93,7 +93,8 @@ constexpr Named kColours[] = {
 // parsing code reads straight through without nested error plumbing.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  Reader(std::string file, std::optional<std::uint64_t> seed_override)
+      : file_(std::move(file)), seed_override_(seed_override) {}
 
   bool failed() const { return err_.has_value(); }
   SceneError error() const { return *err_; }
@@ -320,6 +321,7 @@ class Reader {
   std::uint64_t seed_of(const json& g, const std::string& path, std::uint64_t scene_seed, std::size_t index) {
     if (g.contains("seed")) {
       auto v = uint(g["seed"], join(path, "seed"), 0, UINT64_MAX);
+      if (seed_override_) return mix_seed(*seed_override_, index);  // --seed replaces the file's seeds
       return v ? *v : 0;
     }
     return mix_seed(scene_seed, index);  // distinct streams for generators without seeds
@@ -549,6 +551,7 @@ class Reader {
       if (!s) return done();
       sc.seed = *s;
     }
+    if (seed_override_) sc.seed = *seed_override_;
     std::uint64_t total = 0;
     if (root.contains("discs")) {
       const json& ds = root["discs"];
@@ -614,6 +617,7 @@ class Reader {
 
  private:
   std::string file_;
+  std::optional<std::uint64_t> seed_override_;
   std::optional<SceneError> err_;
 };
 
@@ -710,7 +714,8 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
   return true;
 }
 
-Result<Scene> parse_scene(std::string_view text, const std::string& file) {
+Result<Scene> parse_scene(std::string_view text, const std::string& file,
+                          std::optional<std::uint64_t> seed_override) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     return SceneError{file, "", "empty file (expected a JSON object with \"kinetri_scene\": 1)"};
   json root;
@@ -744,11 +749,11 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file) {
   } catch (const json::exception& e) {
     return SceneError{file, "", std::string("invalid JSON: ") + e.what()};
   }
-  Reader r(file);
+  Reader r(file, seed_override);
   return r.scene(root);
 }
 
-Result<Scene> read_scene(const std::filesystem::path& file) {
+Result<Scene> read_scene(const std::filesystem::path& file, std::optional<std::uint64_t> seed_override) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return SceneError{name, "", "no such file"};
@@ -758,7 +763,7 @@ Result<Scene> read_scene(const std::filesystem::path& file) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return SceneError{name, "", "read error"};
-  return parse_scene(ss.str(), name);
+  return parse_scene(ss.str(), name, seed_override);
 }
 
 }  // namespace kinetri::scene

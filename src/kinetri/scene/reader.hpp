@@ -3,7 +3,9 @@
 // generators run, then every disc is checked exactly for containment and overlap.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -16,11 +18,15 @@ inline constexpr int kSceneFormatVersion = 1;
 inline constexpr std::uint64_t kMaxDiscs = 10'000'000;
 inline constexpr double kMaxAspect = 1e12;
 
-/// Reads and validates a scene file; errors name the file as given.
-Result<Scene> read_scene(const std::filesystem::path& file);
+/// Reads and validates a scene file; errors name the file as given. A seed override
+/// (`kinetri run --seed S`) replaces the scene's seed and every generator's own seed:
+/// generator k then draws from mix(S, k), a new realization of the same recipe.
+Result<Scene> read_scene(const std::filesystem::path& file,
+                         std::optional<std::uint64_t> seed_override = std::nullopt);
 
 /// The same from text already in memory; `file` is only used in messages.
-Result<Scene> parse_scene(std::string_view text, const std::string& file);
+Result<Scene> parse_scene(std::string_view text, const std::string& file,
+                          std::optional<std::uint64_t> seed_override = std::nullopt);
 
 /// Checks containment and pairwise overlap of scene.discs exactly (grid accelerated).
 /// Returns the first problem, with the JSON paths of the discs involved.

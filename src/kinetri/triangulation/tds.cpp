@@ -153,13 +153,16 @@ bool Tds::is_valid(std::ostream* out) const {
   // the count of half-edges must match: then V - E + F = 2 states a sphere.
   std::size_t reached = 0;
   auto count_umbrella = [&](VertexId v) {
-    int guard = 0;
-    bool ok = true;
-    for_each_outgoing(v, [&](HalfEdge h) {
-      ok = ok && v_[h] == v && ++guard <= static_cast<int>(v_.size());
+    // Walked by hand, not with for_each_outgoing: a broken umbrella may never close.
+    const HalfEdge start = edge_of(v);
+    HalfEdge h = start;
+    for (std::size_t steps = 0; steps <= v_.size(); ++steps) {
+      if (h >= v_.size() || v_[h] != v) return false;
       ++reached;
-    });
-    return ok;
+      h = twin_[prev(h)];
+      if (h == start) return true;
+    }
+    return false;
   };
   for (VertexId v = 0; v < vertex_edge_.size(); ++v)
     if (vertex_edge_[v] != kNoEdge && !count_umbrella(v))
