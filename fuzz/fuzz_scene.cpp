@@ -1,0 +1,64 @@
+// Fuzz target: scene::parse_scene on arbitrary text. It must never crash; an error must
+// name the file and carry a message; an accepted scene must satisfy the Scene invariants,
+// re-checked here independently: finite positive box within the aspect limit, restitution
+// in [0, 1], radii and masses positive and finite, every disc inside the box and no two
+// overlapping (both decided exactly by scene/exact_checks, pairs found by a sweep in x).
+#include <algorithm>
+#include <numeric>
+#include <string_view>
+
+#include "fuzz/fuzz_support.hpp"
+#include "kinetri/scene/exact_checks.hpp"
+#include "kinetri/scene/reader.hpp"
+
+namespace kinetri::fuzz {
+
+int kinetri_fuzz_scene(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  const scene::Result<scene::Scene> result = scene::parse_scene(text, "fuzz");
+  if (!result) {
+    const scene::SceneError& e = result.error();
+    KINETRI_FUZZ_CHECK(e.file == "fuzz", "error names file '" << e.file << "'");
+    KINETRI_FUZZ_CHECK(!e.message.empty(), "empty error message (path '" << e.path << "')");
+    KINETRI_FUZZ_CHECK(e.format().rfind("fuzz: ", 0) == 0, "formatted error: " << e.format());
+    return 0;
+  }
+  const scene::Scene& s = result.value();
+  KINETRI_FUZZ_CHECK(std::isfinite(s.width) && std::isfinite(s.height) && s.width > 0 && s.height > 0,
+                     "box " << hex(s.width) << " x " << hex(s.height));
+  KINETRI_FUZZ_CHECK(std::max(s.width / s.height, s.height / s.width) <= scene::kMaxAspect, "aspect ratio");
+  KINETRI_FUZZ_CHECK(std::isfinite(s.gravity_x) && std::isfinite(s.gravity_y), "gravity not finite");
+  KINETRI_FUZZ_CHECK(s.restitution >= 0 && s.restitution <= 1, "restitution " << hex(s.restitution));
+  KINETRI_FUZZ_CHECK(s.origins.size() == s.discs.size(), "origins " << s.origins.size() << " discs " << s.discs.size());
+  KINETRI_FUZZ_CHECK(s.discs.size() <= scene::kMaxDiscs, "too many discs");
+  double r_max = 0;
+  for (std::size_t i = 0; i < s.discs.size(); ++i) {
+    const scene::SceneDisc& d = s.discs[i];
+    KINETRI_FUZZ_CHECK(std::isfinite(d.r) && d.r > 0, "disc " << i << " radius " << hex(d.r));
+    KINETRI_FUZZ_CHECK(std::isfinite(d.mass) && d.mass > 0, "disc " << i << " mass " << hex(d.mass));
+    KINETRI_FUZZ_CHECK(std::isfinite(d.vx) && std::isfinite(d.vy) && std::isfinite(d.w), "disc " << i << " velocity");
+    KINETRI_FUZZ_CHECK(d.colour <= 0xFFFFFFu, "disc " << i << " colour");
+    KINETRI_FUZZ_CHECK(scene::inside_rect(d.x, d.y, d.r, 0, 0, s.width, s.height),
+                       "disc " << i << " (" << hex(d.x) << ", " << hex(d.y) << ", " << hex(d.r) << ") outside the box");
+    r_max = std::max(r_max, d.r);
+  }
+  // Overlapping discs have |xi - xj| < ri + rj <= ri + r_max: a sweep in x with a margin
+  // for rounding finds every candidate; overlap itself is decided exactly.
+  std::vector<std::uint32_t> order(s.discs.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return s.discs[a].x < s.discs[b].x; });
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const scene::SceneDisc& p = s.discs[order[a]];
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const scene::SceneDisc& q = s.discs[order[b]];
+      if (q.x - p.x > (p.r + r_max) * (1 + 1e-12)) break;
+      KINETRI_FUZZ_CHECK(!scene::discs_overlap(p.x, p.y, p.r, q.x, q.y, q.r),
+                         "accepted overlapping discs " << order[a] << " and " << order[b]);
+    }
+  }
+  return 0;
+}
+
+}  // namespace kinetri::fuzz
+
+KINETRI_FUZZ_ENTRY(kinetri::fuzz::kinetri_fuzz_scene)
