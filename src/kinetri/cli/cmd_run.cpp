@@ -13,6 +13,7 @@
 #include "kinetri/cli/progress.hpp"
 #include "kinetri/geometry/filtered_predicates.hpp"
 #include "kinetri/io/atomic_file.hpp"
+#include "kinetri/io/svg.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/scene/reader.hpp"
 
@@ -55,7 +56,28 @@ const char* stop_name(kinetic::StopReason r) {
 struct Outcome {
   nlohmann::json summary;
   int exit_code;
+  scene::Scene final_state;  // the scene with the discs where the run left them
+  io::SvgOptions picture;    // and the triangulation's edges
 };
+
+template <class T>
+void final_picture(const kinetic::Engine<T>& engine, const scene::Scene& s, Outcome& out) {
+  out.final_state = s;
+  const auto discs = engine.discs_as_double();
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    out.final_state.discs[i].x = discs[i].x;
+    out.final_state.discs[i].y = discs[i].y;
+  }
+  if (!engine.has_triangulation()) return;
+  const triangulation::Tds& tds = engine.tds();
+  tds.for_each_edge([&](triangulation::HalfEdge h) {
+    const auto u = tds.origin(h), w = tds.target(h);
+    if (u == triangulation::kInfinite || w == triangulation::kInfinite) return;
+    const bool hull = tds.apex(h) == triangulation::kInfinite || tds.apex(tds.twin(h)) == triangulation::kInfinite;
+    (hull ? out.picture.hull : out.picture.edges).emplace_back(u, w);
+  });
+  out.picture.title = s.name + " at t = " + std::to_string(number::NumberTraits<T>::to_double(engine.now())) + " s";
+}
 
 template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
@@ -109,14 +131,16 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
               << ", contact-edge violations " << violations.size() << ", event hash " << hash << "\n";
     if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";
   }
-  return {j, engine.error().empty() ? kExitOk : kExitInvariant};
+  Outcome out{j, engine.error().empty() ? kExitOk : kExitInvariant, {}, {}};
+  final_picture(engine, s, out);
+  return out;
 }
 
 }  // namespace
 
 void add_run(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
-  auto* cmd = app.add_subcommand("run", "Simulate a scene and write DIR/summary.json");
+  auto* cmd = app.add_subcommand("run", "Simulate a scene; write DIR/summary.json and DIR/final.svg");
   cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
   cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds (default: no limit)");
   cmd->add_option("--max-events", opt->max_events, "Stop after this many events");
@@ -164,6 +188,13 @@ void add_run(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
+    const std::string svg = (std::filesystem::path(opt->out) / "final.svg").string();
+    if (const std::string e = io::write_svg(svg, outcome->final_state, outcome->picture); !e.empty()) {
+      std::cerr << "kinetri run: " << e << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (!opt->quiet) std::cout << "  wrote " << file.string() << " and " << svg << "\n";
     exit_code = outcome->exit_code;
   });
 }

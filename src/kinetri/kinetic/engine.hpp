@@ -97,13 +97,16 @@ class Engine {
   std::uint32_t edge_slot(triangulation::HalfEdge h) const { return std::min(h, tds_.twin(h)); }
 
   void build_schedule();
-  /// Schedules the earlier of the edge's certificate failure and its contact.
-  /// exact_flip: solve an interior edge's certificate now instead of scheduling a recheck.
-  void schedule_edge(triangulation::HalfEdge h, bool just_flipped, bool exact_flip = false);
-  static constexpr std::uint32_t kRecheck = 1;  // Event::data of a flip recheck
+  /// Schedules the earlier of the edge's certificate failure and its contact. An interior
+  /// edge's flip time is first bounded cheaply (a recheck event at the bound, Event::data
+  /// = rechecks left) up to kRechecks times before it is solved exactly.
+  void schedule_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left = kRechecks);
+  static constexpr std::uint32_t kRechecks = 3;
   void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
   void schedule_wall(std::uint32_t i);
-  void reschedule_disc(std::uint32_t i);
+  /// Reschedules every certificate that reads disc i or j (each edge once).
+  void reschedule_discs(std::uint32_t i, std::uint32_t j);
+  void collect_edges(std::uint32_t i);
   void apply_flip(triangulation::HalfEdge h);
   void apply_collision(std::uint32_t i, std::uint32_t j);
   void apply_wall(std::uint32_t i, std::uint32_t wall);
@@ -125,6 +128,7 @@ class Engine {
   double max_overlap_ = 0;
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
+  std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
   std::string error_;
 };
 

@@ -93,7 +93,7 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 }
 
 template <class T>
-void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, bool exact_flip) {
+void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
   queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
@@ -103,6 +103,7 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, bool exact_flip) {
   std::optional<T> t_cert;
   EventKind kind = EventKind::flip;
   bool tentative = false;
+  std::optional<T> t_contact;
   if (u == kInfinite || w == kInfinite) {
     // A spoke x -> infinity: the hull, in counterclockwise order p -> x -> q, must stay
     // convex at x: orient(p, x, q) > 0 while valid.
@@ -110,35 +111,33 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, bool exact_flip) {
     const VertexId x = u == kInfinite ? w : u;
     const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
     t_cert = first_failure_time(orient_certificate(moving(p), moving(x), moving(q)), just_flipped);
-  } else if (a == kInfinite || b == kInfinite) {
-    // A hull edge: its finite face must stay counterclockwise.
-    kind = EventKind::hull;
-    t_cert = b == kInfinite
-                 ? first_failure_time(orient_certificate(moving(u), moving(w), moving(a)), just_flipped)
-                 : first_failure_time(orient_certificate(moving(w), moving(u), moving(b)), just_flipped);
   } else {
-    // An interior edge stays legal while b is outside the power circle of (u, w, a).
-    // Most such certificates are replaced (a disc of the four collides) long before they
-    // fail, so unless asked for the exact time, schedule a recheck at a cheap bound
-    // before which the certificate cannot fail; the exact solve runs only if it survives.
-    const polynomial::Polynomial<T> c = -power_certificate(moving(u), moving(w), moving(a), moving(b));
-    const double bound = exact_flip ? 0.0 : no_root_before(c);
-    if (bound > 0) {
-      tentative = true;
-      if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
-    } else {
-      t_cert = first_failure_time(c, just_flipped);
-    }
-  }
-  std::optional<T> t_contact;
-  if (u != kInfinite && w != kInfinite) {
     const Moving mu = moving(u), mw = moving(w);
     t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+    if (a == kInfinite || b == kInfinite) {
+      // A hull edge: its finite face must stay counterclockwise.
+      kind = EventKind::hull;
+      t_cert = b == kInfinite ? first_failure_time(orient_certificate(mu, mw, moving(a)), just_flipped)
+                              : first_failure_time(orient_certificate(mw, mu, moving(b)), just_flipped);
+    } else {
+      // An interior edge stays legal while b is outside the power circle of (u, w, a).
+      // Most such certificates are replaced (a disc of the four collides) long before
+      // they fail, so the failure time is first bounded cheaply: a recheck at a time
+      // before which it cannot fail; the exact solve runs only if it survives.
+      const polynomial::Polynomial<T> c = -power_certificate(mu, mw, moving(a), moving(b));
+      const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
+      if (bound > 0) {
+        tentative = true;
+        if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
+      } else {
+        t_cert = first_failure_time(c, just_flipped);
+      }
+    }
   }
   if (t_contact && (!t_cert || *t_contact < *t_cert)) {
     queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
   } else if (t_cert) {
-    queue_.set({now_ + *t_cert, kind, slot, tentative ? kRecheck : 0u});
+    queue_.set({now_ + *t_cert, kind, slot, tentative ? rechecks_left : 0u});
   } else {
     queue_.erase(slot);
   }
@@ -169,18 +168,30 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
 }
 
 template <class T>
-void Engine<T>::reschedule_disc(std::uint32_t i) {
+void Engine<T>::collect_edges(std::uint32_t i) {
+  // Every certificate that reads disc i: edges at i, and edges opposite i in its faces.
+  tds_.for_each_outgoing(i, [&](HalfEdge h) {
+    touched_.push_back(edge_slot(h));
+    touched_.push_back(edge_slot(triangulation::next(h)));
+  });
+}
+
+template <class T>
+void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
   if (triangulated_) {
-    // Every certificate that reads disc i: edges at i, and edges opposite i in its faces.
-    tds_.for_each_outgoing(i, [&](HalfEdge h) {
-      schedule_edge(h, false);
-      schedule_edge(triangulation::next(h), false);
-    });
+    touched_.clear();
+    collect_edges(i);
+    if (j != i) collect_edges(j);
+    std::sort(touched_.begin(), touched_.end());  // each edge once, in a fixed order
+    touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+    for (HalfEdge h : touched_) schedule_edge(h, false);
   } else {
     for (std::uint32_t s = 0; s < pairs_.size(); ++s)
-      if (pairs_[s].first == i || pairs_[s].second == i) schedule_pair(s, pairs_[s].first, pairs_[s].second);
+      if (pairs_[s].first == i || pairs_[s].second == i || pairs_[s].first == j || pairs_[s].second == j)
+        schedule_pair(s, pairs_[s].first, pairs_[s].second);
   }
   schedule_wall(i);
+  if (j != i) schedule_wall(j);
 }
 
 template <class T>
@@ -264,12 +275,12 @@ void Engine<T>::record(const Event<T>& e, std::uint32_t a, std::uint32_t b) {
 template <class T>
 bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
-  while (!queue_.empty() && !(until < queue_.top().time) && queue_.top().data == kRecheck &&
+  while (!queue_.empty() && !(until < queue_.top().time) && queue_.top().data != 0 &&
          queue_.top().kind == EventKind::flip) {
     const Event<T> r = queue_.top();
     now_ = r.time;
     ++rechecks_;
-    schedule_edge(r.slot, false, true);
+    schedule_edge(r.slot, false, r.data - 1);
   }
   if (queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
@@ -299,15 +310,14 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       }
       queue_.erase(e.slot);
       apply_collision(a, b);
-      reschedule_disc(a);
-      reschedule_disc(b);
+      reschedule_discs(a, b);
       break;
     case EventKind::disc_wall:
       a = e.slot - wall_slot0_;
       b = e.data;
       queue_.erase(e.slot);
       apply_wall(a, b);
-      reschedule_disc(a);
+      reschedule_discs(a, a);
       break;
   }
   record(e, a, b);
