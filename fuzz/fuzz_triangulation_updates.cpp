@@ -1,6 +1,6 @@
 // Fuzz target: triangulation updates. The bytes decode into 3..40 discs (grids, rings of
 // exactly cocircular centres, duplicate centres, exactly touching 3-4-5 pairs, nudged
-// near-touching pairs, collinear runs, radius ratios up to 4096, scales 2^-20..2^20),
+// near-touching pairs, collinear runs, radius ratios up to 65280, units 2^-32..2^8),
 // the overlapping ones skipped or shrunk (decided exactly), plus velocities, gravity and
 // restitution. Static part: build_incremental (Hilbert order, input order, a byte-chosen
 // order, byte-chosen subsets) and build_sweep must be valid by exact predicates and agree
@@ -332,6 +332,13 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
   Bytes in(data, size);
   const Input input = decode(in);
   const std::uint8_t what = in.u8();
+  if (std::getenv("KINETRI_FUZZ_VERBOSE")) {  // for reports: the decoded scene
+    std::fprintf(stderr, "box %a x %a, gy %a, e %g, %zu raw discs, %zu kept\n", input.config.width,
+                 input.config.height, input.config.gy, input.config.restitution, input.raw.size(),
+                 input.config.discs.size());
+    for (const auto& d : input.config.discs)
+      std::fprintf(stderr, "  {%a, %a, %a, %g, %a, %a},\n", d.x, d.y, d.r, d.mass, d.vx, d.vy);
+  }
 
   // Static constructions.
   std::vector<VertexId> identity(input.raw.size());
