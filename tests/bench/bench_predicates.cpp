@@ -7,6 +7,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -116,7 +117,7 @@ auto inline_filter = [](const D* d, const Wp*) {
   // What an inline fast path in filtered_predicates.hpp would cost (no call, no counter).
   const auto f = kinetri::geometry::power_test_semi_static(d[0], d[1], d[2], d[3]);
   if (f.decided) [[likely]]
-    return f.value > 0 ? Sign::positive : Sign::negative;
+    return std::signbit(f.value) ? Sign::negative : Sign::positive;
   return kinetri::geometry::power_test_exact(d[0], d[1], d[2], d[3]);
 };
 auto exact = [](const D* d, const Wp*) { return kinetri::geometry::power_test_exact(d[0], d[1], d[2], d[3]); };

@@ -26,7 +26,16 @@ struct GridResult {
   int inputs = 0, plain_wrong = 0, filtered_wrong = 0, generic_wrong = 0;
   int zeros = 0, fallbacks = 0;
   double worst_error_over_bound = 0;  // max |double - exact| / bound over the grid
+  double worst_error_over_chat2 = 0;  // the same for the cheap first stage (chat^2) alone
+  double worst_error_over_filter = 0;  // and for the bound the two-stage filter returns
+  bool two_stage = true;  // false for orient2d (one bound)
 };
+
+/// |value - exact| / bound, or 0 when the bound is infinite (undecidable input).
+double error_over_bound(const SemiStatic& f, const Rational& exact_det) {
+  if (!std::isfinite(f.bound) || !(f.bound > 0)) return 0;
+  return number::to_double(Rational(abs(Rational(f.value) - exact_det) / Rational(f.bound)));
+}
 
 /// Perturbs disc `which` (0 = p .. 3 = s) of a co-power-circular quadruple, k, l in
 /// [-128, 128): the degenerate input sits in the middle of the grid.
@@ -44,12 +53,12 @@ GridResult power_grid(D d[4], int which) {
       g.plain_wrong += power_test(d[0], d[1], d[2], d[3]) != exact;
       g.filtered_wrong += power_test_filtered(d[0], d[1], d[2], d[3]) != exact;
       g.generic_wrong += power_test_exact(d[0], d[1], d[2], d[3]) != exact;
-      const SemiStatic f = power_test_semi_static(d[0], d[1], d[2], d[3]);
-      if (std::isfinite(f.bound) && f.bound > 0) {
-        const double ratio =
-            number::to_double(Rational(abs(Rational(f.value) - exact_det) / Rational(f.bound)));
-        g.worst_error_over_bound = std::max(g.worst_error_over_bound, ratio);
-      }
+      g.worst_error_over_bound = std::max(g.worst_error_over_bound,
+          error_over_bound(power_test_semi_static_abc(d[0], d[1], d[2], d[3]), exact_det));
+      g.worst_error_over_chat2 = std::max(g.worst_error_over_chat2,
+          error_over_bound(power_test_semi_static_chat2(d[0], d[1], d[2], d[3]), exact_det));
+      g.worst_error_over_filter = std::max(g.worst_error_over_filter,
+          error_over_bound(power_test_semi_static(d[0], d[1], d[2], d[3]), exact_det));
     }
   }
   d[which] = base;
@@ -59,10 +68,12 @@ GridResult power_grid(D d[4], int which) {
 
 void report(const char* name, const GridResult& g) {
   std::printf("[classroom] %-34s inputs %d  exact zeros %d  plain double wrong %d (%.3f%%)  "
-              "filtered wrong %d  filter fallbacks %d (%.3f%%)  max |err|/bound %.3g\n",
+              "filtered wrong %d  filter fallbacks %d (%.3f%%)  max |err|/bound %.3g",
               name, g.inputs, g.zeros, g.plain_wrong, 100.0 * g.plain_wrong / g.inputs,
               g.filtered_wrong, g.fallbacks, 100.0 * g.fallbacks / g.inputs,
               g.worst_error_over_bound);
+  if (g.two_stage) std::printf(" (chat^2 stage %.3g)", g.worst_error_over_chat2);
+  std::printf("\n");
 }
 
 void expect_sound(const GridResult& g) {
@@ -71,6 +82,8 @@ void expect_sound(const GridResult& g) {
   EXPECT_EQ(g.generic_wrong, 0);
   EXPECT_GE(g.zeros, 1);  // the unperturbed input is in the grid and is degenerate
   EXPECT_LE(g.worst_error_over_bound, 1.0);
+  EXPECT_LE(g.worst_error_over_chat2, 1.0);
+  EXPECT_LE(g.worst_error_over_filter, 1.0);
   // The method bites: plain double gets some signs wrong. (The rate itself is printed.)
   EXPECT_GT(g.plain_wrong, 0);
 }
@@ -115,6 +128,7 @@ TEST(Classroom, Orient2dKettnerOriginal) {
   // The paper's own example: p = (0.5, 0.5), q = (12, 12), r = (24, 24), p moved by
   // k, l ulps for k, l in [0, 256).
   GridResult g;
+  g.two_stage = false;
   const std::uint64_t fallbacks_before = filter_stats().orient_exact;
   for (int k = 0; k < 256; ++k) {
     for (int l = 0; l < 256; ++l) {

@@ -50,6 +50,13 @@ inline Rational reference_power(const D& p, const D& q, const D& r, const D& s) 
 
 inline Sign sign_of(const Rational& x) { return number::sign_of(x); }
 
+/// The power filter and each of its two stages (chat^2, then alpha * beta * chat): every
+/// one of them must satisfy its own bound, so the tests check all three.
+inline std::array<SemiStatic, 3> power_filters(const D& p, const D& q, const D& r, const D& s) {
+  return {power_test_semi_static(p, q, r, s), power_test_semi_static_chat2(p, q, r, s),
+          power_test_semi_static_abc(p, q, r, s)};
+}
+
 /// Uniform coordinate in [-scale, scale].
 inline double uniform(std::mt19937_64& rng, double scale) {
   return std::uniform_real_distribution<double>(-scale, scale)(rng);

@@ -70,10 +70,12 @@ RC_GTEST_PROP(PredicatesProp, FilteredPowerIsExact, ()) {
   const Rational ref = reference_power(d[0], d[1], d[2], d[3]);
   RC_ASSERT(power_determinant(exact(d[0]), exact(d[1]), exact(d[2]), exact(d[3])) == ref);
   RC_ASSERT(power_test_filtered(d[0], d[1], d[2], d[3]) == sign_of(ref));
-  const SemiStatic f = power_test_semi_static(d[0], d[1], d[2], d[3]);
-  if (std::isnan(f.value)) RC_ASSERT(!f.decided);
-  if (std::isfinite(f.bound) && std::isfinite(f.value))
-    RC_ASSERT(abs(Rational(f.value) - ref) <= Rational(f.bound));
+  for (const SemiStatic& f : power_filters(d[0], d[1], d[2], d[3])) {
+    if (std::isnan(f.value)) RC_ASSERT(!f.decided);
+    if (std::isfinite(f.bound) && std::isfinite(f.value))
+      RC_ASSERT(abs(Rational(f.value) - ref) <= Rational(f.bound));
+    if (f.decided) RC_ASSERT(number::sign_of(f.value) == sign_of(ref));
+  }
 }
 
 RC_GTEST_PROP(PredicatesProp, FilteredPowerIsExactNearDegenerate, ()) {
@@ -92,8 +94,10 @@ RC_GTEST_PROP(PredicatesProp, FilteredPowerIsExactNearDegenerate, ()) {
   }
   const Rational ref = reference_power(d[0], d[1], d[2], d[3]);
   RC_ASSERT(power_test_filtered(d[0], d[1], d[2], d[3]) == sign_of(ref));
-  const SemiStatic f = power_test_semi_static(d[0], d[1], d[2], d[3]);
-  if (std::isfinite(f.bound)) RC_ASSERT(abs(Rational(f.value) - ref) <= Rational(f.bound));
+  for (const SemiStatic& f : power_filters(d[0], d[1], d[2], d[3])) {
+    if (std::isfinite(f.bound)) RC_ASSERT(abs(Rational(f.value) - ref) <= Rational(f.bound));
+    if (f.decided) RC_ASSERT(number::sign_of(f.value) == sign_of(ref));
+  }
 }
 
 RC_GTEST_PROP(PredicatesProp, OrientAntisymmetry, ()) {

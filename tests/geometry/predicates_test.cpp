@@ -27,16 +27,21 @@ void expect_power_agrees(const D& p, const D& q, const D& r, const D& s) {
   ASSERT_EQ(generic, ref) << "relative-to-s determinant differs from the 4x4 one";
   EXPECT_EQ(power_test_exact(p, q, r, s), want);
   EXPECT_EQ(power_test_filtered(p, q, r, s), want);
-  // The bound is the filter's claim: check it, not only the sign it implies.
-  const SemiStatic f = power_test_semi_static(p, q, r, s);
+  // The bound is the filter's claim: check it, not only the sign it implies (for the
+  // filter and for each of its two stages).
   const double plain = power_determinant(p, q, r, s);
-  EXPECT_TRUE(f.value == plain || (std::isnan(f.value) && std::isnan(plain)))
-      << "filter must evaluate power_determinant<double>: " << f.value << " vs " << plain;
-  if (std::isnan(f.value)) {
-    EXPECT_FALSE(f.decided);
-  }
-  if (std::isfinite(f.bound) && std::isfinite(f.value)) {
-    EXPECT_LE(abs(Rational(f.value) - ref), Rational(f.bound));
+  for (const SemiStatic& f : power_filters(p, q, r, s)) {
+    EXPECT_TRUE(f.value == plain || (std::isnan(f.value) && std::isnan(plain)))
+        << "filter must evaluate power_determinant<double>: " << f.value << " vs " << plain;
+    if (std::isnan(f.value)) {
+      EXPECT_FALSE(f.decided);
+    }
+    if (std::isfinite(f.bound) && std::isfinite(f.value)) {
+      EXPECT_LE(abs(Rational(f.value) - ref), Rational(f.bound));
+    }
+    if (f.decided) {
+      EXPECT_EQ(number::sign_of(f.value), want);
+    }
   }
 }
 
@@ -88,6 +93,29 @@ TEST(Predicates, RandomAtEveryScale) {
       expect_orient_agrees(p, q, r);
     }
   }
+}
+
+TEST(Predicates, CheapBoundRangeEdges) {
+  // chat = max x^2 + y^2 + |w| near the ends of the cheap stage's range [2^-450, 2^500]
+  // (coordinates about 2^-226 and 2^249 apart), both sides of each end, nearly
+  // cocircular quadruples included: both stages and the filter keep their bounds.
+  std::mt19937_64 rng(2024);
+  int cheap_decided = 0;
+  for (int e : {-232, -228, -226, -225, -224, -220, 244, 247, 248, 249, 250, 252}) {
+    const double scale = std::ldexp(1.0, e);
+    for (int i = 0; i < 300; ++i) {
+      const D p = random_disc(rng, scale), q = random_disc(rng, scale), r = random_disc(rng, scale);
+      const D s = random_disc(rng, scale);
+      expect_power_agrees(p, q, r, s);
+      cheap_decided += power_test_semi_static_chat2(p, q, r, s).decided;
+      // A unit square scaled, s moved by one ulp: |det| is tiny against the bounds.
+      const D a{0, 0, 0}, b{scale, 0, 0}, c{scale, scale, 0};
+      D d{0, scale, 0};
+      d.x = std::nextafter(d.x, i % 2 ? 1.0 : -1.0);
+      expect_power_agrees(a, b, c, d);
+    }
+  }
+  EXPECT_GT(cheap_decided, 0);  // the range is not empty at these scales
 }
 
 TEST(Predicates, RandomAroundFarOrigin) {

@@ -17,7 +17,9 @@ FilterStats& filter_stats() {
 
 namespace {
 
-Sign sign_of_double(double d) { return d > 0 ? Sign::positive : d < 0 ? Sign::negative : Sign::zero; }
+/// The sign of a decided value: decided implies |value| > bound >= 0 (no zero, no NaN), so
+/// the sign bit is the sign; read without a branch on it (random signs mispredict).
+Sign sign_of_decided(double d) { return std::signbit(d) ? Sign::negative : Sign::positive; }
 
 Disc<Rational> to_rational(const Disc<double>& d) {
   return {Rational(d.x), Rational(d.y), Rational(d.r)};
@@ -46,7 +48,7 @@ Sign orient2d_filtered(double ax, double ay, double bx, double by, double cx, do
   ++stats.orient_calls;
   const SemiStatic f = orient2d_semi_static(ax, ay, bx, by, cx, cy);
   if (f.decided) [[likely]]
-    return sign_of_double(f.value);
+    return sign_of_decided(f.value);
   ++stats.orient_exact;
   return orient2d_exact(ax, ay, bx, by, cx, cy);
 }
@@ -58,7 +60,7 @@ Sign power_test_filtered(const Disc<double>& p, const Disc<double>& q, const Dis
   ++stats.power_calls;
   const SemiStatic f = power_test_semi_static(p, q, r, s);
   if (f.decided) [[likely]]
-    return sign_of_double(f.value);
+    return sign_of_decided(f.value);
   ++stats.power_exact;
   return power_test_exact(p, q, r, s);
 }

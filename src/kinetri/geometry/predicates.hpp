@@ -11,7 +11,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "kinetri/number/number_traits.hpp"
@@ -106,16 +108,20 @@ inline SemiStatic orient2d_semi_static(double ax, double ay, double bx, double b
     return {det, std::numeric_limits<double>::infinity(), false};
   constexpr double kRelative = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
   const double bound = kRelative * sum;
-  return {det, bound, det > bound || -det > bound};
+  // One well-predicted test: det > bound || -det > bound would branch on the sign.
+  return {det, bound, std::fabs(det) > bound};
 }
 
-/// power_determinant<double> (bit for bit the same operations) with the bound
-/// 8.0e-15 * alpha * beta * chat, where alpha and beta are the largest relative |x| and |y|
-/// and chat the largest x^2 + y^2 + |w|, proved when chat, beta * chat and
-/// alpha * beta * chat lie in [2^-900, 2^1000] (no overflow; underflow errors are paid
-/// for by the constant's spare room).
-inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<double>& q,
-                                         const Disc<double>& r, const Disc<double>& s) {
+namespace detail {
+
+/// What both power-test bounds need: the relative coordinates, the value (the operations
+/// of power_determinant<double>, bit for bit) and chat = max_i (x_i^2 + y_i^2 + |w_i|).
+struct PowerTerms {
+  double ax, ay, bx, by, cx, cy, det, chat;
+};
+
+inline PowerTerms power_terms(const Disc<double>& p, const Disc<double>& q, const Disc<double>& r,
+                              const Disc<double>& s) {
   const double ax = p.x - s.x, ay = p.y - s.y;
   const double bx = q.x - s.x, by = q.y - s.y;
   const double cx = r.x - s.x, cy = r.y - s.y;
@@ -125,20 +131,62 @@ inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<doubl
   const double as = ax * ax + ay * ay, bs = bx * bx + by * by, cs = cx * cx + cy * cy;
   const double az = as - aw, bz = bs - bw, cz = cs - cw;
   const double det = ax * (by * cz - cy * bz) - bx * (ay * cz - cy * az) + cx * (ay * bz - by * az);
-
-  const double alpha = std::max(std::max(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
-  const double beta = std::max(std::max(std::fabs(ay), std::fabs(by)), std::fabs(cy));
+  // A NaN row (inf * 0 in a weight) may be dropped by max, but then det is NaN too, and a
+  // NaN is never decided (fabs(NaN) > bound is false).
   const double chat = std::max(std::max(as + std::fabs(aw), bs + std::fabs(bw)), cs + std::fabs(cw));
-  const double bc = beta * chat;
-  const double abc = alpha * bc;
-  // A NaN (inf - inf, inf * 0) fails a comparison, or is lost by max but then makes det
-  // NaN, which is never decided.
-  if (!(chat >= 0x1p-900 && bc >= 0x1p-900 && abc >= 0x1p-900 && bc <= 0x1p1000 && abc <= 0x1p1000))
-      [[unlikely]]
-    return {det, std::numeric_limits<double>::infinity(), false};
+  return {ax, ay, bx, by, cx, cy, det, chat};
+}
+
+/// The cheap bound 8.0e-15 * chat^2 (alpha * beta <= chat: chat bounds every x^2 and y^2),
+/// proved for chat in [2^-450, 2^500]. That range is tested as one unsigned comparison of
+/// the bit patterns (zero, negative, infinite and NaN fail it).
+inline SemiStatic power_bound_chat2(const PowerTerms& t) {
+  constexpr std::uint64_t lo = std::bit_cast<std::uint64_t>(0x1p-450);
+  constexpr std::uint64_t hi = std::bit_cast<std::uint64_t>(0x1p500);
+  if (std::bit_cast<std::uint64_t>(t.chat) - lo > hi - lo) [[unlikely]]
+    return {t.det, std::numeric_limits<double>::infinity(), false};
   constexpr double kRelative = 8.0e-15;  // >= 72 u (1 + 24 u) + room for underflow errors
+  const double bound = kRelative * t.chat * t.chat;
+  return {t.det, bound, std::fabs(t.det) > bound};
+}
+
+/// The tighter bound 8.0e-15 * alpha * beta * chat, alpha and beta the largest relative |x|
+/// and |y|, proved when chat, beta * chat and alpha * beta * chat lie in [2^-900, 2^1000].
+inline SemiStatic power_bound_abc(const PowerTerms& t) {
+  const double alpha = std::max(std::max(std::fabs(t.ax), std::fabs(t.bx)), std::fabs(t.cx));
+  const double beta = std::max(std::max(std::fabs(t.ay), std::fabs(t.by)), std::fabs(t.cy));
+  const double bc = beta * t.chat;
+  const double abc = alpha * bc;
+  if (!(t.chat >= 0x1p-900 && bc >= 0x1p-900 && abc >= 0x1p-900 && bc <= 0x1p1000 && abc <= 0x1p1000))
+    return {t.det, std::numeric_limits<double>::infinity(), false};
+  constexpr double kRelative = 8.0e-15;
   const double bound = kRelative * abc;
-  return {det, bound, det > bound || -det > bound};
+  return {t.det, bound, std::fabs(t.det) > bound};
+}
+
+}  // namespace detail
+
+/// power_determinant<double> (bit for bit the same operations) with a certified bound, in
+/// two stages: the cheap 8.0e-15 * chat^2 decides nearly every call; when it cannot, the
+/// tighter 8.0e-15 * alpha * beta * chat is tried (it matters for lopsided quadruples,
+/// e.g. one coordinate 1e6 and the others 1e-6). The returned bound is the last one tried.
+inline SemiStatic power_test_semi_static(const Disc<double>& p, const Disc<double>& q,
+                                         const Disc<double>& r, const Disc<double>& s) {
+  const detail::PowerTerms t = detail::power_terms(p, q, r, s);
+  SemiStatic f = detail::power_bound_chat2(t);
+  if (!f.decided) [[unlikely]]
+    f = detail::power_bound_abc(t);
+  return f;
+}
+
+/// Each stage alone (for tests: both bounds are checked separately).
+inline SemiStatic power_test_semi_static_chat2(const Disc<double>& p, const Disc<double>& q,
+                                               const Disc<double>& r, const Disc<double>& s) {
+  return detail::power_bound_chat2(detail::power_terms(p, q, r, s));
+}
+inline SemiStatic power_test_semi_static_abc(const Disc<double>& p, const Disc<double>& q,
+                                             const Disc<double>& r, const Disc<double>& s) {
+  return detail::power_bound_abc(detail::power_terms(p, q, r, s));
 }
 
 }  // namespace kinetri::geometry
