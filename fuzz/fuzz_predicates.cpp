@@ -44,8 +44,11 @@ std::array<Disc<double>, 4> decode(Bytes& in) {
     static constexpr int kPts[][2] = {{65, 0}, {63, 16}, {60, 25}, {56, 33}, {52, 39}, {39, 52},
                                       {33, 56}, {25, 60}, {16, 63}, {0, 65}};
     const int e = in.range(-1000, 900);
-    const double ox = static_cast<std::int8_t>(in.u8()) * pow2(e + in.range(0, 60));
-    const double oy = static_cast<std::int8_t>(in.u8()) * pow2(e + in.range(0, 60));
+    // One read per statement: the decoding must not depend on the compiler's evaluation order.
+    const int mx = static_cast<std::int8_t>(in.u8());
+    const double ox = mx * pow2(e + in.range(0, 60));
+    const int my = static_cast<std::int8_t>(in.u8());
+    const double oy = my * pow2(e + in.range(0, 60));
     const int w = in.u8() % 4;  // a common radius keeps them co-power-circular
     for (auto& c : d) {
       const auto& p = kPts[in.u8() % 10];

@@ -100,7 +100,8 @@ void check_separated(Bytes& in) {
     for (int g : grid) ok = ok && std::abs(g - k) >= 50;
     if (ok) grid.push_back(k);
   }
-  Rational lead = Rational(in.range(0, (1 << 20) - 1) + (1 << 20), 1 << 20) * pow2(in.range(-900, 900));
+  const int mantissa = in.range(0, (1 << 20) - 1) + (1 << 20);
+  Rational lead = Rational(mantissa, 1 << 20) * pow2(in.range(-900, 900));
   if (in.u8() & 1) lead = -lead;
   Polynomial<Rational> exact = Polynomial<Rational>::constant(lead);
   for (int k : grid) exact = exact * Polynomial<Rational>::linear(-Rational(k, 1000) * scale, Rational(1));
@@ -143,9 +144,14 @@ void check_separated(Bytes& in) {
 /// RootsProp.CollisionTimeAgainstExact, at a scale chosen by the bytes.
 void check_collision(Bytes& in) {
   const double sp = std::ldexp(1.0, in.range(-60, 60)), sv = std::ldexp(1.0, in.range(-60, 60));
-  const auto coord = [&](double s) { return double(in.range(-(1 << 15), (1 << 15) - 1) * 32 + (in.u8() & 31)) / (1 << 20) * s; };
+  // One read per statement: the decoding must not depend on the compiler's evaluation order.
+  const auto coord = [&](double s) {
+    const int high = in.range(-(1 << 15), (1 << 15) - 1);
+    return double(high * 32 + (in.u8() & 31)) / (1 << 20) * s;
+  };
   const double dx = coord(sp), dy = coord(sp), dvx = coord(sv), dvy = coord(sv);
-  const double sigma = double(in.range(1, (1 << 15) - 1) * 16 + (in.u8() & 15)) / (1 << 20) * sp;
+  const int sigma_high = in.range(1, (1 << 15) - 1);
+  const double sigma = double(sigma_high * 16 + (in.u8() & 15)) / (1 << 20) * sp;
   const auto got = polynomial::collision_time(dx, dy, dvx, dvy, sigma);
   const auto want = verify::exact_collision_time(Rational(dx), Rational(dy), Rational(dvx), Rational(dvy), Rational(sigma));
   const double b = dx * dvx + dy * dvy, a = dvx * dvx + dvy * dvy;
@@ -227,7 +233,10 @@ int kinetri_fuzz_roots(const std::uint8_t* data, std::size_t size) {
     default: {  // arbitrary coefficients of one scale, small mantissas: near-ties
       Polynomial<double> p;
       const int e = in.range(-500, 500);
-      for (int i = 0; i <= 4; ++i) p.set(i, std::ldexp(static_cast<std::int8_t>(in.u8()), e + in.range(-4, 4)));
+      for (int i = 0; i <= 4; ++i) {
+        const int m = static_cast<std::int8_t>(in.u8());
+        p.set(i, std::ldexp(m, e + in.range(-4, 4)));
+      }
       check_arbitrary(p);
       break;
     }

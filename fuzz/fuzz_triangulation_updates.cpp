@@ -55,7 +55,12 @@ Input decode(Bytes& in) {
   const int r_ring = in.range(1, 48);   // shared radius of ring discs
   const double vscale = std::ldexp(unit, in.range(0, 16)) / 128;
   std::vector<double> vx, vy;
-  const auto radius = [&] { return std::ldexp(double(in.range(1, 255)), -in.range(0, 4)) * in.range(1, 16) * unit; };
+  // One read per statement: the decoding must not depend on the compiler's evaluation order.
+  const auto radius = [&] {
+    const double m = in.range(1, 255);
+    const int shift = in.range(0, 4);
+    return std::ldexp(m, -shift) * in.range(1, 16) * unit;
+  };
   for (int i = 0; i < n; ++i) {
     const int kind = in.u8() % 8;
     const std::size_t m = out.raw.size();
