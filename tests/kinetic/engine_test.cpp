@@ -135,6 +135,39 @@ TEST(Engine, InvariantsHoldOnNearCocircularGridWithMpfr256) {
   expect_invariants_after_every_event<number::Mpfr>(near_cocircular_grid(), 600, 1);
 }
 
+// The triangulation must never miss a collision: the same scene with all-pairs detection
+// gives the same impacts (kind and time). Both run with 256 bits, where the two runs'
+// different operation orders stay far below the 1e-30 compared here over 400 impacts (in
+// double, the chaos of a dense gas amplifies their 1e-16 differences past 1e-9 by then).
+TEST(Engine, CollisionsMatchAllPairsDetection) {
+  using M = number::Mpfr;
+  number::set_mpfr_bits(256);
+  for (std::uint64_t seed : {31u, 32u, 33u}) {
+    EngineConfig c = testing::lattice_gas(40, 1.0, 0.01, 0.06, 1.0, seed, seed == 33 ? -9.81 : 0.0);
+    Engine<M> tri(c);
+    c.detection = EngineConfig::Detection::all_pairs;
+    Engine<M> pairs(c);
+    ASSERT_TRUE(tri.has_triangulation());
+    ASSERT_FALSE(pairs.has_triangulation());
+    auto impacts = [](Engine<M>& e, std::size_t n) {
+      std::vector<std::pair<EventKind, M>> out;
+      while (out.size() < n && e.step(M(1e9), [&](const Engine<M>& en, const Event<M>& ev) {
+               if (ev.kind == EventKind::disc_disc || ev.kind == EventKind::disc_wall) out.emplace_back(ev.kind, en.now());
+             })) {
+      }
+      return out;
+    };
+    const auto x = impacts(tri, 400), y = impacts(pairs, 400);
+    ASSERT_EQ(x.size(), 400u);
+    ASSERT_EQ(y.size(), 400u);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      ASSERT_EQ(x[k].first, y[k].first) << "impact " << k << " seed " << seed;
+      ASSERT_LT(boost::multiprecision::abs(x[k].second - y[k].second), M(1e-30)) << "impact " << k << " seed " << seed;
+    }
+    EXPECT_GT(tri.counts().flip, 100u);
+  }
+}
+
 TEST(Engine, ElasticEnergyIsConservedOver1e5Events) {
   for (double gy : {0.0, -9.81}) {
     Engine<double> engine(testing::lattice_gas(200, 1.0, 0.01, 0.025, 1.0, 7, gy));

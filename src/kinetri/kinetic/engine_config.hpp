@@ -18,6 +18,9 @@ struct EngineConfig {
   double width = 1, height = 1;  // the box [0, width] x [0, height], static walls
   double gx = 0, gy = 0;         // uniform gravity
   double restitution = 1;        // normal restitution e for every impact
+  /// Collision detection: the kinetic triangulation, or every pair of discs (O(n^2) per
+  /// event; the reference that tests compare the triangulation against).
+  enum class Detection { triangulation, all_pairs } detection = Detection::triangulation;
   std::vector<DiscInit> discs;
 };
 

@@ -44,7 +44,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   }
   // The initial positions are doubles for every T, so the initial triangulation is the
   // same exact one for every number type.
-  if (n >= 3) {
+  if (n >= 3 && config.detection == EngineConfig::Detection::triangulation) {
     std::vector<geometry::Disc<double>> discs(n);
     for (std::size_t i = 0; i < n; ++i) discs[i] = {config.discs[i].x, config.discs[i].y, config.discs[i].r};
     const triangulation::StaticGeometry geometry(discs);
