@@ -241,6 +241,47 @@ TEST(Engine, RunsOnEveryNumberType) {
   EXPECT_TRUE(b.triangulation_is_valid(nullptr, b.check_time()));
 }
 
+// Regression (fuzz_triangulation_updates): three discs whose only triangle turns over.
+TEST(Engine, ThreeDiscsWhoseTriangleTurnsOver) {
+  EngineConfig c;
+  c.width = 0x1.8p-3;
+  c.height = 0x1.aep-4;
+  c.restitution = 0.5;
+  c.discs = {{0x1.94p-5, 0x1.94p-5, 0x1.98p-6, 1, 0x1.9p-6, 0},
+             {0x1.5fp-3, 0x1.bcp-5, 0x1p-11, 2, 0, 0},
+             {0x1.a6p-4, 0x1.a6p-4, 0x1p-9, 3, 0x1.6p-6, -0x1.1p-5}};
+  Engine<double> engine(c);
+  const StopReason stop = engine.run(1e9, 500);
+  EXPECT_TRUE(engine.error().empty()) << engine.error();
+  // e = 0.5 at every impact: the discs slow down geometrically, so the run ends at `until`
+  // after some hundred events.
+  EXPECT_EQ(stop, StopReason::until_reached);
+  EXPECT_GT(engine.counts().disc_disc, 10u);
+  EXPECT_LE(engine.current_max_overlap(engine.check_time()), 1e-12);
+}
+
+// Ears: a hull triangle (u, w, a) with w between u and a on the hull flattens; the repair
+// is the spoke flip at w. A gas squeezed towards a line makes many ears flatten.
+TEST(Engine, EarsOnTheHullFlattenWithoutCorruption) {
+  for (std::uint64_t seed = 40; seed < 46; ++seed) {
+    EngineConfig c = testing::lattice_gas(8, 1.0, 0.01, 0.03, 1.0, seed);
+    for (auto& d : c.discs) d.vy = (0.5 - d.y) * 2;  // all converge on y = 0.5
+    Engine<double> engine(c);
+    std::uint64_t checked = 0;
+    engine.run(1e9, 400, [&](const Engine<double>& e, const Event<double>&) {
+      const double t = e.check_time();
+      if (!(t > e.now())) return;
+      std::ostringstream out;
+      ASSERT_TRUE(e.tds().is_valid(&out)) << out.str();
+      ASSERT_TRUE(e.triangulation_is_valid(&out, t)) << "seed " << seed << ": " << out.str();
+      ++checked;
+    });
+    EXPECT_TRUE(engine.error().empty()) << engine.error();
+    EXPECT_GT(engine.counts().hull, 0u);
+    EXPECT_GT(checked, 100u);
+  }
+}
+
 TEST(Engine, RefusesInelasticImpactsUnderGravity) {
   EngineConfig c = testing::lattice_gas(10, 1.0, 0.02, 0.05, 1.0, 4, -9.81);
   c.restitution = 0.5;

@@ -104,8 +104,14 @@ std::optional<T> contact_time(const Vec2<T>& pa, const Vec2<T>& va, const T& ra,
 /// it approaches; if it recedes, the next contact is sought after the gap reopens.
 template <class T>
 std::optional<T> wall_contact_time(const T& c0, const T& c1, const T& c2) {
-  const polynomial::Polynomial<T> gap{c0, c1, c2};
   const T zero(0);
+  if (number::sign_of(c2) == Sign::zero && number::sign_of(c0) == Sign::positive) {
+    // No gravity along this wall's normal: a linear gap, closed by approaching only (the
+    // same quotient first_failure would compute, without its general machinery).
+    if (!(c1 < zero)) return std::nullopt;
+    return T(c0 / -c1);
+  }
+  const polynomial::Polynomial<T> gap{c0, c1, c2};
   if (number::sign_of(c0) == Sign::positive) return polynomial::first_failure(gap, zero, std::optional<T>());
   // Touching or overlapping by round-off: approaching (the gap shrinking) collides now.
   if (polynomial::sign_after(gap.derivative(), zero) == Sign::negative) return zero;

@@ -3,7 +3,8 @@
 // holds, per edge, the earlier of its flip (or hull) failure and its contact time, and
 // per disc its first wall contact. An event touches only its discs; the certificates
 // that depend on them are recomputed. Scenes with fewer than three discs, or with all
-// centres collinear, have no 2-D triangulation: they run with all-pairs detection.
+// centres collinear, have no 2-D triangulation: they run with all-pairs detection,
+// and so do scenes of three discs (a lone triangle turning over cannot be flipped).
 #pragma once
 
 #include <cstdint>
@@ -107,7 +108,12 @@ class Engine {
   /// Reschedules every certificate that reads disc i or j (each edge once).
   void reschedule_discs(std::uint32_t i, std::uint32_t j);
   void collect_edges(std::uint32_t i);
-  void apply_flip(triangulation::HalfEdge h);
+  /// Flips h's edge and reschedules its quadrilateral; false (with error_) if the flip
+  /// would duplicate an edge.
+  bool apply_flip(triangulation::HalfEdge h);
+  /// The edge a hull event must flip: the event's own, or for an ear the spoke at the
+  /// ear's middle vertex.
+  triangulation::HalfEdge resolve_hull_event(triangulation::HalfEdge h) const;
   void apply_collision(std::uint32_t i, std::uint32_t j);
   void apply_wall(std::uint32_t i, std::uint32_t wall);
   void record(const Event<T>& e, std::uint32_t a, std::uint32_t b);

@@ -44,7 +44,9 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   }
   // The initial positions are doubles for every T, so the initial triangulation is the
   // same exact one for every number type.
-  if (n >= 3 && config.detection == EngineConfig::Detection::triangulation) {
+  // Three discs or fewer: all pairs (a single triangle cannot be repaired by flips when
+  // it turns over; with four or more discs that cannot happen without an earlier event).
+  if (n >= 4 && config.detection == EngineConfig::Detection::triangulation) {
     std::vector<geometry::Disc<double>> discs(n);
     for (std::size_t i = 0; i < n; ++i) discs[i] = {config.discs[i].x, config.discs[i].y, config.discs[i].r};
     const triangulation::StaticGeometry geometry(discs);
@@ -195,10 +197,41 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
 }
 
 template <class T>
-void Engine<T>::apply_flip(HalfEdge h) {
+HalfEdge Engine<T>::resolve_hull_event(HalfEdge h) const {
+  using triangulation::next;
+  using triangulation::prev;
+  if (tds_.origin(h) == kInfinite || tds_.target(h) == kInfinite) return h;  // a spoke
+  const HalfEdge f = tds_.apex(h) == kInfinite ? tds_.twin(h) : h;  // in the finite face (u, w, a)
+  // An ear: a is a hull vertex next to u or w. Its hull-edge certificate orient(u, w, a)
+  // is the spoke certificate of the middle vertex, and the spoke flip is the repair
+  // (flipping the hull edge would give a a second edge to infinity).
+  const bool w_middle = tds_.apex(tds_.twin(next(f))) == kInfinite;  // w -> a is a hull edge
+  const bool u_middle = tds_.apex(tds_.twin(prev(f))) == kInfinite;  // a -> u is a hull edge
+  if (!w_middle && !u_middle) return h;
+  const VertexId middle = w_middle ? tds_.target(f) : tds_.origin(f);
+  HalfEdge spoke = h;
+  tds_.for_each_outgoing(middle, [&](HalfEdge k) {
+    if (tds_.target(k) == kInfinite) spoke = k;
+  });
+  return spoke;
+}
+
+template <class T>
+bool Engine<T>::apply_flip(HalfEdge h) {
   using triangulation::next;
   using triangulation::prev;
   const HalfEdge g = tds_.twin(h);
+  // The new diagonal must not exist yet; it can only when the arithmetic has ordered
+  // events inconsistently. Stop with a message rather than corrupt the structure.
+  const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
+  bool exists = pa == pb;
+  tds_.for_each_outgoing(pa, [&](HalfEdge k) { exists = exists || tds_.target(k) == pb; });
+  if (exists) {
+    error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
+             std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
+             ": its other diagonal is already an edge (" + Traits::name() + " ordered two events wrongly)";
+    return false;
+  }
   const HalfEdge around[4] = {next(h), prev(h), next(g), prev(g)};
   queue_.erase(h);
   queue_.erase(g);
@@ -213,6 +246,7 @@ void Engine<T>::apply_flip(HalfEdge h) {
   schedule_edge(g, false);
   schedule_edge(around[0], false);
   schedule_edge(around[2], false);
+  return true;
 }
 
 template <class T>
@@ -295,11 +329,13 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   std::uint32_t a = 0, b = 0;
   switch (e.kind) {
     case EventKind::flip:
-    case EventKind::hull:
-      a = tds_.origin(e.slot);
-      b = tds_.target(e.slot);
-      apply_flip(e.slot);
+    case EventKind::hull: {
+      const HalfEdge h = e.kind == EventKind::hull ? resolve_hull_event(e.slot) : e.slot;
+      a = tds_.origin(h);
+      b = tds_.target(h);
+      if (!apply_flip(h)) return false;
       break;
+    }
     case EventKind::disc_disc:
       if (triangulated_) {
         a = tds_.origin(e.slot);
