@@ -37,7 +37,7 @@ TEST(SceneReader, ReadsTheDefaultScene) {
   EXPECT_EQ(s.discs.size(), 203u);
   EXPECT_EQ(s.origins.size(), s.discs.size());
   EXPECT_EQ(s.gravity_y, -9.81);
-  EXPECT_EQ(s.restitution, 0.5);
+  EXPECT_EQ(s.restitution, 1.0);  // elastic until the TC model exists
   EXPECT_EQ(origin_path(s.origins[2]), "discs[2]");
   EXPECT_EQ(origin_path(s.origins[3]), "generators[0][0]");
   EXPECT_EQ(origin_path(s.origins[202]), "generators[1][99]");
