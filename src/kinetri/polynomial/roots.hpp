@@ -63,12 +63,20 @@ T scale_pow2(const T& x, int e) {
 /// A coefficient more than T's exponent range below the largest may flush to 0.
 template <class T>
 Polynomial<T> normalized(const Polynomial<T>& p) {
-  int emax = std::numeric_limits<int>::min();
+  using Tr = number::NumberTraits<T>;
+  if (p.is_zero()) return p;
+  // The exponent of the largest coefficient (one frexp, not one per coefficient).
+  T largest(0);
   for (int i = 0; i <= p.degree(); ++i)
-    if (number::sign_of(p[i]) != Sign::zero) emax = std::max(emax, binary_exponent(p[i]));
-  Polynomial<T> q;
-  for (int i = p.degree(); i >= 0; --i) q.set(i, scale_pow2(p[i], -emax));
-  return q;
+    if (largest < Tr::abs(p[i])) largest = Tr::abs(p[i]);
+  const int emax = binary_exponent(largest);
+  // One exact power of two when it is representable, else ldexp per coefficient.
+  const T factor = scale_pow2(T(1), -emax);
+  const bool usable = Tr::is_finite(factor) && number::sign_of(factor) == Sign::positive &&
+                      scale_pow2(factor, emax) == T(1);
+  T c[5] = {T(0), T(0), T(0), T(0), T(0)};
+  for (int i = 0; i <= p.degree(); ++i) c[i] = usable ? T(p[i] * factor) : scale_pow2(p[i], -emax);
+  return Polynomial<T>{c[0], c[1], c[2], c[3], c[4]};
 }
 
 /// Cauchy's bound: every real root satisfies |t| < 1 + max |c_i / c_n|; clamped to T's
