@@ -68,28 +68,38 @@ std::optional<T> first_failure_time(const polynomial::Polynomial<T>& c, bool jus
 }
 
 /// A time tau >= 0 before which the certificate c (c(0) > 0) certainly has no root, from
-/// c(tau) >= c0 - sum over negative c_k of |c_k| tau^k: each such term is kept below
-/// c0 / (4 m) (m of them), so c >= c0 / 2 on [0, tau] whatever the rounding. Infinity when
-/// no coefficient is negative (Descartes: no positive root). Computed in double (a bound,
-/// not a decision: the exact solve happens at tau if the certificate is still alive);
-/// 0 when double cannot say.
+/// c(t) >= q(t) = c0 - sum over negative c_k of |c_k| t^k: first each term kept below
+/// c0 / (4 m) (m of them), then tau doubled while q(tau) > c0 / 4, so c > 0 on [0, tau]
+/// with a margin far above rounding. Infinity when no coefficient is negative (Descartes:
+/// no positive root). Computed in double (a bound, not a decision: the exact solve
+/// happens at tau if the certificate is still alive); 0 when double cannot say.
 template <class T>
 double no_root_before(const polynomial::Polynomial<T>& c) {
   using Tr = number::NumberTraits<T>;
   const double c0 = Tr::to_double(c[0]);
   if (!(c0 > 0) || !std::isfinite(c0)) return 0;
+  // q(t) = c0 - sum over negative c_k of |c_k| t^k <= c(t) for t >= 0, decreasing.
+  double neg[5] = {0, 0, 0, 0, 0};
   int m = 0;
-  for (int k = 1; k <= c.degree(); ++k) m += number::sign_of(c[k]) == Sign::negative;
+  for (int k = 1; k <= c.degree(); ++k)
+    if (number::sign_of(c[k]) == Sign::negative) {
+      neg[k] = -Tr::to_double(c[k]);
+      if (!std::isfinite(neg[k])) return 0;
+      ++m;
+    }
   if (m == 0) return std::numeric_limits<double>::infinity();
+  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
   double bound = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= c.degree(); ++k) {
-    if (number::sign_of(c[k]) != Sign::negative) continue;
-    const double x = c0 / (4.0 * m * -Tr::to_double(c[k]));
-    if (!(x >= 0)) return 0;
+  for (int k = 1; k <= 4; ++k) {
+    if (neg[k] == 0) continue;
+    const double x = c0 / (4.0 * m * neg[k]);
     const double root = k == 1 ? x : k == 2 ? std::sqrt(x) : k == 3 ? std::cbrt(x) : std::sqrt(std::sqrt(x));
     bound = std::min(bound, root * (1 - 0x1p-40));
   }
-  return std::isfinite(bound) || bound == std::numeric_limits<double>::infinity() ? bound : 0;
+  // Each term is below c0 / (4m) at `bound`, so q(bound) >= 3 c0 / 4. Double it while q
+  // stays above c0 / 4 (a margin far beyond the rounding of these few operations).
+  for (int step = 0; step < 6 && q(2 * bound) > c0 / 4; ++step) bound *= 2;
+  return std::isfinite(bound) ? bound : 0;
 }
 
 /// Time from now until discs a and b touch while approaching.
