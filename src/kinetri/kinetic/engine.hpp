@@ -135,6 +135,9 @@ class Engine {
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
+  mutable std::vector<Moving> cache_;               // moving(v) at the current stamp
+  mutable std::vector<std::uint64_t> cache_stamp_;
+  std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
 };
 

@@ -67,13 +67,22 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     edge_slots = pairs_.size();
   }
   wall_slot0_ = static_cast<std::uint32_t>(edge_slots);
+  cache_.resize(n);
+  cache_stamp_.assign(n, 0);
+  stamp_ = 1;
   queue_.resize(edge_slots + n);
   build_schedule();
 }
 
 template <class T>
 typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
-  return {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
+  // A collision reschedules ~20 edges that read ~10 discs: evaluate each disc once per
+  // state (the stamp changes whenever now_ or a disc's motion changes).
+  if (cache_stamp_[v] != stamp_) {
+    cache_[v] = {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
+    cache_stamp_[v] = stamp_;
+  }
+  return cache_[v];
 }
 
 template <class T>
@@ -313,6 +322,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
          queue_.top().kind == EventKind::flip) {
     const Event<T> r = queue_.top();
     now_ = r.time;
+    ++stamp_;
     ++rechecks_;
     schedule_edge(r.slot, false, r.data - 1);
   }
@@ -326,6 +336,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
     return false;
   }
   now_ = e.time;
+  ++stamp_;
   std::uint32_t a = 0, b = 0;
   switch (e.kind) {
     case EventKind::flip:
@@ -346,6 +357,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       }
       queue_.erase(e.slot);
       apply_collision(a, b);
+      ++stamp_;
       reschedule_discs(a, b);
       break;
     case EventKind::disc_wall:
@@ -353,6 +365,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       b = e.data;
       queue_.erase(e.slot);
       apply_wall(a, b);
+      ++stamp_;
       reschedule_discs(a, a);
       break;
   }
@@ -367,7 +380,10 @@ StopReason Engine<T>::run(double until, std::uint64_t max_events, const EventObs
   for (std::uint64_t k = 0; k < max_events; ++k) {
     if (!step(t_end, observer)) {
       if (!error_.empty()) return StopReason::error;
-      if (now_ < t_end) now_ = t_end;
+      if (now_ < t_end) {
+        now_ = t_end;
+        ++stamp_;
+      }
       return queue_.empty() ? StopReason::no_more_events : StopReason::until_reached;
     }
   }
