@@ -152,6 +152,72 @@ RC_GTEST_PROP(RootsProp, DoubleOnArbitraryIntegerPolynomials, ()) {
   }
 }
 
+// docs/fuzzing.md finding 3: a middle coefficient 2^513 times the others puts the root
+// bound near 1e154, where Horner overflows in double (t^3 alone is 1e462): the cut
+// points of the monotone pieces lost their signs and the failure at 9.637e-52 was
+// missed. The exact first failure is a simple, well-conditioned root (p ~ 24 - 2^513 t^3
+// there): a relative shift of about 18 u (Horner bound over r |p'(r)| = 3 * 24), so
+// every floating T must land within 64 u of it.
+template <class T>
+void check_finding3() {
+  Polynomial<T> p;
+  const double c[] = {0x1.8000000001p+4, -0x1.9p+5, 0x1.18p+5, -0x1p+513, 0x1.00000000000cp+0};
+  for (int i = 0; i < 5; ++i) p.set(i, T(c[i]));
+  const auto want = verify::exact_first_failure(verify::to_rational(p), Rational(0), std::nullopt);
+  ASSERT_TRUE(want.has_value());
+  EXPECT_GT(want->approx(), 9.63e-52);
+  EXPECT_LT(want->approx(), 9.64e-52);
+  const auto got = first_failure(p);
+  ASSERT_TRUE(got.has_value()) << number::NumberTraits<T>::name();
+  const double u = number::to_double(detail::unit_roundoff<T>());
+  const Rational scale = Rational(want->approximate(80).first);
+  EXPECT_LE(test::relative_error(*got, *want, scale), 64 * u) << number::NumberTraits<T>::name();
+  // p stays negative far beyond: from just after the root, the answer is "fails now".
+  const T later(1e-40);
+  EXPECT_TRUE(first_failure(p, later, std::optional<T>()) == std::optional<T>(later));
+}
+
+TEST(RootsRegression, Finding3HugeMiddleCoefficientDouble) { check_finding3<double>(); }
+TEST(RootsRegression, Finding3HugeMiddleCoefficientLongDouble) { check_finding3<long double>(); }
+TEST(RootsRegression, Finding3HugeMiddleCoefficientFloat128) { check_finding3<number::Float128>(); }
+TEST(RootsRegression, Finding3HugeMiddleCoefficientMpfr256) {
+  number::set_mpfr_bits(256);
+  check_finding3<Mpfr>();
+}
+
+// The family of finding 3: small integer coefficients (|c_i| <= 64, c0 != 0) and one
+// middle coefficient c_k (k = 1, 2, 3) of magnitude 2^[60, 900] and random sign. Near 0,
+// p ~ c0 + c_k t^k (tiny roots |c0 / c_k|^(1/k)); far out, the huge roots of
+// c_k + ... + c_4 t^(4-k) (up to 2^900, where t^4 overflows double by far). All roots are
+// simple and separated by a factor >= 2^20 or by angles of 2 pi / (4 - k) or pi / k, so
+// the dominant-balance estimate holds: a relative shift of a few Horner bounds,
+// <= 40 u ~ 4e-15; asserted: existence agrees with the exact oracle and the relative
+// error is <= 1e-12 (fails-now exactly).
+RC_GTEST_PROP(RootsProp, DoubleHugeMiddleCoefficientTinyRoots, ()) {
+  const int k = *rc::gen::inRange(1, 4);
+  const int e = *rc::gen::inRange(60, 901);
+  Polynomial<double> p;
+  for (int i = 0; i <= 4; ++i) p.set(i, double(*rc::gen::inRange(-64, 65)));
+  int c0 = *rc::gen::inRange(1, 65);
+  if (*rc::gen::arbitrary<bool>()) c0 = -c0;
+  p.set(0, double(c0));
+  double h = std::ldexp(double(*rc::gen::inRange(1 << 20, 1 << 21)), e - 20);
+  if (*rc::gen::arbitrary<bool>()) h = -h;
+  p.set(k, h);
+  const Polynomial<Rational> pe = verify::to_rational(p);
+  const auto got = first_failure(p);
+  const auto want = verify::exact_first_failure(pe, Rational(0), std::nullopt);
+  RC_ASSERT(got.has_value() == want.has_value());
+  if (!got) return;
+  RC_TAG(*got == 0.0 ? "fails now" : (*got < 1.0 ? "tiny root" : "huge root"));
+  if (compare(*want, 0.0) == 0) {
+    RC_ASSERT(*got == 0.0);
+    return;
+  }
+  const Rational scale = Rational(want->approximate(80).first);
+  RC_ASSERT(test::relative_error(*got, *want, scale) <= 1e-12);
+}
+
 // collision_time against the exact contact root, with the error bound of its formula:
 // c = |dx|^2 - sigma^2 and disc = b^2 - a c are the only cancellations (docs/roots.md).
 RC_GTEST_PROP(RootsProp, CollisionTimeAgainstExact, ()) {

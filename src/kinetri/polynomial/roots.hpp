@@ -79,8 +79,12 @@ Polynomial<T> normalized(const Polynomial<T>& p) {
   return Polynomial<T>{c[0], c[1], c[2], c[3], c[4]};
 }
 
-/// Cauchy's bound: every real root satisfies |t| < 1 + max |c_i / c_n|; clamped to T's
-/// largest finite value (reached only for a subnormal leading coefficient).
+/// An end of the search past every real root: twice Cauchy's bound 1 + M, M = max
+/// |c_i / c_n| (every real root has |t| < 1 + M). At t = 2(1 + M) the leading term
+/// dominates the rest by a factor 2 (sum_{i<n} |c_i| t^i < |c_n| t^n M / (t - 1) <
+/// |c_n| t^n / 2), so p's sign there is certain in any precision, whereas at 1 + M itself
+/// a root may lie within rounding of the bound. Clamped to T's largest finite value
+/// (reached only for a subnormal leading coefficient or M near T's maximum).
 template <class T>
 T root_bound(const Polynomial<T>& p) {
   using Tr = number::NumberTraits<T>;
@@ -90,7 +94,7 @@ T root_bound(const Polynomial<T>& p) {
     const T r = Tr::abs(p[i]) / lead;
     if (m < r) m = r;
   }
-  T b = T(1) + m;
+  T b = T(2) * (T(1) + m);
   if (!Tr::is_finite(b)) b = std::numeric_limits<T>::max();
   return b;
 }
@@ -124,15 +128,67 @@ T horner_error_bound(const Polynomial<T>& q, const T& x) {
   return T(4 * q.degree() + 2) * unit_roundoff<T>() * s;
 }
 
+/// q(x) scaled by |x|^-n for |x| > 1: sign(x)^n rev(q)(y), y = fl(1/x), with rev(q)(y) =
+/// y^n q(1/y) = sum c_i y^(n-i) evaluated by Horner. For a normalized q (coefficients
+/// below 1) and |y| < 1 nothing overflows, whereas q(x) itself overflows in T for |x|
+/// beyond about (T's maximum)^(1/n) (1e77 in double for a quartic: the root bound of a
+/// polynomial with coefficients spread over 2^513 is 1e154, docs/fuzzing.md finding 3).
+/// Same sign as q(x); continuous with q at |x| = 1.
+template <class T>
+T reversed_value(const Polynomial<T>& q, const T& x) {
+  const int n = q.degree();
+  const T y = T(1) / x;
+  T acc = q[0];
+  for (int i = 1; i <= n; ++i) acc = acc * y + q[i];
+  return (n % 2 == 1 && x < T(0)) ? T(-acc) : acc;
+}
+
+/// A bound on |reversed_value(q, x) - q(x) / |x|^n|: Horner's 2 gamma_{2n} sum |c_i|
+/// |y|^(n-i) plus the rounding of y = fl(1/x) = (1/x)(1 + d), |d| <= u, which moves
+/// each term by at most (1 + u)^n - 1 ~ n u; with the safety factor 2, (6n + 4) u sum.
+template <class T>
+T reversed_error_bound(const Polynomial<T>& q, const T& x) {
+  using Tr = number::NumberTraits<T>;
+  const int n = q.degree();
+  if (n <= 0) return T(0);
+  const T ay = Tr::abs(T(T(1) / x));
+  T s = Tr::abs(q[0]);
+  for (int i = 1; i <= n; ++i) s = s * ay + Tr::abs(q[i]);
+  return T(6 * n + 4) * unit_roundoff<T>() * s;
+}
+
+#ifdef KINETRI_ROOTS_COUNT_EVALUATIONS
+/// Measurement hook (off by default): polynomial evaluations by the root finder.
+inline thread_local long evaluation_count = 0;
+#define KINETRI_ROOTS_COUNT() (++::kinetri::polynomial::detail::evaluation_count)
+#else
+#define KINETRI_ROOTS_COUNT() ((void)0)
+#endif
+
+/// The function refine_root iterates on: q itself, or (scaled) q for |t| <= 1 and
+/// q(t) / |t|^n beyond, which has q's sign and roots and never overflows.
+template <class T>
+T refine_value(const Polynomial<T>& q, const T& x, bool scaled) {
+  if (!scaled || !(T(1) < number::NumberTraits<T>::abs(x))) return q(x);
+  return reversed_value(q, x);
+}
+
 /// The root of q in (a, b), where q(a) and q(b) are nonzero with opposite signs and q is
 /// monotone on [a, b]. Brent's method (inverse quadratic interpolation, secant, and
 /// bisection whenever those do not shrink the bracket fast enough; Brent, "Algorithms
 /// for Minimization without Derivatives", 1973, ch. 4) down to a few ulps, then bisection
 /// until no T lies strictly inside the bracket. Returns a point where q is exactly 0, or
 /// else the bracket's right end: the first T value seen with the sign after the root.
+/// With `scaled` (Horner overflows at an end), the iteration runs on q(t) / |t|^n for
+/// |t| > 1 (refine_value): same signs, same root, finite values; fa and fb must be
+/// values of that function.
 template <class T>
-T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb) {
+T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled = false) {
   using Tr = number::NumberTraits<T>;
+  const auto f = [&](const T& x) {
+    KINETRI_ROOTS_COUNT();
+    return refine_value(q, x, scaled);
+  };
   const T lo0 = a, hi0 = b;
   const Sign s_lo = number::sign_of(fa);
   const T u = unit_roundoff<T>();
@@ -180,18 +236,18 @@ T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb) {
     fa = fb;
     if (Tr::abs(d) > tol) b = b + d;
     else b = b + (m > T(0) ? tol : T(-tol));
-    fb = q(b);
+    fb = f(b);
   }
   // The bracket is now a few ulps wide between b and c; close it by bisection.
   T lo = b < c ? b : c, hi = b < c ? c : b;
   if (lo < lo0) lo = lo0;
   if (hi0 < hi) hi = hi0;
-  if (number::sign_of(q(lo)) != s_lo) lo = lo0;  // keep the invariant robustly
-  if (number::sign_of(q(hi)) == s_lo) hi = hi0;
+  if (number::sign_of(f(lo)) != s_lo) lo = lo0;  // keep the invariant robustly
+  if (number::sign_of(f(hi)) == s_lo) hi = hi0;
   for (;;) {
     const T mid = midpoint(lo, hi);
     if (!(lo < mid && mid < hi)) break;
-    const Sign sm = number::sign_of(q(mid));
+    const Sign sm = number::sign_of(f(mid));
     if (sm == Sign::zero) return mid;
     if (sm == s_lo) lo = mid; else hi = mid;
   }
@@ -260,46 +316,110 @@ std::optional<T> first_failure_quadratic(const Polynomial<T>& q, const T& t_now)
   return t_now;
 }
 
-/// Points in the open interval (lo, hi) where q changes sign, increasing, with the sign
-/// after each. Degree <= 2: closed forms; degree 3-4: the sign changes of q' cut (lo, hi)
-/// into pieces where q is monotone, and each piece has at most one root.
-/// With first_only, stops after the first change (what first_failure needs).
+/// The points in the open interval (lo, hi) where q changes sign, increasing, passed to
+/// emit(at, after) as they are found; emit returns true to stop (then so does this, with
+/// true). Degree <= 2: closed forms; degree 3-4: the sign changes of q' cut (lo, hi) into
+/// pieces where q is monotone, and each piece has at most one root. Lazy: a piece of q
+/// is examined as soon as its cut points are known (step i needs the signs at x_0 ..
+/// x_{i+1} only), so a stop skips refining the later roots of q' (and q''), with the
+/// same cut points, values and refinements as the full enumeration before the stop.
+/// A non-owning reference to a callable bool(const T&, Sign): one type for every level of
+/// the recursion on derivatives (a lambda type per level would not terminate).
 template <class T>
-SignChanges<T> sign_changes(const Polynomial<T>& q, const T& lo, const T& hi, bool first_only = false) {
-  if (q.degree() <= 2) return sign_changes_closed(q, lo, hi);
-  const SignChanges<T> crit = sign_changes(q.derivative(), lo, hi);
-  const int m = crit.size + 1;  // number of pieces
+class EmitRef {
+ public:
+  template <class F>
+  EmitRef(F& f) : obj_(&f), call_([](void* o, const T& at, Sign after) { return (*static_cast<F*>(o))(at, after); }) {}
+  bool operator()(const T& at, Sign after) const { return call_(obj_, at, after); }
+
+ private:
+  void* obj_;
+  bool (*call_)(void*, const T&, Sign);
+};
+
+template <class T>
+bool for_each_sign_change(const Polynomial<T>& q, const T& lo, const T& hi, EmitRef<T> emit) {
+  if (q.degree() <= 2) {
+    const SignChanges<T> c = sign_changes_closed(q, lo, hi);
+    for (int i = 0; i < c.size; ++i) {
+      const auto& it = c.items[static_cast<std::size_t>(i)];
+      if (emit(it.at, it.after)) return true;
+    }
+    return false;
+  }
+  using Tr = number::NumberTraits<T>;
   std::array<T, 6> x;
   std::array<T, 6> v;
-  x[0] = lo;
-  for (int i = 0; i < crit.size; ++i) x[static_cast<std::size_t>(i + 1)] = crit.items[static_cast<std::size_t>(i)].at;
-  x[static_cast<std::size_t>(m)] = hi;
   std::array<Sign, 6> sv;
-  for (int i = 0; i <= m; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+  std::array<bool, 6> big;  // Horner overflows at x: value and bound from rev(q)(1/x)
+  int count = 0;            // cut points known: x_0 .. x_{count-1}
+  const auto add = [&](const T& at) {
+    const auto ui = static_cast<std::size_t>(count++);
+    x[ui] = at;
+    KINETRI_ROOTS_COUNT();
     v[ui] = q(x[ui]);
+    T bound = horner_error_bound(q, x[ui]);
+    // The bound dominates every Horner intermediate at |t| <= |x|: when it is finite at
+    // both ends of a piece, direct evaluation inside the piece cannot overflow either.
+    big[ui] = (!Tr::is_finite(v[ui]) || !Tr::is_finite(bound)) && T(1) < Tr::abs(x[ui]);
+    if (big[ui]) {
+      v[ui] = reversed_value(q, x[ui]);
+      bound = reversed_error_bound(q, x[ui]);
+    }
     // A value inside the rounding error bound counts as 0: a touch (or a dip too shallow
     // for T to see) must not become a failure by noise.
-    const bool certain = horner_error_bound(q, x[ui]) < number::NumberTraits<T>::abs(v[ui]);
+    const bool certain = bound < Tr::abs(v[ui]);
     sv[ui] = certain ? number::sign_of(v[ui]) : Sign::zero;
-  }
+  };
   const auto sgn = [&](int i) { return sv[static_cast<std::size_t>(i)]; };
   // Sign of q just inside piece i at its left and right ends (q monotone on the piece).
   const auto left = [&](int i) { return sgn(i) != Sign::zero ? sgn(i) : sgn(i + 1); };
   const auto right = [&](int i) { return sgn(i + 1) != Sign::zero ? sgn(i + 1) : sgn(i); };
+  int next = 0;  // next step (cut point check at x_i, then piece [x_i, x_{i+1}])
+  const auto steps = [&]() {
+    for (; next + 1 < count; ++next) {
+      const int i = next;
+      const auto ui = static_cast<std::size_t>(i);
+      // An interior cut point that is itself a root (a triple root, or an exact hit).
+      if (i > 0 && sgn(i) == Sign::zero && to_int(right(i - 1)) * to_int(left(i)) < 0)
+        if (emit(x[ui], left(i))) return true;
+      if (to_int(left(i)) * to_int(right(i)) < 0) {
+        // Scaled iteration when Horner overflows at an end (then v holds scaled values;
+        // an end evaluated directly is rescaled).
+        const bool scaled = big[ui] || big[ui + 1];
+        const T va = scaled ? refine_value(q, x[ui], true) : v[ui];
+        const T vb = scaled ? refine_value(q, x[ui + 1], true) : v[ui + 1];
+        const T root = refine_root(q, x[ui], x[ui + 1], va, vb, scaled);
+        if (emit(root, right(i))) {
+          ++next;
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  add(lo);
+  auto on_critical = [&](const T& at, Sign) {
+    add(at);
+    return steps();
+  };
+  const bool stopped = for_each_sign_change(q.derivative(), lo, hi, EmitRef<T>(on_critical));
+  if (stopped) return true;
+  add(hi);
+  return steps();
+}
+
+/// Points in the open interval (lo, hi) where q changes sign, increasing, with the sign
+/// after each (for_each_sign_change). With first_only, stops after the first change (what
+/// first_failure needs), skipping the refinement of later roots of the derivatives.
+template <class T>
+SignChanges<T> sign_changes(const Polynomial<T>& q, const T& lo, const T& hi, bool first_only = false) {
   SignChanges<T> out;
-  for (int i = 0; i < m; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    // An interior cut point that is itself a root (a triple root, or an exact hit).
-    if (i > 0 && sgn(i) == Sign::zero && to_int(right(i - 1)) * to_int(left(i)) < 0) {
-      out.push(x[ui], left(i));
-      if (first_only) return out;
-    }
-    if (to_int(left(i)) * to_int(right(i)) < 0) {
-      out.push(refine_root(q, x[ui], x[ui + 1], v[ui], v[ui + 1]), right(i));
-      if (first_only) return out;
-    }
-  }
+  auto collect = [&](const T& at, Sign after) {
+    out.push(at, after);
+    return first_only;
+  };
+  for_each_sign_change(q, lo, hi, EmitRef<T>(collect));
   return out;
 }
 
