@@ -185,6 +185,33 @@ TEST(RootsRegression, Finding3HugeMiddleCoefficientMpfr256) {
   check_finding3<Mpfr>();
 }
 
+// The search end: at Cauchy's bound 1 + M itself the last root of 1 + M t^3 - t^4
+// (t* = M + M^-3) is within 1 of the end, so p there is below its rounding bound in
+// every T with fewer than 300 bits for M = 2^300, and the failure was missed (nullopt in
+// double before the end moved to 2(1 + M)). Simple root: within 64 u relative.
+template <class T>
+void check_root_near_cauchy_bound() {
+  Polynomial<T> p;
+  p.set(0, T(1));
+  p.set(3, T(0x1p300));
+  p.set(4, T(-1));
+  const auto want = verify::exact_first_failure(verify::to_rational(p), Rational(0), std::nullopt);
+  ASSERT_TRUE(want.has_value());
+  const auto got = first_failure(p);
+  ASSERT_TRUE(got.has_value()) << number::NumberTraits<T>::name();
+  const double u = number::to_double(detail::unit_roundoff<T>());
+  EXPECT_LE(test::relative_error(*got, *want, Rational(want->approximate(80).first)), 64 * u)
+      << number::NumberTraits<T>::name();
+}
+
+TEST(RootsRegression, RootNearCauchyBound) {
+  check_root_near_cauchy_bound<double>();
+  check_root_near_cauchy_bound<long double>();
+  check_root_near_cauchy_bound<number::Float128>();
+  number::set_mpfr_bits(256);
+  check_root_near_cauchy_bound<Mpfr>();
+}
+
 // The family of finding 3: small integer coefficients (|c_i| <= 64, c0 != 0) and one
 // middle coefficient c_k (k = 1, 2, 3) of magnitude 2^[60, 900] and random sign. Near 0,
 // p ~ c0 + c_k t^k (tiny roots |c0 / c_k|^(1/k)); far out, the huge roots of
