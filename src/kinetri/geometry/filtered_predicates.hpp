@@ -3,9 +3,9 @@
 // the exact sign of the determinant of the input doubles, zeros included. Each predicate
 // counts its calls and its exact fallbacks (per thread).
 //
-// Error bounds: standard model fl(a op b) = (a op b)(1 + d), |d| <= u = 2^-53, plus an
-// absolute term for underflow; derivation in docs/predicates.md. Inputs that could
-// overflow (or are not finite) always take the exact path.
+// Error bounds: standard model fl(a op b) = (a op b)(1 + d), |d| <= u = 2^-53. Inputs that
+// could overflow, or small enough for underflow to matter (range checks, derivation in
+// docs/predicates.md), always take the exact path.
 #pragma once
 
 #include <cstdint>

@@ -49,7 +49,8 @@ class Engine {
   const T& now() const { return now_; }
   std::size_t size() const { return motion_.size(); }
   const EventCounts& counts() const { return counts_; }
-  /// Flip certificates solved exactly because their no-root bound ran out (not events).
+  /// Flip certificates revisited because their no-root bound ran out (not events; the
+  /// last of kRechecks revisits solves the certificate exactly).
   std::uint64_t rechecks() const { return rechecks_; }
   std::uint64_t event_hash() const { return hash_; }
   /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
