@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "kinetri/kinetic/engine.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
 #include "verify/cgal_oracle.hpp"
 
@@ -82,19 +83,6 @@ std::string scene_json(std::uint64_t n, Kind kind) {
   return buf;
 }
 
-/// As src/kinetri/cli/cmd_run.cpp converts a validated Scene.
-kin::EngineConfig engine_config(const scn::Scene& s) {
-  kin::EngineConfig c;
-  c.width = s.width;
-  c.height = s.height;
-  c.gx = s.gravity_x;
-  c.gy = s.gravity_y;
-  c.restitution = s.restitution;
-  c.discs.reserve(s.discs.size());
-  for (const scn::SceneDisc& d : s.discs) c.discs.push_back({d.x, d.y, d.r, d.mass, d.vx, d.vy});
-  return c;
-}
-
 struct Plan {
   std::uint64_t n;
   Kind kind;
@@ -150,7 +138,7 @@ Row run_plan(const Plan& p) {
     area += std::numbers::pi * d.r * d.r;
   }
   row.phi = area / (s.width * s.height);
-  kin::Engine<double> engine(engine_config(s));
+  kin::Engine<double> engine(kin::engine_config(s));
   row.setup_s = seconds_since(t_setup);
   const double inf = std::numeric_limits<double>::infinity();
   const double fn = static_cast<double>(p.n);

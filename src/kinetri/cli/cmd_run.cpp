@@ -15,6 +15,7 @@
 #include "kinetri/io/atomic_file.hpp"
 #include "kinetri/io/svg.hpp"
 #include "kinetri/kinetic/engine.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
 
 namespace kinetri::cli {
@@ -30,18 +31,6 @@ struct RunOptions {
   std::string out = "out";
   bool quiet = false;
 };
-
-kinetic::EngineConfig engine_config(const scene::Scene& s) {
-  kinetic::EngineConfig c;
-  c.width = s.width;
-  c.height = s.height;
-  c.gx = s.gravity_x;
-  c.gy = s.gravity_y;
-  c.restitution = s.restitution;
-  c.discs.reserve(s.discs.size());
-  for (const scene::SceneDisc& d : s.discs) c.discs.push_back({d.x, d.y, d.r, d.mass, d.vx, d.vy});
-  return c;
-}
 
 const char* stop_name(kinetic::StopReason r) {
   switch (r) {
@@ -83,7 +72,7 @@ template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
-  kinetic::Engine<T> engine(engine_config(s));
+  kinetic::Engine<T> engine(kinetic::engine_config(s));
   const double e0 = Traits::to_double(engine.energy());
   Progress progress(std::isfinite(opt.until) ? opt.until : 0, !opt.quiet);
   const auto t_start = std::chrono::steady_clock::now();
