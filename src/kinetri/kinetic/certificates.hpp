@@ -31,29 +31,6 @@ polynomial::Polynomial<T> orient_certificate(const MovingDisc<T>& a, const Movin
   return polynomial::orient_polynomial(as_moving(a), as_moving(b), as_moving(c));
 }
 
-/// The first failure of c after c turns positive, for a certificate that T's arithmetic
-/// sees as <= 0 just after now although it is mathematically valid from now on (an edge
-/// created by a flip at now; a disc touching a wall and leaving it). Read off one list
-/// of sign changes: re-solving from an approximate root could see that root again.
-template <class T>
-std::optional<T> failure_after_turning_valid(const polynomial::Polynomial<T>& c) {
-  const polynomial::Polynomial<T> q = polynomial::detail::normalized(c);
-  if (q.is_zero()) return std::nullopt;
-  const T zero(0);
-  const T hi = polynomial::detail::root_bound(q);
-  if (!(zero < hi)) return std::nullopt;
-  const polynomial::SignChanges<T> changes = polynomial::detail::sign_changes(q, zero, hi);
-  // Valid from the start when c is zero at now and positive just after (a disc leaving a
-  // wall it touches): then the first change to negative is the failure.
-  bool valid = polynomial::sign_after(q, zero) == Sign::positive;
-  for (int k = 0; k < changes.size; ++k) {
-    const polynomial::SignChange<T>& change = changes.items[static_cast<std::size_t>(k)];
-    if (!valid) valid = change.after == Sign::positive;
-    else if (change.after == Sign::negative) return change.at;
-  }
-  return std::nullopt;
-}
-
 /// First time >= 0 at which certificate c goes from valid (> 0) to invalid.
 /// `just_became_valid`: c belongs to an edge created by a flip at now, so mathematically
 /// c(0) = 0 with c > 0 just after; when the arithmetic of T says otherwise, the failure
@@ -63,7 +40,7 @@ template <class T>
 std::optional<T> first_failure_time(const polynomial::Polynomial<T>& c, bool just_became_valid) {
   const T zero(0);
   if (just_became_valid && polynomial::sign_after(c, zero) != Sign::positive)
-    return failure_after_turning_valid(c);
+    return polynomial::failure_after_turning_valid(c);
   return polynomial::first_failure(c, zero, std::optional<T>());
 }
 
@@ -125,7 +102,7 @@ std::optional<T> wall_contact_time(const T& c0, const T& c1, const T& c2) {
   if (number::sign_of(c0) == Sign::positive) return polynomial::first_failure(gap, zero, std::optional<T>());
   // Touching or overlapping by round-off: approaching (the gap shrinking) collides now.
   if (polynomial::sign_after(gap.derivative(), zero) == Sign::negative) return zero;
-  return failure_after_turning_valid(gap);
+  return polynomial::failure_after_turning_valid(gap);
 }
 
 }  // namespace kinetri::kinetic

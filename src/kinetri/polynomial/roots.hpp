@@ -455,6 +455,29 @@ std::optional<T> first_failure(const Polynomial<T>& p, const T& t_now,
   return first.at;
 }
 
+/// The first failure of c after c turns positive, for a certificate that T's arithmetic
+/// sees as <= 0 just after now although it is mathematically valid from now on (an edge
+/// created by a flip at now; a disc touching a wall and leaving it). Read off one list
+/// of sign changes: re-solving from an approximate root could see that root again.
+template <class T>
+std::optional<T> failure_after_turning_valid(const Polynomial<T>& c) {
+  const Polynomial<T> q = detail::normalized(c);
+  if (q.is_zero()) return std::nullopt;
+  const T zero(0);
+  const T hi = detail::root_bound(q);
+  if (!(zero < hi)) return std::nullopt;
+  const SignChanges<T> changes = detail::sign_changes(q, zero, hi);
+  // Valid from the start when c is zero at now and positive just after (a disc leaving a
+  // wall it touches): then the first change to negative is the failure.
+  bool valid = sign_after(q, zero) == Sign::positive;
+  for (int k = 0; k < changes.size; ++k) {
+    const SignChange<T>& change = changes.items[static_cast<std::size_t>(k)];
+    if (!valid) valid = change.after == Sign::positive;
+    else if (change.after == Sign::negative) return change.at;
+  }
+  return std::nullopt;
+}
+
 /// first_failure from t = 0 with no horizon.
 template <class T>
 std::optional<T> first_failure(const Polynomial<T>& p) {
