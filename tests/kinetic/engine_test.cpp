@@ -282,10 +282,13 @@ TEST(Engine, EarsOnTheHullFlattenWithoutCorruption) {
   }
 }
 
-TEST(Engine, RefusesInelasticImpactsUnderGravity) {
+TEST(Engine, RefusesInelasticImpactsUnderGravityWithoutTc) {
   EngineConfig c = testing::lattice_gas(10, 1.0, 0.02, 0.05, 1.0, 4, -9.81);
   c.restitution = 0.5;
+  c.tc = 0;
   EXPECT_THROW(Engine<double>{c}, UnsupportedScene);
+  c.tc = 1e-5;
+  EXPECT_NO_THROW(Engine<double>{c});
 }
 
 }  // namespace

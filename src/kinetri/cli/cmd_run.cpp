@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 
@@ -68,21 +69,82 @@ void final_picture(const kinetic::Engine<T>& engine, const scene::Scene& s, Outc
   out.picture.title = s.name + " at t = " + std::to_string(number::NumberTraits<T>::to_double(engine.now())) + " s";
 }
 
+/// |E(0) - E(T) - dissipated + wall_work| / max(|E(0)|, |E(T)|), in double.
+template <class T>
+double balance_error(const kinetic::Ledger<T>& l0, const kinetic::Ledger<T>& l1) {
+  using Traits = number::NumberTraits<T>;
+  const T gap = l0.total() - l1.total() - (l1.dissipated - l0.dissipated) + (l1.wall_work - l0.wall_work);
+  const double scale = std::max(std::fabs(Traits::to_double(l0.total())), std::fabs(Traits::to_double(l1.total())));
+  const double g = std::fabs(Traits::to_double(gap));
+  return scale > 0 ? g / scale : g;
+}
+
+/// DIR/energy.csv: the ledger over time, one row per `dt` of simulated time (or per
+/// 10,000 events when the run has no end time), plus the first and the last state. Rows
+/// go to energy.csv.partial as they come; the file is renamed when the run ends, so a
+/// killed run leaves a file that says it is partial, every complete line valid.
+class EnergyLog {
+ public:
+  EnergyLog(const std::string& dir, double dt) : dt_(dt) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    path_ = std::filesystem::path(dir) / "energy.csv";
+    out_.open(path_.string() + ".partial", std::ios::trunc);
+    out_ << "time,events,kinetic,rotational,potential,total,dissipated,wall_work,balance_error\n";
+    out_.precision(17);
+  }
+  bool due(double t, std::uint64_t events) const {
+    return dt_ > 0 ? t >= next_t_ : events >= next_events_;
+  }
+  template <class T>
+  void row(const kinetic::Engine<T>& e, const kinetic::Ledger<T>& l0) {
+    using Traits = number::NumberTraits<T>;
+    const kinetic::Ledger<T> l = e.ledger();
+    const double t = Traits::to_double(e.now());
+    out_ << t << ',' << e.counts().total << ',' << Traits::to_double(l.kinetic) << ','
+         << Traits::to_double(l.rotational) << ',' << Traits::to_double(l.potential) << ','
+         << Traits::to_double(l.total()) << ',' << Traits::to_double(l.dissipated) << ','
+         << Traits::to_double(l.wall_work) << ',' << balance_error(l0, l) << '\n';
+    while (dt_ > 0 && next_t_ <= t) next_t_ += dt_;
+    next_events_ = e.counts().total + 10000;
+  }
+  void close() {
+    out_.close();
+    std::error_code ec;
+    std::filesystem::rename(path_.string() + ".partial", path_, ec);
+  }
+
+ private:
+  double dt_, next_t_ = 0;
+  std::uint64_t next_events_ = 0;
+  std::filesystem::path path_;
+  std::ofstream out_;
+};
+
 template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
   kinetic::Engine<T> engine(kinetic::engine_config(s));
-  const double e0 = Traits::to_double(engine.energy());
+  const kinetic::Ledger<T> ledger0 = engine.ledger();
+  const double e0 = Traits::to_double(ledger0.total());
+  EnergyLog energy_log(opt.out, std::isfinite(opt.until) ? opt.until / 1000 : 0);
+  energy_log.row(engine, ledger0);
   Progress progress(std::isfinite(opt.until) ? opt.until : 0, !opt.quiet);
   const auto t_start = std::chrono::steady_clock::now();
   const kinetic::StopReason stop = engine.run(opt.until, opt.max_events, [&](const kinetic::Engine<T>& e, const kinetic::Event<T>&) {
     if ((e.counts().total & 1023) == 0) progress.update(Traits::to_double(e.now()), e.counts().total);
+    if (energy_log.due(Traits::to_double(e.now()), e.counts().total)) energy_log.row(e, ledger0);
   });
+  energy_log.row(engine, ledger0);
+  energy_log.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
   const double setup = std::chrono::duration<double>(t_start - t0).count();
-  const double e1 = Traits::to_double(engine.energy());
+  const kinetic::Ledger<T> ledger1 = engine.ledger();
+  const double e1 = Traits::to_double(ledger1.total());
+  const double balance = balance_error(ledger0, ledger1);
+  const kinetic::Model& model = engine.model();
   const auto violations = engine.contact_edge_violations(1e-9);
   const kinetic::EventCounts& c = engine.counts();
   char hash[17];
@@ -99,7 +161,23 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   j["events"] = {{"total", c.total}, {"flip", c.flip}, {"hull", c.hull}, {"disc_disc", c.disc_disc}, {"disc_wall", c.disc_wall}};
   j["collisions_per_second"] = wall > 0 ? c.disc_disc / wall : 0.0;
   j["events_per_second"] = wall > 0 ? c.total / wall : 0.0;
-  j["energy"] = {{"initial", e0}, {"final", e1}, {"relative_change", e0 != 0 ? std::fabs(e1 - e0) / std::fabs(e0) : std::fabs(e1 - e0)}};
+  j["energy"] = {{"initial", e0},
+                 {"final", e1},
+                 {"relative_change", e0 != 0 ? std::fabs(e1 - e0) / std::fabs(e0) : std::fabs(e1 - e0)},
+                 {"kinetic", Traits::to_double(ledger1.kinetic)},
+                 {"rotational", Traits::to_double(ledger1.rotational)},
+                 {"potential", Traits::to_double(ledger1.potential)},
+                 {"dissipated", Traits::to_double(ledger1.dissipated)},
+                 {"wall_work", Traits::to_double(ledger1.wall_work)},
+                 {"balance_error", balance}};
+  j["model"] = {{"gravity", model.gravity},           {"friction", model.friction},
+                {"rotation", model.friction},         {"inelastic", model.inelastic},
+                {"moving_walls", model.moving_walls}, {"sliding_walls", model.sliding_walls},
+                {"tc", model.tc}};
+  j["impacts"] = {{"tc_elastic", engine.tc_impacts()},
+                  {"sticking", engine.sticking_impacts()},
+                  {"sliding", engine.sliding_impacts()},
+                  {"rechecks", engine.rechecks()}};
   j["max_overlap"] = engine.max_overlap();
   j["contact_edge_violations"] = violations.size();
   j["event_hash"] = hash;
@@ -116,7 +194,9 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
               << c.disc_disc << ", disc-wall " << c.disc_wall << "\n"
               << "  " << j["events_per_second"].get<double>() << " events/s, "
               << j["collisions_per_second"].get<double>() << " collisions/s\n"
-              << "  energy " << e0 << " -> " << e1 << ", max overlap " << engine.max_overlap()
+              << "  energy " << e0 << " -> " << e1 << " J (dissipated " << j["energy"]["dissipated"].get<double>()
+              << ", wall work " << j["energy"]["wall_work"].get<double>() << ", balance error " << balance << ")\n"
+              << "  max overlap " << engine.max_overlap()
               << ", contact-edge violations " << violations.size() << ", event hash " << hash << "\n";
     if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";
   }

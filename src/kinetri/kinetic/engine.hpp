@@ -29,6 +29,26 @@ class Engine;
 template <class T>
 using EventObserver = std::function<void(const Engine<T>&, const Event<T>&)>;
 
+/// What the engine models for a scene: only what the scene requires (no rotation state
+/// without friction, no sinusoid search without moving walls, no TC bookkeeping for
+/// elastic frictionless impacts).
+struct Model {
+  bool gravity = false;
+  bool friction = false;          // some pair has mu > 0: angular velocities are state
+  bool inelastic = false;         // some pair has e < 1 or mu > 0: impacts dissipate
+  bool moving_walls = false;      // some wall oscillates along its normal
+  bool sliding_walls = false;     // some wall oscillates along itself (felt through friction only)
+  double tc = 0;                  // TC model duration when inelastic, else 0
+};
+
+/// The energy ledger at one instant: E = kinetic + rotational + potential, and the sums
+/// over all impacts so far of the closed-form dissipation and of the walls' work.
+template <class T>
+struct Ledger {
+  T kinetic, rotational, potential, dissipated, wall_work;
+  T total() const { return kinetic + rotational + potential; }
+};
+
 template <class T>
 class Engine {
  public:
@@ -59,8 +79,23 @@ class Engine {
   const triangulation::Tds& tds() const { return tds_; }
   const std::string& error() const { return error_; }
 
-  /// Kinetic + potential energy at now.
+  /// Kinetic + rotational + potential energy at now.
   T energy() const;
+  /// The energy ledger at now.
+  Ledger<T> ledger() const;
+  const Model& model() const { return model_; }
+  /// Impacts made elastic and frictionless by the TC model (disc-disc and disc-wall).
+  std::uint64_t tc_impacts() const { return tc_impacts_; }
+  /// Impacts that took the sticking branch of the friction law.
+  std::uint64_t sticking_impacts() const { return sticking_impacts_; }
+  /// Impacts with friction that took the sliding branch.
+  std::uint64_t sliding_impacts() const { return sliding_impacts_; }
+  /// Angular velocity of disc i (constant without friction: the scene's value).
+  T angular_velocity(std::uint32_t i) const { return model_.friction ? w_[i] : w0_[i]; }
+  /// Displacement of wall k (left, right, bottom, top) along the axis it is normal to,
+  /// and its velocity (normal and tangential components along +x / +y), at time t.
+  T wall_offset(std::uint32_t k, const T& t) const;
+  Vec2<T> wall_velocity(std::uint32_t k, const T& t) const;
   /// Total momentum at now.
   Vec2<T> momentum() const;
   Vec2<T> position(std::uint32_t i) const { return motion_[i].position_at(now_, g_); }
@@ -117,13 +152,32 @@ class Engine {
   triangulation::HalfEdge resolve_hull_event(triangulation::HalfEdge h) const;
   void apply_collision(std::uint32_t i, std::uint32_t j);
   void apply_wall(std::uint32_t i, std::uint32_t wall);
+  /// The impact law between discs i and j (wall: j = kWallPartner + k), after the TC model.
+  struct LawT {
+    T e, mu, beta0;
+  };
+  LawT law(std::uint32_t i, std::uint32_t j, bool wall);
+  static constexpr std::uint32_t kWallRecheck = 4;  // Event::data of a wall search that ran out
   void record(const Event<T>& e, std::uint32_t a, std::uint32_t b);
 
   EngineConfig config_;
+  Model model_;
   Vec2<T> g_;
   T width_, height_, e_;
   std::vector<Motion<T>> motion_;
   std::vector<T> r_, m_;
+  std::vector<T> w_;                   // angular velocities (friction only)
+  std::vector<T> w0_;                  // the scene's angular velocities (constant without friction)
+  T rot_const_;                        // rotational energy when it is constant (no friction)
+  std::vector<T> last_impact_;         // per disc, for the TC model (inelastic only)
+  T tc_;
+  std::vector<LawT> laws_;             // materials x materials, row-major
+  std::uint32_t materials_ = 1;
+  T omega_[4], amp_[4], phase_[4];     // normal oscillation of each wall (omega 0: static)
+  T omega_t_[4], amp_t_[4], phase_t_[4];  // tangential oscillation
+  T wall_horizon_;                     // longest stretch one moving-wall search covers
+  T dissipated_, wall_work_;
+  std::uint64_t tc_impacts_ = 0, sticking_impacts_ = 0, sliding_impacts_ = 0;
   triangulation::Tds tds_;
   bool triangulated_ = false;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // all-pairs mode

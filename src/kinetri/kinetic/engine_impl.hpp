@@ -7,11 +7,16 @@
 #include <cmath>
 #include <cstring>
 #include <ostream>
+#include <limits>
 #include <unordered_set>
+
+#include <boost/math/constants/constants.hpp>
 
 #include "kinetri/kinetic/certificates.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/exact_geometry.hpp"
+#include "kinetri/physics/impact.hpp"
+#include "kinetri/physics/wall_roots.hpp"
 #include "kinetri/triangulation/regular_triangulation.hpp"
 #include "kinetri/triangulation/static_geometry.hpp"
 
@@ -21,19 +26,81 @@ using triangulation::HalfEdge;
 using triangulation::kInfinite;
 using triangulation::VertexId;
 
+namespace detail {
+template <class T>
+T sin_of(const T& x) {
+  using std::sin;
+  return sin(x);
+}
+template <class T>
+T cos_of(const T& x) {
+  using std::cos;
+  return cos(x);
+}
+}  // namespace detail
+
 template <class T>
 Engine<T>::Engine(const EngineConfig& config) : config_(config) {
-  if (config.restitution < 1 && (config.gx != 0 || config.gy != 0))
-    throw UnsupportedScene(
-        "restitution < 1 under gravity leads to inelastic collapse (infinitely many impacts "
-        "in finite time); it needs the TC model of the physics issue, not implemented yet");
   if (!(config.restitution >= 0 && config.restitution <= 1))
     throw UnsupportedScene("restitution must be in [0, 1]");
+  // The impact laws, and from them the model: only what the scene requires.
+  materials_ = std::max<std::uint32_t>(1, config.materials);
+  if (config.laws.empty()) {
+    laws_.assign(static_cast<std::size_t>(materials_) * materials_,
+                 {Traits::from_double(config.restitution), T(0), T(0)});
+    model_.inelastic = config.restitution < 1;
+  } else {
+    if (config.laws.size() != static_cast<std::size_t>(materials_) * materials_)
+      throw UnsupportedScene("contact laws: expected " + std::to_string(materials_ * materials_) +
+                             " entries (materials squared), got " + std::to_string(config.laws.size()));
+    for (const ContactLaw& l : config.laws) {
+      if (!(l.e >= 0 && l.e <= 1) || !(l.mu >= 0) || !std::isfinite(l.mu) || !(l.beta0 >= -1 && l.beta0 <= 1))
+        throw UnsupportedScene("contact law out of range (e in [0, 1], mu >= 0, beta0 in [-1, 1])");
+      laws_.push_back({Traits::from_double(l.e), Traits::from_double(l.mu), Traits::from_double(l.beta0)});
+      model_.friction = model_.friction || l.mu > 0;
+      model_.inelastic = model_.inelastic || l.e < 1 || l.mu > 0;
+    }
+  }
+  for (const DiscInit& d : config.discs)
+    if (d.material >= materials_) throw UnsupportedScene("disc material index out of range");
+  for (const WallInit& w : config.walls) {
+    if (w.material >= materials_) throw UnsupportedScene("wall material index out of range");
+    model_.moving_walls = model_.moving_walls || w.normal.active();
+    model_.sliding_walls = model_.sliding_walls || w.tangential.active();
+  }
+  model_.gravity = config.gx != 0 || config.gy != 0;
+  model_.tc = model_.inelastic ? config.tc : 0;
+  if (model_.inelastic && model_.gravity && !(config.tc > 0))
+    throw UnsupportedScene(
+        "inelastic impacts under gravity with tc = 0: a resting disc would make infinitely many impacts "
+        "in finite time (inelastic collapse); give the TC model a duration tc > 0");
   g_ = {Traits::from_double(config.gx), Traits::from_double(config.gy)};
   width_ = Traits::from_double(config.width);
   height_ = Traits::from_double(config.height);
   e_ = Traits::from_double(config.restitution);
+  tc_ = Traits::from_double(model_.tc);
+  dissipated_ = T(0);
+  wall_work_ = T(0);
   now_ = T(0);
+  {
+    const T two_pi = T(2) * boost::math::constants::pi<T>();
+    double f_max = 0;
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      const Oscillation& o = config.walls[k].normal;
+      const Oscillation& ot = config.walls[k].tangential;
+      amp_[k] = Traits::from_double(o.amplitude);
+      omega_[k] = two_pi * Traits::from_double(o.frequency);
+      phase_[k] = Traits::from_double(o.phase);
+      amp_t_[k] = Traits::from_double(ot.amplitude);
+      omega_t_[k] = two_pi * Traits::from_double(ot.frequency);
+      phase_t_[k] = Traits::from_double(ot.phase);
+      if (o.active()) f_max = std::max(f_max, o.frequency);
+    }
+    // One search covers at most a quarter period of the fastest wall; a disc whose
+    // contact lies further ahead is searched again then (most discs have another event
+    // long before).
+    wall_horizon_ = Traits::from_double(f_max > 0 ? 0.25 / f_max : 0.0);
+  }
   const std::size_t n = config.discs.size();
   motion_.reserve(n);
   for (const DiscInit& d : config.discs) {
@@ -41,7 +108,16 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
                        Traits::from_double(d.vy), T(0)});
     r_.push_back(Traits::from_double(d.r));
     m_.push_back(Traits::from_double(d.mass));
+    w0_.push_back(Traits::from_double(d.w));
   }
+  // No rotation state without friction: the spins are then constant, and so is their energy.
+  rot_const_ = T(0);
+  if (model_.friction) {
+    w_ = w0_;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) rot_const_ += m_[i] * r_[i] * r_[i] * w0_[i] * w0_[i] / T(4);
+  }
+  if (model_.tc > 0) last_impact_.assign(n, -std::numeric_limits<T>::infinity());
   // The initial positions are doubles for every T, so the initial triangulation is the
   // same exact one for every number type.
   // Three discs or fewer: all pairs (a single triangle cannot be repaired by flips when
@@ -155,9 +231,27 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
 }
 
 template <class T>
+T Engine<T>::wall_offset(std::uint32_t k, const T& t) const {
+  if (number::sign_of(amp_[k]) == Sign::zero) return T(0);
+  return amp_[k] * detail::sin_of(T(omega_[k] * t + phase_[k]));
+}
+
+template <class T>
+Vec2<T> Engine<T>::wall_velocity(std::uint32_t k, const T& t) const {
+  const T zero(0);
+  const bool moving = number::sign_of(amp_[k]) != Sign::zero && number::sign_of(omega_[k]) != Sign::zero;
+  const bool sliding = number::sign_of(amp_t_[k]) != Sign::zero && number::sign_of(omega_t_[k]) != Sign::zero;
+  const T vn = moving ? T(amp_[k] * omega_[k] * detail::cos_of(T(omega_[k] * t + phase_[k]))) : zero;
+  const T vt = sliding ? T(amp_t_[k] * omega_t_[k] * detail::cos_of(T(omega_t_[k] * t + phase_t_[k]))) : zero;
+  return k < 2 ? Vec2<T>{vn, vt} : Vec2<T>{vt, vn};
+}
+
+template <class T>
 void Engine<T>::schedule_wall(std::uint32_t i) {
   const Moving d = moving(i);
-  // Gap to each wall as a quadratic in the time since now: c0 + c1 t + c2 t^2.
+  // Gap to each wall's rest line as a quadratic in the time since now, c0 + c1 t + c2 t^2;
+  // the wall's displacement along +x / +y closes the left and bottom gaps and opens the
+  // right and top ones.
   const T half(0.5);
   const T gaps[4][3] = {
       {d.p.x - d.r, d.v.x, g_.x * half},                  // left, x = 0
@@ -167,14 +261,31 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
   };
   std::optional<T> best;
   std::uint32_t best_wall = 0;
+  std::optional<T> recheck;  // a moving-wall search that ran out before finding a contact
   for (std::uint32_t k = 0; k < 4; ++k) {
-    const std::optional<T> t = wall_contact_time(gaps[k][0], gaps[k][1], gaps[k][2]);
+    const T toward = k % 2 == 0 ? T(1) : T(-1);  // +offset closes the left/bottom gap
+    std::optional<T> t;
+    if (number::sign_of(amp_[k]) == Sign::zero) {
+      t = wall_contact_time(gaps[k][0], gaps[k][1], gaps[k][2]);
+    } else if (number::sign_of(omega_[k]) == Sign::zero) {
+      t = wall_contact_time(T(gaps[k][0] - toward * wall_offset(k, now_)), gaps[k][1], gaps[k][2]);
+    } else {
+      const T theta = omega_[k] * now_ + phase_[k];
+      const T s = detail::sin_of(theta), c = detail::cos_of(theta);
+      const physics::WallGap<T> g{gaps[k][0], gaps[k][1], gaps[k][2], amp_[k], omega_[k], toward * s, toward * c};
+      const physics::WallSearch<T> found = physics::first_wall_contact(g, wall_horizon_);
+      t = found.contact;
+      if (!t && !(found.searched_to == std::numeric_limits<T>::infinity()) && (!recheck || found.searched_to < *recheck))
+        recheck = found.searched_to;
+    }
     if (t && (!best || *t < *best)) {
       best = t;
       best_wall = k;
     }
   }
-  if (best) queue_.set({now_ + *best, EventKind::disc_wall, wall_slot(i), best_wall});
+  if (recheck && (!best || *recheck < *best))
+    queue_.set({now_ + *recheck, EventKind::disc_wall, wall_slot(i), kWallRecheck});
+  else if (best) queue_.set({now_ + *best, EventKind::disc_wall, wall_slot(i), best_wall});
   else queue_.erase(wall_slot(i));
 }
 
@@ -259,40 +370,76 @@ bool Engine<T>::apply_flip(HalfEdge h) {
 }
 
 template <class T>
+typename Engine<T>::LawT Engine<T>::law(std::uint32_t i, std::uint32_t j, bool wall) {
+  if (model_.tc > 0) {
+    // The TC model: elastic and frictionless when a partner had an impact within tc.
+    const bool recent = now_ - last_impact_[i] < tc_ || (!wall && now_ - last_impact_[j] < tc_);
+    last_impact_[i] = now_;
+    if (!wall) last_impact_[j] = now_;
+    if (recent) {
+      ++tc_impacts_;
+      return {T(1), T(0), T(0)};
+    }
+  }
+  const std::uint32_t mi = config_.discs[i].material;
+  const std::uint32_t mj = wall ? config_.walls[j].material : config_.discs[j].material;
+  return laws_[static_cast<std::size_t>(mi) * materials_ + mj];
+}
+
+template <class T>
 void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
   motion_[i].advance_to(now_, g_);
   motion_[j].advance_to(now_, g_);
   Motion<T>& a = motion_[i];
   Motion<T>& b = motion_[j];
-  const T dx = a.x - b.x, dy = a.y - b.y;
-  const T dvx = a.vx - b.vx, dvy = a.vy - b.vy;
-  const T d2 = dx * dx + dy * dy;
-  const T sigma = r_[i] + r_[j];
+  const Vec2<T> d{a.x - b.x, a.y - b.y};
   {
-    const double d2d = Traits::to_double(d2), sd = Traits::to_double(sigma);
-    const double overlap = sd - std::sqrt(d2d);
-    max_overlap_ = std::max(max_overlap_, overlap);
+    const double d2d = Traits::to_double(d.x * d.x + d.y * d.y), sd = Traits::to_double(r_[i] + r_[j]);
+    max_overlap_ = std::max(max_overlap_, sd - std::sqrt(d2d));
   }
-  // Frictionless impulse along the line of centres, without a square root:
-  // dv.n n = (dv.d) d / |d|^2.
-  const T approach = dvx * dx + dvy * dy;
-  if (!(approach < T(0))) return;  // receding by round-off: nothing to exchange
-  const T k = (T(1) + e_) * approach / (d2 * (m_[i] + m_[j]));
-  a.vx -= k * m_[j] * dx;
-  a.vy -= k * m_[j] * dy;
-  b.vx += k * m_[i] * dx;
-  b.vy += k * m_[i] * dy;
+  const LawT l = law(i, j, false);
+  const T zero(0);
+  const physics::Body<T> b1{{a.vx, a.vy}, model_.friction ? w_[i] : zero, m_[i], r_[i]};
+  const physics::Body<T> b2{{b.vx, b.vy}, model_.friction ? w_[j] : zero, m_[j], r_[j]};
+  const physics::Impact<T> out = physics::disc_disc_impact(b1, b2, d, physics::Law<T>{l.e, l.mu, l.beta0});
+  if (!out.applied) return;  // receding by round-off: nothing to exchange
+  a.vx = out.v1.x;
+  a.vy = out.v1.y;
+  b.vx = out.v2.x;
+  b.vy = out.v2.y;
+  if (model_.friction) {
+    w_[i] = out.w1;
+    w_[j] = out.w2;
+  }
+  if (model_.inelastic) dissipated_ += out.dissipated;
+  if (out.sticking) ++sticking_impacts_;
+  else if (l.mu > T(0)) ++sliding_impacts_;
 }
 
 template <class T>
 void Engine<T>::apply_wall(std::uint32_t i, std::uint32_t wall) {
   motion_[i].advance_to(now_, g_);
   Motion<T>& d = motion_[i];
-  const T gap = wall == 0 ? d.x - r_[i] : wall == 1 ? width_ - r_[i] - d.x
-              : wall == 2 ? d.y - r_[i] : height_ - r_[i] - d.y;
+  const T off = wall_offset(wall, now_);
+  const T gap = wall == 0 ? d.x - r_[i] - off : wall == 1 ? width_ + off - r_[i] - d.x
+              : wall == 2 ? d.y - r_[i] - off : height_ + off - r_[i] - d.y;
   max_overlap_ = std::max(max_overlap_, -Traits::to_double(gap));
-  if (wall < 2) d.vx = -e_ * d.vx;
-  else d.vy = -e_ * d.vy;
+  const LawT l = law(i, wall, true);
+  const T zero(0), one(1);
+  static const int normals[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  const Vec2<T> n{T(normals[wall][0]), T(normals[wall][1])};
+  const physics::Body<T> b{{d.vx, d.vy}, model_.friction ? w_[i] : zero, m_[i], r_[i]};
+  const physics::WallImpact<T> out =
+      physics::disc_wall_impact(b, n, wall_velocity(wall, now_), physics::Law<T>{l.e, l.mu, l.beta0});
+  (void)one;
+  if (!out.applied) return;
+  d.vx = out.v.x;
+  d.vy = out.v.y;
+  if (model_.friction) w_[i] = out.w;
+  dissipated_ += out.dissipated;
+  wall_work_ += out.wall_work;
+  if (out.sticking) ++sticking_impacts_;
+  else if (l.mu > T(0)) ++sliding_impacts_;
 }
 
 template <class T>
@@ -318,13 +465,16 @@ void Engine<T>::record(const Event<T>& e, std::uint32_t a, std::uint32_t b) {
 template <class T>
 bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
-  while (!queue_.empty() && !(until < queue_.top().time) && queue_.top().data != 0 &&
-         queue_.top().kind == EventKind::flip) {
+  // So is a moving-wall search that ran out: search on from here.
+  while (!queue_.empty() && !(until < queue_.top().time) &&
+         ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
+          (queue_.top().kind == EventKind::disc_wall && queue_.top().data == kWallRecheck))) {
     const Event<T> r = queue_.top();
     now_ = r.time;
     ++stamp_;
     ++rechecks_;
-    schedule_edge(r.slot, false, r.data - 1);
+    if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
+    else schedule_wall(r.slot - wall_slot0_);
   }
   if (queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
@@ -391,13 +541,20 @@ StopReason Engine<T>::run(double until, std::uint64_t max_events, const EventObs
 }
 
 template <class T>
-T Engine<T>::energy() const {
-  T e(0);
+Ledger<T> Engine<T>::ledger() const {
+  Ledger<T> l{T(0), rot_const_, T(0), dissipated_, wall_work_};
   for (std::uint32_t i = 0; i < motion_.size(); ++i) {
     const Vec2<T> p = position(i), v = velocity(i);
-    e += m_[i] * (v.x * v.x + v.y * v.y) / T(2) - m_[i] * (g_.x * p.x + g_.y * p.y);
+    l.kinetic += m_[i] * (v.x * v.x + v.y * v.y) / T(2);
+    l.potential -= m_[i] * (g_.x * p.x + g_.y * p.y);
+    if (model_.friction) l.rotational += m_[i] * r_[i] * r_[i] * w_[i] * w_[i] / T(4);
   }
-  return e;
+  return l;
+}
+
+template <class T>
+T Engine<T>::energy() const {
+  return ledger().total();
 }
 
 template <class T>
@@ -503,9 +660,12 @@ template <class T>
 double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
   const std::vector<geometry::Disc<double>> d = discs_as_double(t);
   double worst = 0;
+  const T& at = t ? *t : now_;
+  double off[4];
+  for (std::uint32_t k = 0; k < 4; ++k) off[k] = Traits::to_double(wall_offset(k, at));
   const double w = config_.width, h = config_.height;
   for (const auto& c : d)
-    worst = std::max({worst, c.r - c.x, c.x + c.r - w, c.r - c.y, c.y + c.r - h});
+    worst = std::max({worst, c.r - c.x + off[0], c.x + c.r - w - off[1], c.r - c.y + off[2], c.y + c.r - h - off[3]});
   for (std::uint32_t i = 0; i < d.size(); ++i)
     for (std::uint32_t j = i + 1; j < d.size(); ++j) {
       const double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y, s = d[i].r + d[j].r;
