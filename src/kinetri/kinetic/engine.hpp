@@ -128,6 +128,10 @@ class Engine {
   double current_max_overlap(const std::optional<T>& t = {}) const;
 
  private:
+  /// Read access (and test-only fault injection) for the verifier in verify/; it lives
+  /// outside the engine so the engine stays free of checking code.
+  template <class U>
+  friend struct EngineInspector;
   using Moving = MovingDisc<T>;
   Moving moving(triangulation::VertexId v) const;
   std::uint32_t wall_slot(std::uint32_t disc) const { return wall_slot0_ + disc; }

@@ -45,8 +45,12 @@ class EventQueue {
   bool contains(std::uint32_t slot) const { return pos_[slot] != kAbsent; }
   const Event<T>& at(std::uint32_t slot) const { return heap_[pos_[slot]]; }
 
+  /// Observers (the verifier) may ask for the slots every set and erase touches.
+  void set_log(std::vector<std::uint32_t>* log) { log_ = log; }
+
   /// Schedules (or reschedules) the event of e.slot.
   void set(const Event<T>& e) {
+    if (log_) log_->push_back(e.slot);
     std::uint32_t i = pos_[e.slot];
     if (i == kAbsent) {
       i = static_cast<std::uint32_t>(heap_.size());
@@ -62,6 +66,7 @@ class EventQueue {
 
   /// Removes the event of slot, if any.
   void erase(std::uint32_t slot) {
+    if (log_) log_->push_back(slot);
     const std::uint32_t i = pos_[slot];
     if (i == kAbsent) return;
     pos_[slot] = kAbsent;
@@ -119,6 +124,7 @@ class EventQueue {
 
   std::vector<Event<T>> heap_;
   std::vector<std::uint32_t> pos_;  // heap index of each slot's event, or kAbsent
+  std::vector<std::uint32_t>* log_ = nullptr;
 };
 
 }  // namespace kinetri::kinetic
