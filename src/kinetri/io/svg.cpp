@@ -16,7 +16,9 @@ void put(std::string& s, double v) {
   s += buf;
 }
 
-std::string escape(const std::string& in) {
+}  // namespace
+
+std::string svg_escape(const std::string& in) {
   std::string out;
   for (char c : in) {
     switch (c) {
@@ -29,6 +31,23 @@ std::string escape(const std::string& in) {
   }
   return out;
 }
+
+std::string svg_text(double x, double y, double size, const std::string& text, const std::string& attributes) {
+  std::string s = "<text transform=\"translate(";
+  put(s, x);
+  s += " ";
+  put(s, y);
+  s += ") scale(";
+  put(s, size / 100);
+  s += ")\" font-family=\"sans-serif\" font-size=\"100\"";
+  if (!attributes.empty()) s += " " + attributes;
+  s += '>';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on ">" + string
+  s += svg_escape(text);
+  s += "</text>\n";
+  return s;
+}
+
+namespace {
 
 void lines(std::string& s, const scene::Scene& sc, const std::vector<IndexPair>& pairs) {
   for (const auto& [a, b] : pairs) {
@@ -49,17 +68,18 @@ void lines(std::string& s, const scene::Scene& sc, const std::vector<IndexPair>&
 
 std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
   const double W = sc.width, H = sc.height, L = std::max(W, H);
-  const double margin = 0.02 * L;
+  const double margin = 0.02 * L + std::max(0.0, opt.reach);
+  const double band = opt.caption.empty() ? 0 : 0.06 * L;  // caption band above the box
   // Strokes scale with the scene: the box outline is 1/400 of its size, triangulation
   // lines a fifth of the smallest radius (so they never hide a disc), capped by the box.
   double rmin = L;
   for (const auto& d : sc.discs) rmin = std::min(rmin, d.r);
   const double box_w = L / 400, edge_w = std::min(L / 800, 0.2 * rmin), hull_w = 2 * edge_w;
-  const double px_w = std::max(1.0, opt.pixels * (W + 2 * margin) / (L + 2 * margin));
-  const double px_h = std::max(1.0, opt.pixels * (H + 2 * margin) / (L + 2 * margin));
+  const double vw = W + 2 * margin, vh = H + 2 * margin + band, vl = std::max(vw, vh);
+  const double px_w = std::max(1.0, opt.pixels * vw / vl), px_h = std::max(1.0, opt.pixels * vh / vl);
 
   std::string s;
-  s.reserve(200 + 90 * sc.discs.size() + 70 * (opt.edges.size() + opt.hull.size()));
+  s.reserve(400 + 90 * sc.discs.size() + 70 * (opt.edges.size() + opt.hull.size()));
   s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
   put(s, std::round(px_w));
@@ -68,21 +88,25 @@ std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
   s += "\" viewBox=\"";
   put(s, -margin);
   s += " ";
-  put(s, -margin);
+  put(s, -margin - band);
   s += " ";
-  put(s, W + 2 * margin);
+  put(s, vw);
   s += " ";
-  put(s, H + 2 * margin);
-  s += "\">\n<title>" + escape(opt.title.empty() ? sc.name : opt.title) + "</title>\n";
+  put(s, vh);
+  s += "\">\n<title>" + svg_escape(opt.title.empty() ? sc.name : opt.title) + "</title>\n";
   s += "<rect x=\"";
   put(s, -margin);
   s += "\" y=\"";
-  put(s, -margin);
+  put(s, -margin - band);
   s += "\" width=\"";
-  put(s, W + 2 * margin);
+  put(s, vw);
   s += "\" height=\"";
-  put(s, H + 2 * margin);
+  put(s, vh);
   s += "\" fill=\"white\"/>\n";
+  if (!opt.caption.empty()) {
+    // Outside the flipped group, so the text reads upright; SVG y grows downwards here.
+    s += svg_text(0, -margin - 0.25 * band, 0.6 * band, opt.caption, "id=\"caption\" fill=\"black\"");
+  }
   // y up: scene point (x, y) is drawn at (x, H - y).
   s += "<g transform=\"matrix(1 0 0 -1 0 ";
   put(s, H);
@@ -115,8 +139,28 @@ std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
   put(s, W);
   s += "\" height=\"";
   put(s, H);
-  s += "\" fill=\"none\" stroke=\"black\" stroke-width=\"";
-  put(s, box_w);
+  if (opt.walls) {
+    // The box at rest as a reference, then the walls where they are.
+    s += "\" fill=\"none\" stroke=\"#909090\" stroke-dasharray=\"";
+    put(s, 4 * box_w);
+    s += " ";
+    put(s, 4 * box_w);
+    s += "\" stroke-width=\"";
+    put(s, 0.5 * box_w);
+    s += "\"/>\n<rect id=\"walls\" x=\"";
+    put(s, opt.walls->left);
+    s += "\" y=\"";
+    put(s, opt.walls->bottom);
+    s += "\" width=\"";
+    put(s, opt.walls->right - opt.walls->left);
+    s += "\" height=\"";
+    put(s, opt.walls->top - opt.walls->bottom);
+    s += "\" fill=\"none\" stroke=\"black\" stroke-width=\"";
+    put(s, 1.5 * box_w);
+  } else {
+    s += "\" fill=\"none\" stroke=\"black\" stroke-width=\"";
+    put(s, box_w);
+  }
   s += "\"/>\n</g>\n</svg>\n";
   return s;
 }
