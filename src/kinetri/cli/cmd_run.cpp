@@ -13,6 +13,7 @@
 #include "kinetri/cli/progress.hpp"
 #include "kinetri/geometry/filtered_predicates.hpp"
 #include "kinetri/io/atomic_file.hpp"
+#include "kinetri/io/snapshot.hpp"
 #include "kinetri/io/svg.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
@@ -30,6 +31,9 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::string out = "out";
   bool quiet = false;
+  std::uint32_t snapshots = 0;  // --snapshots K (0: none)
+  bool snapshot_triangulation = false;
+  double fps = 25;
 };
 
 const char* stop_name(kinetic::StopReason r) {
@@ -47,7 +51,22 @@ struct Outcome {
   int exit_code;
   scene::Scene final_state;  // the scene with the discs where the run left them
   io::SvgOptions picture;    // and the triangulation's edges
+  std::vector<std::string> notes = {};  // lines from the snapshot writer, printed at the end
 };
+
+// The triangulation's finite edges as disc index pairs, hull edges apart.
+template <class T>
+void triangulation_edges(const kinetic::Engine<T>& engine, std::vector<io::IndexPair>& edges,
+                         std::vector<io::IndexPair>& hull_edges) {
+  if (!engine.has_triangulation()) return;
+  const triangulation::Tds& tds = engine.tds();
+  tds.for_each_edge([&](triangulation::HalfEdge h) {
+    const auto u = tds.origin(h), w = tds.target(h);
+    if (u == triangulation::kInfinite || w == triangulation::kInfinite) return;
+    const bool hull = tds.apex(h) == triangulation::kInfinite || tds.apex(tds.twin(h)) == triangulation::kInfinite;
+    (hull ? hull_edges : edges).emplace_back(u, w);
+  });
+}
 
 template <class T>
 void final_picture(const kinetic::Engine<T>& engine, const scene::Scene& s, Outcome& out) {
@@ -58,27 +77,76 @@ void final_picture(const kinetic::Engine<T>& engine, const scene::Scene& s, Outc
     out.final_state.discs[i].y = discs[i].y;
   }
   if (!engine.has_triangulation()) return;
-  const triangulation::Tds& tds = engine.tds();
-  tds.for_each_edge([&](triangulation::HalfEdge h) {
-    const auto u = tds.origin(h), w = tds.target(h);
-    if (u == triangulation::kInfinite || w == triangulation::kInfinite) return;
-    const bool hull = tds.apex(h) == triangulation::kInfinite || tds.apex(tds.twin(h)) == triangulation::kInfinite;
-    (hull ? out.picture.hull : out.picture.edges).emplace_back(u, w);
-  });
+  triangulation_edges(engine, out.picture.edges, out.picture.hull);
   out.picture.title = s.name + " at t = " + std::to_string(number::NumberTraits<T>::to_double(engine.now())) + " s";
+}
+
+// The engine's state at now as a frame (doubles), the walls where they are then.
+template <class T>
+io::Frame snapshot_frame(const kinetic::Engine<T>& engine, const scene::Scene& s, const kinetic::EngineConfig& config) {
+  using Traits = number::NumberTraits<T>;
+  io::Frame f;
+  f.t = Traits::to_double(engine.now());
+  f.walls = io::wall_positions(config, f.t);
+  const auto discs = engine.discs_as_double();
+  f.discs.reserve(discs.size());
+  for (std::uint32_t i = 0; i < discs.size(); ++i) {
+    const auto v = engine.velocity(i);
+    // TODO(angular velocity): write Engine::angular_velocity(i) here once the engine has
+    // it (physics issue); until then every frame records w = 0.
+    const double w = 0;
+    f.discs.push_back({discs[i].x, discs[i].y, Traits::to_double(v.x), Traits::to_double(v.y), w, discs[i].r,
+                       Traits::to_double(engine.mass(i)), s.discs[i].colour});
+  }
+  return f;
+}
+
+// engine.run in stretches that end at the snapshot times, a snapshot at each; stops
+// early (with the snapshots so far) when the run does. The event sequence is the same
+// as one run to `until`: run() only moves the clock, and motions are lazy.
+template <class T>
+kinetic::StopReason run_with_snapshots(kinetic::Engine<T>& engine, const RunOptions& opt, const scene::Scene& s,
+                                       const kinetic::EngineConfig& config, const kinetic::EventObserver<T>& observer,
+                                       std::vector<std::string>& notes) {
+  io::SnapshotOptions so;
+  so.dir = opt.out;
+  so.count = opt.snapshots;
+  so.until = opt.until;
+  so.triangulation = opt.snapshot_triangulation;
+  so.fps = opt.fps;
+  io::SnapshotWriter writer(so, config, s.name);
+  writer.open();
+  kinetic::StopReason stop = kinetic::StopReason::until_reached;
+  std::uint64_t left = opt.max_events;
+  for (std::uint32_t k = 0; k < writer.count(); ++k) {
+    const std::uint64_t before = engine.counts().total;
+    stop = engine.run(writer.time(k), left, observer);
+    left -= engine.counts().total - before;
+    if (stop == kinetic::StopReason::max_events || stop == kinetic::StopReason::error) break;
+    std::vector<io::IndexPair> edges, hull;
+    if (opt.snapshot_triangulation) triangulation_edges(engine, edges, hull);
+    writer.write(snapshot_frame(engine, s, config), edges, hull);
+  }
+  writer.finish();
+  notes = writer.notes();
+  return stop;
 }
 
 template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
-  kinetic::Engine<T> engine(kinetic::engine_config(s));
+  const kinetic::EngineConfig config = kinetic::engine_config(s);
+  kinetic::Engine<T> engine(config);
   const double e0 = Traits::to_double(engine.energy());
   Progress progress(std::isfinite(opt.until) ? opt.until : 0, !opt.quiet);
   const auto t_start = std::chrono::steady_clock::now();
-  const kinetic::StopReason stop = engine.run(opt.until, opt.max_events, [&](const kinetic::Engine<T>& e, const kinetic::Event<T>&) {
+  const kinetic::EventObserver<T> observer = [&](const kinetic::Engine<T>& e, const kinetic::Event<T>&) {
     if ((e.counts().total & 1023) == 0) progress.update(Traits::to_double(e.now()), e.counts().total);
-  });
+  };
+  std::vector<std::string> snapshot_notes;
+  const kinetic::StopReason stop = opt.snapshots ? run_with_snapshots(engine, opt, s, config, observer, snapshot_notes)
+                                                 : engine.run(opt.until, opt.max_events, observer);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   progress.finish();
   const double setup = std::chrono::duration<double>(t_start - t0).count();
@@ -122,6 +190,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   }
   Outcome out{j, engine.error().empty() ? kExitOk : kExitInvariant, {}, {}};
   final_picture(engine, s, out);
+  out.notes = std::move(snapshot_notes);
   return out;
 }
 
@@ -137,6 +206,12 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)");
   cmd->add_option("--out", opt->out, "Output directory (default: out)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar and no summary on stdout");
+  auto* snaps = cmd->add_option("--snapshots", opt->snapshots,
+                                "Write K >= 2 snapshots evenly spaced over [0, until]: DIR/snapshots/frame-NNNNN.svg, "
+                                "DIR/frames.jsonl, and DIR/animation.mp4 when ffmpeg is on PATH");
+  cmd->add_flag("--snapshot-triangulation", opt->snapshot_triangulation,
+                "Draw the triangulation's edges in the snapshots")->needs(snaps);
+  cmd->add_option("--fps", opt->fps, "Frames per second of DIR/animation.mp4 (default 25)")->needs(snaps);
   cmd->callback([opt, &exit_code] {
     if (!std::isfinite(opt->until) && opt->max_events == std::numeric_limits<std::uint64_t>::max()) {
       std::cerr << "kinetri run: give --until T or --max-events N (a run needs an end)\n";
@@ -145,6 +220,12 @@ void add_run(CLI::App& app, int& exit_code) {
     }
     if (!(opt->until >= 0)) {
       std::cerr << "kinetri run: --until must be >= 0 (got " << opt->until << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (opt->snapshots && (opt->snapshots < 2 || !std::isfinite(opt->until) || !(opt->fps > 0))) {
+      std::cerr << "kinetri run: --snapshots K needs K >= 2, --until T (they are spaced over [0, T]) and --fps > 0 "
+                   "(got K = " << opt->snapshots << ", until " << opt->until << ", fps " << opt->fps << ")\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -159,6 +240,10 @@ void add_run(CLI::App& app, int& exit_code) {
       outcome = with_number_type(opt->number, [&]<class T>() { return simulate<T>(*opt, scene.value()); });
     } catch (const kinetic::UnsupportedScene& e) {
       std::cerr << opt->scene << ": " << e.what() << "\n";
+      exit_code = kExitBadInput;
+      return;
+    } catch (const io::SnapshotError& e) {
+      std::cerr << "kinetri run: snapshots: " << e.what() << "\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -184,6 +269,8 @@ void add_run(CLI::App& app, int& exit_code) {
       return;
     }
     if (!opt->quiet) std::cout << "  wrote " << file.string() << " and " << svg << "\n";
+    if (!opt->quiet)
+      for (const std::string& n : outcome->notes) std::cout << "  " << n << "\n";
     exit_code = outcome->exit_code;
   });
 }
