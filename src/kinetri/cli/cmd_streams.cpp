@@ -91,7 +91,7 @@ int streams(const StreamsOptions& opt) {
   const std::string title = ff.header.scene + ": time-averaged velocity";
   if (const std::string e = io::atomic_write(out, io::render_streams_svg(v, opt.no_discs ? nullptr : &ff.frames.back(), title));
       !e.empty()) {
-    std::cerr << "kinetri streams: " << e << "\n";
+    std::cerr << "kinetri streams: cannot write " << out.string() << ": " << e << "\n";
     return kExitBadInput;
   }
   std::cout << "kinetri streams " << file.string() << " (" << ff.header.scene << ", " << ff.header.discs << " discs)\n"
