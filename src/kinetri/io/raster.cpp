@@ -182,7 +182,7 @@ std::string VideoEncoder::start(const std::string& ffmpeg, const std::filesystem
   const std::string tmp = tmp_.string();
   std::vector<std::string> args = {ffmpeg, "-y", "-hide_banner", "-loglevel", "error", "-f", "rawvideo",
                                    "-pix_fmt", "rgb24", "-video_size", size, "-framerate", rate, "-i", "pipe:0",
-                                   "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "20", "-movflags",
+                                   "-c:v", "libx264", "-preset", "veryfast", "-pix_fmt", "yuv420p", "-crf", "20", "-movflags",
                                    "+faststart", "-f", "mp4", tmp};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
-
-#include "kinetri/io/atomic_file.hpp"
 
 namespace kinetri::io {
 namespace {
@@ -32,6 +31,24 @@ struct Layout {
     vh = s.height + 2 * margin + band;
   }
 };
+
+// Written to FILE.tmp and renamed, so a viewer never sees half a picture; unlike
+// atomic_write not synced to disk, which would cost a disk flush per snapshot (about 13 ms
+// each here) for pictures that the next run rewrites anyway.
+std::string write_picture(const std::filesystem::path& file, const std::string& content) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot create " + tmp.string();
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) return "cannot write " + tmp.string();
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) return "cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message();
+  return "";
+}
 
 }  // namespace
 
@@ -165,7 +182,7 @@ void SnapshotWriter::write(const Frame& frame, const std::vector<IndexPair>& edg
   style_.edges = options_.triangulation ? edges : std::vector<IndexPair>{};
   style_.hull = options_.triangulation ? hull : std::vector<IndexPair>{};
   const fs::path svg = options_.dir / "snapshots" / frame_name(written_);
-  if (const std::string e = atomic_write(svg, render_frame_svg(frame, style_)); !e.empty()) throw SnapshotError(e);
+  if (const std::string e = write_picture(svg, render_frame_svg(frame, style_)); !e.empty()) throw SnapshotError(e);
   if (const std::string e = frames_.append(frame); !e.empty()) throw SnapshotError(e);
   if (!ffmpeg_.empty()) {
     const Raster img = render_frame_raster(frame, style_, options_.video_pixels);
