@@ -453,7 +453,9 @@ std::string render_streams_svg(const VelocityField& v, const Frame* last, const 
     legend += " m/s)";
     s += svg_text(len + 0.5 * font, y1, font, legend, "id=\"legend-scale\"");
   } else {
-    s += svg_text(0, y1, font, "no motion: every filled cell has mean velocity 0", "id=\"legend-scale\"");
+    s += svg_text(0, y1, font,
+                  v.filled ? "no motion: every filled cell has mean velocity 0" : "no arrows: no cell has enough samples",
+                  "id=\"legend-scale\"");
   }
   const std::string rule = std::string(v.options.weight == Weight::mass ? "mass" : "count") +
                            "-weighted mean velocity per cell; drawn: the " + std::to_string(v.filled) + " of " +
