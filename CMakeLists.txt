@@ -94,3 +94,22 @@ endif()
 if(KINETRI_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# --- MPI for `kinetri campaign` (docs/campaigns.md): ranks split a campaign's cases ---
+option(KINETRI_MPI "Build kinetri campaign with MPI (run it under mpirun to split cases over ranks)" OFF)
+if(KINETRI_MPI)
+  # Only the C API is used (from C++): the deprecated MPI C++ bindings are not needed.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(kinetri PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(kinetri PRIVATE KINETRI_WITH_MPI=1)
+  if(TARGET kinetri_tests)
+    # The campaign test compares an mpirun campaign with a single-process one when the
+    # launcher exists.
+    if(MPIEXEC_EXECUTABLE)
+      target_compile_definitions(kinetri_tests PRIVATE KINETRI_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    else()
+      message(WARNING "KINETRI_MPI is ON but no mpiexec was found: the MPI campaign test is not built")
+    endif()
+  endif()
+endif()
