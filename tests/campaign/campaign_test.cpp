@@ -4,7 +4,9 @@
 // (built with KINETRI_MPI) an mpirun campaign that merges to the single process's results.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -383,6 +385,24 @@ TEST(CampaignCommand, ResumesAfterAKillWithoutRedoingFinishedCases) {
   for (const json& l : merged) EXPECT_EQ(l["status"], "ok");
 }
 
+TEST(CampaignCommand, RefusesAJournalAnotherCampaignIsWriting) {
+  TempDir tmp("lock");
+  const json j = {{"kinetri_campaign", 1}, {"name", "lock"}, {"scenes", {(kScenes / "ring.json").string()}},
+                  {"args", {{"max_events", 100}}}};
+  const fs::path spec = write(tmp.path / "spec.json", j.dump());
+  fs::create_directories(tmp.path / "out");
+  const fs::path journal = tmp.path / "out" / "results.rank-0.jsonl";
+  const int fd = ::open(journal.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);  // what a running campaign holds
+  auto r = run_kinetri("campaign " + q(spec) + " --out " + q(tmp.path / "out"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(journal.string() + ": another campaign is writing this journal"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path / "out" / "cases"));
+  ::close(fd);
+  EXPECT_EQ(run_kinetri("campaign " + q(spec) + " --out " + q(tmp.path / "out")).exit_code, 0);
+}
+
 TEST(CampaignCommand, ATornLastRecordIsReportedAndItsCaseRunsAgain) {
   TempDir tmp("torn");
   const json j = {{"kinetri_campaign", 1},
@@ -512,8 +532,12 @@ TEST(CampaignMpi, TwoRanksMergeToTheSingleProcessResults) {
 
   // mpirun refuses root unless told (CI containers run as root); --oversubscribe lets two
   // ranks run on a machine OpenMPI thinks has fewer slots.
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  // Containers often forbid the cross-memory attach OpenMPI uses between ranks on one
+  // machine (process_vm_readv fails with EPERM); the campaign's few small messages do not
+  // need it. A caller's own settings win (setenv's last argument 0).
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  ::setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   const std::string cmd = std::string("'") + KINETRI_MPIEXEC + "' -np 2 --oversubscribe '" + KINETRI_BINARY +
                           "' campaign " + q(spec) + " --out " + q(tmp.path / "mpi") + " --jobs 1 > " +
                           q(tmp.path / "mpi.log") + " 2>&1";
