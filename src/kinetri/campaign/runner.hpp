@@ -25,10 +25,11 @@ struct RunnerOptions {
   std::string host;
 };
 
-/// The summary fields a record copies from the case's summary.json.
+/// The summary fields a record copies from the case's summary.json (a failed run's
+/// "error" becomes the record's "message").
 inline constexpr const char* kSummaryFields[] = {
     "discs", "sim_time", "stop_reason", "events", "event_hash", "collisions_per_second", "events_per_second",
-    "energy", "max_overlap", "contact_edge_violations", "wall_seconds", "error"};
+    "energy", "max_overlap", "contact_edge_violations", "wall_seconds"};
 
 /// Called as each case finishes with its record (case_fields + exit_code, signal, status,
 /// message, summary fields, exec {rank, host, seconds, finished_at}). A non-empty return

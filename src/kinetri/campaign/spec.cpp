@@ -287,6 +287,8 @@ class SpecReader {
 
   bool scene_file(SceneEntry& e, const std::string& path) {
     std::error_code ec;
+    if (std::filesystem::exists(e.file, ec) && !std::filesystem::is_regular_file(e.file, ec))
+      return fail(path, e.file.string() + " is not a regular file");
     if (!std::filesystem::is_regular_file(e.file, ec))
       return fail(path, "no such scene file: " + e.file.string() +
                             (std::filesystem::path(e.path).is_relative() ? " (relative paths are relative to the spec's directory)" : ""));
