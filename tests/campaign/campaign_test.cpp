@@ -358,9 +358,6 @@ TEST(CampaignCommand, ResumesAfterAKillWithoutRedoingFinishedCases) {
     const fs::path s = out / "cases" / rec["id"].get<std::string>() / "summary.json";
     finished[rec["id"]] = {fs::last_write_time(s), read_all(s)};
   }
-  // The case that was running died with the campaign (PR_SET_PDEATHSIG): give an
-  // orphan time to show itself by writing, then check nothing finished was touched.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
   auto r = run_kinetri("campaign " + q(spec) + " --out " + q(out) + " --jobs 1");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -401,6 +398,60 @@ TEST(CampaignCommand, RefusesAJournalAnotherCampaignIsWriting) {
   EXPECT_FALSE(fs::exists(tmp.path / "out" / "cases"));
   ::close(fd);
   EXPECT_EQ(run_kinetri("campaign " + q(spec) + " --out " + q(tmp.path / "out")).exit_code, 0);
+}
+
+/// Live processes whose command line mentions `text` (zombies have none).
+std::vector<pid_t> processes_mentioning(const std::string& text) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmdline = read_all(e.path() / "cmdline");
+    if (cmdline.find(text) != std::string::npos) out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
+pid_t start_campaign(const fs::path& spec, const fs::path& out, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    ::execl(KINETRI_BINARY, "kinetri", "campaign", spec.c_str(), "--out", out.c_str(), "--jobs", "1", nullptr);
+    ::_exit(127);
+  }
+  return pid;
+}
+
+TEST(CampaignCommand, ACaseDiesWithItsCampaign) {
+  TempDir tmp("orphan");
+  // One case that would run for hours.
+  const json j = {{"kinetri_campaign", 1},
+                  {"name", "orphan"},
+                  {"scenes", {(kScenes / "gas-1024.json").string()}},
+                  {"args", {{"max_events", 1000000000000ull}}}};
+  const fs::path spec = write(tmp.path / "spec.json", j.dump());
+  const fs::path out = tmp.path / "out";
+  const pid_t pid = start_campaign(spec, out, tmp.path / "log");
+  ASSERT_GT(pid, 0);
+  std::vector<pid_t> cases;
+  for (int i = 0; i < 60000 && cases.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    cases = processes_mentioning((out / "cases").string());
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_EQ(cases.size(), 1u) << read_all(tmp.path / "log");
+  // Without PR_SET_PDEATHSIG the case would go on for hours; with it, it is gone at once
+  // (ten seconds is only a bound for a loaded machine).
+  bool gone = false;
+  for (int i = 0; i < 1000 && !gone; ++i) {
+    gone = processes_mentioning((out / "cases").string()).empty();
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone) << "the case outlived its campaign";
+  if (!gone) ::kill(cases[0], SIGKILL);
 }
 
 TEST(CampaignCommand, ATornLastRecordIsReportedAndItsCaseRunsAgain) {
