@@ -116,7 +116,8 @@ class SpecReader {
   void check_keys(const json& obj) {
     static const char* const keys[] = {"kinetri_campaign", "name", "description", "scenes", "seeds", "numbers",
                                        "modes", "args", "repeat", "timeout"};
-    for (const auto& [k, v] : obj.items()) {
+    for (const auto& item : obj.items()) {
+      const std::string& k = item.key();  // not a structured binding: clang 14 cannot capture those
       if (std::find_if(std::begin(keys), std::end(keys), [&](const char* s) { return k == s; }) != std::end(keys))
         continue;
       std::string best;
