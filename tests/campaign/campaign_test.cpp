@@ -512,6 +512,8 @@ TEST(CampaignCommand, VerifyCasesRunTheVerifySubcommand) {
   EXPECT_EQ(lines[1]["status"], "error");
   EXPECT_EQ(lines[1]["exit_code"], 2);
   EXPECT_EQ(lines[1]["message"].get<std::string>().rfind("kinetri verify exited with code 2: ", 0), 0u) << lines[1].dump();
+  EXPECT_NE(lines[1]["message"].get<std::string>().find("(this kinetri build has no 'verify' subcommand)"),
+            std::string::npos);
   EXPECT_FALSE(lines[1].contains("event_hash"));
   // error is not complete: a resume runs it again, and keeps the first attempt's files.
   r = run_kinetri("campaign " + q(spec) + " --out " + q(out));

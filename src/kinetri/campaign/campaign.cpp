@@ -126,6 +126,11 @@ int run_campaign(const Options& opt, Comm& comm, std::ostream& out, std::ostream
   std::size_t finished = 0;
   const std::string prefix = size > 1 ? "rank " + std::to_string(rank) + " " : "";
   error = run_cases(spec, mine, ro, [&](const Case& c, json rec) -> std::string {
+    // kinetri's own words for a missing subcommand ("A subcommand is required") do not
+    // name it; the record should, for whoever reads it later.
+    if (rec["status"] == "error" && opt.has_subcommand && !opt.has_subcommand(mode_name(c.mode)))
+      rec["message"] = rec["message"].get<std::string>() + " (this kinetri build has no '" + mode_name(c.mode) +
+                       "' subcommand)";
     if (std::string e = journal->append(rec); !e.empty()) return e;
     ++finished;
     if (!opt.quiet) {
