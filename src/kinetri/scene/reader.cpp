@@ -105,7 +105,9 @@ class Reader {
   }
 
   bool check_keys(const json& obj, const std::string& path, std::initializer_list<const char*> keys) {
-    for (const auto& [k, v] : obj.items()) {
+    // Not a structured binding: clang < 16 cannot capture one in the lambda below.
+    for (const auto& item : obj.items()) {
+      const std::string& k = item.key();
       if (std::find_if(keys.begin(), keys.end(), [&](const char* s) { return k == s; }) != keys.end())
         continue;
       std::string best;
