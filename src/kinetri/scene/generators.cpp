@@ -32,6 +32,7 @@ SceneDisc make_disc(double x, double y, double r, const DiscStyle& s, Rng* rng) 
   d.r = r;
   d.mass = s.mass > 0 ? s.mass : s.density * std::numbers::pi * r * r;
   d.colour = s.colour;
+  d.material = s.material;
   d.w = s.w;
   if (s.speed > 0 && rng) {
     double ux = 0, uy = 0;
@@ -53,8 +54,9 @@ double typical_radius(const Scene& s, double extra) {
 
 std::string run(const RandomGen& g, Scene& scene) {
   Rng rng(g.seed);
-  const double x0 = std::max(g.x0, 0.0), y0 = std::max(g.y0, 0.0);
-  const double x1 = std::min(g.x1, scene.width), y1 = std::min(g.y1, scene.height);
+  const BoxAtZero box = scene.box_at_zero();
+  const double x0 = std::max(g.x0, box.x0), y0 = std::max(g.y0, box.y0);
+  const double x1 = std::min(g.x1, box.x1), y1 = std::min(g.y1, box.y1);
   DiscGrid grid(scene.width, scene.height, typical_radius(scene, 0.5 * (g.rmin + g.rmax)),
                 scene.discs.size() + g.count);
   for (std::uint32_t i = 0; i < scene.discs.size(); ++i)
@@ -87,9 +89,12 @@ std::string run(const RandomGen& g, Scene& scene) {
 std::string run(const GridGen& g, Scene& scene) {
   Rng rng(g.seed);
   for (std::uint64_t row = 0; row < g.rows; ++row)
-    for (std::uint64_t col = 0; col < g.cols; ++col)
+    for (std::uint64_t col = 0; col < g.cols; ++col) {
+      // A single radius draws nothing, so single-radius grids keep their old bits.
+      const double r = g.rmin == g.rmax ? g.rmin : rng.uniform(g.rmin, g.rmax);
       scene.discs.push_back(make_disc(g.ox + static_cast<double>(col) * g.dx,
-                                      g.oy + static_cast<double>(row) * g.dy, g.r, g.style, &rng));
+                                      g.oy + static_cast<double>(row) * g.dy, r, g.style, &rng));
+    }
   return {};
 }
 
@@ -228,8 +233,30 @@ std::uint64_t generator_count(const Generator& g) {
   }, g);
 }
 
+namespace {
+
+void colour_layers(const Layers& layers, Scene& scene, std::size_t first) {
+  const std::size_t n = scene.discs.size() - first;
+  if (layers.bands == 0 || layers.colours.empty() || n == 0) return;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), first);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return scene.discs[a].y < scene.discs[b].y; });
+  for (std::size_t k = 0; k < n; ++k) {
+    // k * bands / n in integers (< 2^64: n <= 10^7 discs, bands <= 10^6): the same bands
+    // on every machine, equal counts +- 1.
+    const auto band = static_cast<std::size_t>(std::uint64_t{k} * layers.bands / n);
+    scene.discs[order[k]].colour = layers.colours[band % layers.colours.size()];
+  }
+}
+
+}  // namespace
+
 std::string run_generator(const Generator& g, Scene& scene) {
-  return std::visit([&](const auto& x) { return run(x, scene); }, g);
+  const std::size_t first = scene.discs.size();
+  std::string msg = std::visit([&](const auto& x) { return run(x, scene); }, g);
+  if (msg.empty()) std::visit([&](const auto& x) { colour_layers(x.style.layers, scene, first); }, g);
+  return msg;
 }
 
 }  // namespace kinetri::scene

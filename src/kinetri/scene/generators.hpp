@@ -1,8 +1,10 @@
-// Scene generators: random (rejection sampling), grid, ring and gas (a lattice fill at a
-// given area fraction with Maxwell velocities). Parameters arrive validated by the reader;
-// generation is deterministic across machines (portable_random.hpp). Each returns an
-// error message (empty on success) and appends its discs; placement never overlaps
-// existing discs for random, while grid, ring and gas overlaps are left to validation.
+// Scene generators: random (rejection sampling), poured (the same, at rest: the seed
+// paper's poured start), grid, ring and gas (a lattice fill at a given area fraction with
+// Maxwell velocities); any of them may colour its discs in horizontal layers. Parameters
+// arrive validated by the reader; generation is deterministic across machines
+// (portable_random.hpp). Each returns an error message (empty on success) and appends its
+// discs; placement never overlaps existing discs for random and poured, while grid, ring
+// and gas overlaps are left to validation.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +16,14 @@
 
 namespace kinetri::scene {
 
+/// Colours by initial height: the generator's discs ranked by y (ties by index) fall in
+/// `bands` bands of equal count (band of rank k: floor(k bands / n)), band b coloured
+/// colours[b % colours.size()].
+struct Layers {
+  std::uint32_t bands = 0;  // 0: no layers
+  std::vector<std::uint32_t> colours;
+};
+
 /// Per-disc properties shared by all generators.
 struct DiscStyle {
   double density = 1;   // kg/m^2, used when mass <= 0
@@ -22,12 +32,15 @@ struct DiscStyle {
   double vx = 0, vy = 0;  // common velocity
   double speed = 0;       // > 0: random direction of this magnitude (replaces v)
   double w = 0;
+  std::uint32_t material = kDefaultMaterial;
+  Layers layers;  // generators only; replaces colour
 };
 
+/// random and poured (poured: the reader refuses v and speed, so the discs start at rest).
 struct RandomGen {
   std::uint64_t count = 0;
   double rmin = 0, rmax = 0;
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // region (clipped to the box by containment)
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // region (clipped to the box at t = 0)
   std::uint64_t seed = 0;
   std::uint64_t max_attempts = 0;
   DiscStyle style;
@@ -35,7 +48,8 @@ struct RandomGen {
 
 struct GridGen {
   std::uint64_t rows = 0, cols = 0;
-  double ox = 0, oy = 0, dx = 0, dy = 0, r = 0;
+  double ox = 0, oy = 0, dx = 0, dy = 0;
+  double rmin = 0, rmax = 0;  // equal: one radius; else each disc's drawn uniformly, row by row
   std::uint64_t seed = 0;
   DiscStyle style;
 };
@@ -60,7 +74,8 @@ using Generator = std::variant<RandomGen, GridGen, RingGen, GasGen>;
 
 std::uint64_t generator_count(const Generator& g);
 
-/// Appends the generator's discs to scene.discs (origins are set by the caller).
+/// Appends the generator's discs to scene.discs (origins are set by the caller), then
+/// colours them in layers if the style asks for it.
 std::string run_generator(const Generator& g, Scene& scene);
 
 /// The chosen lattice of a gas fill (exposed for tests and documentation).

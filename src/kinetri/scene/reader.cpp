@@ -165,8 +165,38 @@ class Reader {
       }
       return d;
     }
+    if (j.is_string()) {
+      // JSON has no NaN or infinity; some writers emit them as strings.
+      std::string t = j.get<std::string>();
+      std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.erase(0, 1);
+      if (t == "nan" || t == "inf" || t == "infinity") {
+        fail(path, "must be a finite number (got the string " + show(j) + "; JSON has no NaN or infinity)");
+        return std::nullopt;
+      }
+    }
     fail(path, std::string("must be a number (got ") + type_name(j) + ")");
     return std::nullopt;
+  }
+
+  /// A finite real in [lo, hi].
+  std::optional<double> in_range(const json& j, const std::string& path, const char* what, double lo, double hi) {
+    auto v = real(j, path);
+    if (v && !(*v >= lo && *v <= hi)) {
+      fail(path, std::string(what) + " must be in [" + num(lo) + ", " + num(hi) + "] (got " + num(*v) + ")");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  /// A finite real >= 0.
+  std::optional<double> non_negative(const json& j, const std::string& path, const char* what) {
+    auto v = real(j, path);
+    if (v && !(*v >= 0)) {
+      fail(path, std::string(what) + " must be >= 0 (got " + num(*v) + ")");
+      return std::nullopt;
+    }
+    return v;
   }
 
   std::optional<double> positive(const json& j, const std::string& path, const char* what) {
@@ -257,8 +287,57 @@ class Reader {
     return true;
   }
 
-  /// density | mass, colour, v, speed, w (shared by discs and generators).
+  /// A reference to a material by name.
+  std::optional<std::uint32_t> material_ref(const json& j, const std::string& path) {
+    auto n = string(j, path);
+    if (!n) return std::nullopt;
+    if (auto i = scene_->material_index(*n)) return i;
+    std::string best, names;
+    std::size_t best_d = 3;
+    for (const SceneMaterial& m : scene_->materials) {
+      const std::size_t d = edit_distance(*n, m.name);
+      if (d < best_d) best_d = d, best = m.name;
+      names += (names.empty() ? "" : ", ") + m.name;
+    }
+    fail(path, "unknown material '" + *n + "'" +
+                   (best.empty() ? "; materials: " + names + " (declare others in \"materials\")"
+                                 : " (did you mean '" + best + "'?)"));
+    return std::nullopt;
+  }
+
+  /// material, density | mass, colour | layers, v, speed, w (shared by discs and
+  /// generators; the callers' key lists decide which of them may appear). A material gives
+  /// the density and colour of discs that do not give their own.
   bool style(const json& obj, const std::string& path, DiscStyle& s, bool allow_speed) {
+    if (obj.contains("material")) {
+      auto m = material_ref(obj["material"], join(path, "material"));
+      if (!m) return false;
+      s.material = *m;
+    }
+    const SceneMaterial& mat = scene_->materials[s.material];
+    s.density = mat.density;
+    if (mat.colour) s.colour = *mat.colour;
+    if (obj.contains("layers")) {
+      const std::string lp = join(path, "layers");
+      if (obj.contains("colour")) return fail(lp, "give colour or layers, not both");
+      const json& L = obj["layers"];
+      if (!is_object(L, lp) || !check_keys(L, lp, {"bands", "colours"})) return false;
+      if (!L.contains("bands")) return fail(join(lp, "bands"), "missing required field (the number of bands)");
+      if (!L.contains("colours"))
+        return fail(join(lp, "colours"), "missing required field (colours, used in turn from the bottom band up)");
+      auto b = uint(L["bands"], join(lp, "bands"), 1, 1'000'000);
+      if (!b) return false;
+      const json& cs = L["colours"];
+      if (!cs.is_array() || cs.empty())
+        return fail(join(lp, "colours"), std::string("must be a non-empty array of colours (got ") +
+                                             (cs.is_array() ? "an empty array" : type_name(cs)) + ")");
+      s.layers.bands = static_cast<std::uint32_t>(*b);
+      for (std::size_t i = 0; i < cs.size(); ++i) {
+        auto c = colour(cs[i], join(lp, "colours") + "[" + std::to_string(i) + "]");
+        if (!c) return false;
+        s.layers.colours.push_back(*c);
+      }
+    }
     if (obj.contains("density") && obj.contains("mass"))
       return fail(join(path, "mass"), "give density or mass, not both");
     if (obj.contains("density")) {
@@ -299,7 +378,7 @@ class Reader {
 
   bool disc(const json& j, const std::string& path, SceneDisc& d) {
     if (!is_object(j, path)) return false;
-    if (!check_keys(j, path, {"x", "y", "r", "density", "mass", "colour", "v", "w"})) return false;
+    if (!check_keys(j, path, {"x", "y", "r", "material", "density", "mass", "colour", "v", "w"})) return false;
     for (const char* k : {"x", "y", "r"})
       if (!j.contains(k)) return fail(join(path, k), "missing required field");
     auto x = real(j["x"], join(path, "x"));
@@ -314,6 +393,7 @@ class Reader {
     if (!(d.mass > 0) || !std::isfinite(d.mass))
       return fail(join(path, "density"), "mass density * pi * r^2 = " + num(d.mass) + " is not positive and finite");
     d.colour = s.colour;
+    d.material = s.material;
     d.vx = s.vx;
     d.vy = s.vy;
     d.w = s.w;
@@ -332,7 +412,7 @@ class Reader {
   std::optional<Generator> generator(const json& g, const std::string& path, const Scene& sc, std::size_t index) {
     if (!is_object(g, path)) return std::nullopt;
     if (!g.contains("type")) {
-      fail(join(path, "type"), "missing required field (random, grid, ring or gas)");
+      fail(join(path, "type"), "missing required field (random, poured, grid, ring or gas)");
       return std::nullopt;
     }
     auto type = string(g["type"], join(path, "type"));
@@ -342,9 +422,18 @@ class Reader {
       return fail(join(path, k), std::string("missing required field for a ") + *type + " generator");
     };
     const std::uint64_t seed = seed_of(g, path, sc.seed, index);
-    if (*type == "random") {
-      if (!check_keys(g, path, {"type", "count", "radius", "region", "seed", "density", "mass", "colour",
-                                "v", "speed", "w", "max_attempts"}) ||
+    if (*type == "random" || *type == "poured") {
+      const bool poured = *type == "poured";
+      for (const char* k : {"v", "speed"})
+        if (poured && g.contains(k)) {
+          fail(join(path, k), "poured discs start at rest (they are dropped); use a random generator to give "
+                              "discs a velocity");
+          return std::nullopt;
+        }
+      if ((poured ? !check_keys(g, path, {"type", "count", "radius", "region", "seed", "material", "density",
+                                          "mass", "colour", "layers", "w", "max_attempts"})
+                  : !check_keys(g, path, {"type", "count", "radius", "region", "seed", "material", "density",
+                                          "mass", "colour", "layers", "v", "speed", "w", "max_attempts"})) ||
           !need("count") || !need("radius"))
         return std::nullopt;
       RandomGen r;
@@ -352,7 +441,8 @@ class Reader {
       if (!c) return std::nullopt;
       r.count = *c;
       if (!radius_range(g["radius"], join(path, "radius"), r.rmin, r.rmax)) return std::nullopt;
-      r.x0 = 0, r.y0 = 0, r.x1 = sc.width, r.y1 = sc.height;
+      const BoxAtZero box = sc.box_at_zero();
+      r.x0 = box.x0, r.y0 = box.y0, r.x1 = box.x1, r.y1 = box.y1;
       if (g.contains("region")) {
         auto v = reals(g["region"], join(path, "region"), 4);
         if (!v) return std::nullopt;
@@ -369,12 +459,12 @@ class Reader {
         r.max_attempts = *m;
       }
       r.seed = seed;
-      if (!style(g, path, r.style, true)) return std::nullopt;
+      if (!style(g, path, r.style, !poured)) return std::nullopt;
       return r;
     }
     if (*type == "grid") {
-      if (!check_keys(g, path, {"type", "rows", "cols", "origin", "spacing", "radius", "seed", "density",
-                                "mass", "colour", "v", "speed", "w"}) ||
+      if (!check_keys(g, path, {"type", "rows", "cols", "origin", "spacing", "radius", "seed", "material",
+                                "density", "mass", "colour", "layers", "v", "speed", "w"}) ||
           !need("rows") || !need("cols") || !need("origin") || !need("spacing") || !need("radius"))
         return std::nullopt;
       GridGen r;
@@ -396,16 +486,14 @@ class Reader {
         fail(join(path, "spacing"), "spacing must be positive (got " + num(r.dx) + ", " + num(r.dy) + ")");
         return std::nullopt;
       }
-      auto rad = positive(g["radius"], join(path, "radius"), "radius");
-      if (!rad) return std::nullopt;
-      r.r = *rad;
+      if (!radius_range(g["radius"], join(path, "radius"), r.rmin, r.rmax)) return std::nullopt;
       r.seed = seed;
       if (!style(g, path, r.style, true)) return std::nullopt;
       return r;
     }
     if (*type == "ring") {
       if (!check_keys(g, path, {"type", "count", "centre", "ring_radius", "radius", "phase", "seed",
-                                "density", "mass", "colour", "v", "speed", "w"}) ||
+                                "material", "density", "mass", "colour", "layers", "v", "speed", "w"}) ||
           !need("count") || !need("centre") || !need("ring_radius") || !need("radius"))
         return std::nullopt;
       RingGen r;
@@ -430,7 +518,7 @@ class Reader {
     }
     if (*type == "gas") {
       if (!check_keys(g, path, {"type", "count", "packing_fraction", "radius", "kT", "speed", "seed",
-                                "density", "mass", "colour", "w"}) ||
+                                "material", "density", "mass", "colour", "layers", "w"}) ||
           !need("count"))
         return std::nullopt;
       GasGen r;
@@ -485,12 +573,161 @@ class Reader {
       if (!style(g, path, r.style, false)) return std::nullopt;
       return r;
     }
-    fail(join(path, "type"), "unknown generator type '" + *type + "' (random, grid, ring or gas)");
+    fail(join(path, "type"), "unknown generator type '" + *type + "' (random, poured, grid, ring or gas)");
     return std::nullopt;
+  }
+
+  bool material_table(const json& j, Scene& sc) {
+    if (!is_object(j, "materials")) return false;
+    for (const auto& item : j.items()) {
+      const std::string& name = item.key();
+      const std::string path = join("materials", name);
+      if (name.empty()) return fail("materials", "a material needs a non-empty name");
+      if (sc.materials.size() >= kMaxMaterials && !sc.material_index(name))
+        return fail(path, "too many materials (at most " + std::to_string(kMaxMaterials) + ")");
+      const json& m = item.value();
+      if (!is_object(m, path) || !check_keys(m, path, {"density", "bulk_density", "thickness", "colour"}))
+        return false;
+      SceneMaterial mat{name, 1, 0, 0, std::nullopt};
+      const bool d = m.contains("density"), b = m.contains("bulk_density"), t = m.contains("thickness");
+      if (d && (b || t))
+        return fail(join(path, b ? "bulk_density" : "thickness"),
+                    "give density (kg/m^2) or bulk_density (kg/m^3) with thickness (m), not both");
+      if (b != t)
+        return fail(join(path, b ? "thickness" : "bulk_density"),
+                    b ? "missing: bulk_density (kg/m^3) needs the discs' thickness (m) to give a mass per area"
+                      : "missing: thickness (m) goes with bulk_density (kg/m^3)");
+      if (d) {
+        auto v = positive(m["density"], join(path, "density"), "density");
+        if (!v) return false;
+        mat.density = *v;
+      }
+      if (b) {
+        auto bv = positive(m["bulk_density"], join(path, "bulk_density"), "bulk_density");
+        auto tv = positive(m["thickness"], join(path, "thickness"), "thickness");
+        if (!bv || !tv) return false;
+        mat.bulk_density = *bv, mat.thickness = *tv, mat.density = *bv * *tv;
+        if (!(mat.density > 0) || !std::isfinite(mat.density))
+          return fail(join(path, "bulk_density"), "bulk_density * thickness = " + num(mat.density) +
+                                                      " kg/m^2 is not positive and finite");
+      }
+      if (m.contains("colour")) {
+        auto c = colour(m["colour"], join(path, "colour"));
+        if (!c) return false;
+        mat.colour = *c;
+      }
+      if (auto i = sc.material_index(name)) sc.materials[*i] = mat;  // default or wall
+      else sc.materials.push_back(mat);
+    }
+    return true;
+  }
+
+  // The full table of laws: the defaults for every pair, then "contacts" pair by pair.
+  bool contact_laws(const json& root, Scene& sc) {
+    const std::size_t n = sc.materials.size();
+    sc.laws.assign(n * n, {sc.restitution, sc.friction, sc.beta0});
+    if (!root.contains("contacts")) return true;
+    const json& cs = root["contacts"];
+    if (!cs.is_array())
+      return fail("contacts", std::string("must be an array of {\"between\": [A, B], ...} (got ") +
+                                  type_name(cs) + ")");
+    std::vector<std::size_t> given(n * n, SIZE_MAX);
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string path = "contacts[" + std::to_string(i) + "]", bp = join(path, "between");
+      const json& c = cs[i];
+      if (!is_object(c, path) || !check_keys(c, path, {"between", "restitution", "friction", "beta0"}))
+        return false;
+      if (!c.contains("between")) return fail(bp, "missing required field: the two materials [A, B]");
+      const json& bt = c["between"];
+      if (!bt.is_array() || bt.size() != 2)
+        return fail(bp, "must be an array of two material names (got " +
+                            (bt.is_array() ? std::to_string(bt.size()) + " elements" : std::string(type_name(bt))) +
+                            ")");
+      auto a = material_ref(bt[0], bp + "[0]");
+      auto b = material_ref(bt[1], bp + "[1]");
+      if (!a || !b) return false;
+      if (given[*a * n + *b] != SIZE_MAX)
+        return fail(bp, "the pair (" + sc.materials[*a].name + ", " + sc.materials[*b].name +
+                            ") is already given by contacts[" + std::to_string(given[*a * n + *b]) + "]");
+      SceneContactLaw law{sc.restitution, sc.friction, sc.beta0};
+      if (c.contains("restitution")) {
+        auto v = in_range(c["restitution"], join(path, "restitution"), "restitution", 0, 1);
+        if (!v) return false;
+        law.e = *v;
+      }
+      if (c.contains("friction")) {
+        auto v = non_negative(c["friction"], join(path, "friction"), "friction coefficient");
+        if (!v) return false;
+        law.mu = *v;
+      }
+      if (c.contains("beta0")) {
+        auto v = in_range(c["beta0"], join(path, "beta0"), "beta0 (tangential restitution)", -1, 1);
+        if (!v) return false;
+        law.beta0 = *v;
+      }
+      sc.laws[*a * n + *b] = sc.laws[*b * n + *a] = law;
+      given[*a * n + *b] = given[*b * n + *a] = i;
+    }
+    return true;
+  }
+
+  bool oscillation(const json& j, const std::string& path, SceneOscillation& o) {
+    if (!is_object(j, path) || !check_keys(j, path, {"amplitude", "frequency", "phase"})) return false;
+    if (!j.contains("amplitude")) return fail(join(path, "amplitude"), "missing required field (metres)");
+    if (!j.contains("frequency")) return fail(join(path, "frequency"), "missing required field (hertz)");
+    auto a = non_negative(j["amplitude"], join(path, "amplitude"), "amplitude");
+    auto f = non_negative(j["frequency"], join(path, "frequency"), "frequency");
+    if (!a || !f) return false;
+    o.amplitude = *a, o.frequency = *f;
+    if (j.contains("phase")) {
+      auto p = real(j["phase"], join(path, "phase"));
+      if (!p) return false;
+      if (std::abs(*p) > 1e3)
+        return fail(join(path, "phase"), "phase (radians) must be within [-1000, 1000] (got " + num(*p) + ")");
+      o.phase = *p;
+    }
+    const double w = 2 * std::numbers::pi * o.frequency;
+    if (!std::isfinite(o.amplitude * w) || !std::isfinite(o.peak_acceleration()))
+      return fail(join(path, "frequency"), "peak velocity A 2 pi f or acceleration A (2 pi f)^2 overflows a double");
+    return true;
+  }
+
+  bool wall_table(const json& j, Scene& sc) {
+    if (!is_object(j, "walls") || !check_keys(j, "walls", {"left", "right", "bottom", "top"})) return false;
+    for (int w = 0; w < 4; ++w) {
+      if (!j.contains(kWallNames[w])) continue;
+      const std::string path = join("walls", kWallNames[w]);
+      const json& o = j[kWallNames[w]];
+      if (!is_object(o, path) || !check_keys(o, path, {"normal", "tangential", "material"})) return false;
+      if (o.contains("normal") && !oscillation(o["normal"], join(path, "normal"), sc.walls[w].normal)) return false;
+      if (o.contains("tangential") && !oscillation(o["tangential"], join(path, "tangential"), sc.walls[w].tangential))
+        return false;
+      if (o.contains("material")) {
+        auto m = material_ref(o["material"], join(path, "material"));
+        if (!m) return false;
+        sc.walls[w].material = *m;
+      }
+    }
+    // Opposite walls must never meet: |A_lo| + |A_hi| < size, exactly (a bound that is
+    // reached when their phases line up).
+    for (const auto& [lo, hi] : {std::pair{kLeft, kRight}, std::pair{kBottom, kTop}}) {
+      const SceneOscillation &a = sc.walls[lo].normal, &b = sc.walls[hi].normal;
+      const double aa = a.active() ? a.amplitude : 0, ab = b.active() ? b.amplitude : 0;
+      const double size = lo == kLeft ? sc.width : sc.height;
+      using number::Rational;
+      if (Rational(aa) + Rational(ab) < Rational(size)) continue;
+      const int worst = aa > ab ? lo : hi;
+      return fail(join(join("walls", kWallNames[worst]), "normal.amplitude"),
+                  std::string("the ") + kWallNames[lo] + " and " + kWallNames[hi] + " walls' normal amplitudes " +
+                      num(aa) + " + " + num(ab) + " m would close the box (" + (lo == kLeft ? "width " : "height ") +
+                      num(size) + " m); they must sum to less");
+    }
+    return true;
   }
 
   Result<Scene> scene(const json& root) {
     Scene sc;
+    scene_ = &sc;
     auto done = [&]() -> Result<Scene> { return error(); };
     if (!root.is_object()) {
       fail("", std::string("a scene must be a JSON object (got ") + type_name(root) + ")");
@@ -507,7 +744,8 @@ class Reader {
       return done();
     }
     if (!check_keys(root, "", {"kinetri_scene", "name", "description", "box", "gravity", "restitution",
-                               "seed", "discs", "generators"}))
+                               "friction", "beta0", "materials", "contacts", "walls", "tc", "seed", "discs",
+                               "generators"}))
       return done();
     for (const char* k : {"name", "description"})
       if (root.contains(k)) {
@@ -547,6 +785,28 @@ class Reader {
         return done();
       }
       sc.restitution = *e;
+    }
+    if (root.contains("friction")) {
+      auto v = non_negative(root["friction"], "friction", "friction coefficient");
+      if (!v) return done();
+      sc.friction = *v;
+    }
+    if (root.contains("beta0")) {
+      auto v = in_range(root["beta0"], "beta0", "beta0 (tangential restitution)", -1, 1);
+      if (!v) return done();
+      sc.beta0 = *v;
+    }
+    if (root.contains("materials") && !material_table(root["materials"], sc)) return done();
+    // No friction, beta0 or contacts: the laws stay empty, every impact frictionless with
+    // e = restitution, exactly as version-1 files meant before materials existed.
+    if ((root.contains("friction") || root.contains("beta0") || root.contains("contacts")) &&
+        !contact_laws(root, sc))
+      return done();
+    if (root.contains("walls") && !wall_table(root["walls"], sc)) return done();
+    if (root.contains("tc")) {
+      auto v = non_negative(root["tc"], "tc", "tc (the TC model's duration, seconds)");
+      if (!v) return done();
+      sc.tc = *v;
     }
     if (root.contains("seed")) {
       auto s = uint(root["seed"], "seed", 0, UINT64_MAX);
@@ -621,6 +881,7 @@ class Reader {
   std::string file_;
   std::optional<std::uint64_t> seed_override_;
   std::optional<SceneError> err_;
+  const Scene* scene_ = nullptr;  // the scene being read (materials for references)
 };
 
 struct DuplicateKey {
@@ -678,15 +939,35 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
   auto err = [&](std::size_t i, const std::string& msg) {
     return SceneError{file, i < sc.origins.size() ? origin_path(sc.origins[i]) : "disc " + std::to_string(i), msg};
   };
+  // The box with every wall at its t = 0 position (displaced by A sin(phase)).
+  const BoxAtZero box = sc.box_at_zero();
+  const bool displaced = box.x0 != 0 || box.y0 != 0 || box.x1 != sc.width || box.y1 != sc.height;
   double rsum = 0;
+  std::size_t largest = 0;
   for (std::size_t i = 0; i < sc.discs.size(); ++i) {
     const auto& d = sc.discs[i];
-    if (!inside_rect(d.x, d.y, d.r, 0, 0, sc.width, sc.height))
-      return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not inside the box [0, " +
-                        num(sc.width) + "] x [0, " + num(sc.height) + "]");
+    if (!inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1))
+      return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not inside the box [" +
+                        num(box.x0) + ", " + num(box.x1) + "] x [" + num(box.y0) + ", " + num(box.y1) + "]" +
+                        (displaced ? " (the walls at t = 0, displaced by their normal oscillations)" : ""));
     rsum += d.r;
+    if (d.r > sc.discs[largest].r) largest = i;
   }
   if (sc.discs.empty()) return true;
+  // Oscillating opposite walls come as close as size - A_lo - A_hi; the largest disc must
+  // fit between them there (exactly), or the walls would crush it.
+  for (const auto& [lo, hi] : {std::pair{kLeft, kRight}, std::pair{kBottom, kTop}}) {
+    const SceneOscillation &a = sc.walls[lo].normal, &b = sc.walls[hi].normal;
+    if (!a.active() && !b.active()) continue;
+    const double aa = a.active() ? a.amplitude : 0, ab = b.active() ? b.amplitude : 0;
+    const double size = lo == kLeft ? sc.width : sc.height;
+    const double r = sc.discs[largest].r;
+    using number::Rational;
+    if (Rational(2) * Rational(r) + Rational(aa) + Rational(ab) < Rational(size)) continue;
+    return err(largest, "disc diameter " + num(2 * r) + " m does not fit between the " + kWallNames[lo] + " and " +
+                            kWallNames[hi] + " walls at their closest (" + num(size) + " m minus amplitudes " +
+                            num(aa) + " + " + num(ab) + " m): the walls would crush it");
+  }
   DiscGrid grid(sc.width, sc.height, rsum / static_cast<double>(sc.discs.size()), sc.discs.size());
   for (std::uint32_t i = 0; i < sc.discs.size(); ++i) {
     const auto& a = sc.discs[i];

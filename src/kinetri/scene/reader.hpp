@@ -1,8 +1,10 @@
 // Reading scene files (format version 1, docs/scene-format.md). The whole file is checked
-// before a Scene is returned: JSON syntax, types, ranges, unknown keys, then the
-// generators run, then every disc is checked exactly for containment and overlap.
+// before a Scene is returned: JSON syntax, types, ranges, unknown keys, materials, impact
+// laws and wall oscillations, then the generators run, then every disc is checked exactly
+// for containment (in the box at t = 0) and overlap.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -17,6 +19,7 @@ namespace kinetri::scene {
 inline constexpr int kSceneFormatVersion = 1;
 inline constexpr std::uint64_t kMaxDiscs = 10'000'000;
 inline constexpr double kMaxAspect = 1e12;
+inline constexpr std::size_t kMaxMaterials = 256;  // laws are a materials^2 table
 
 /// Reads and validates a scene file; errors name the file as given. A seed override
 /// (`kinetri run --seed S`) replaces the scene's seed and every generator's own seed:
@@ -28,8 +31,9 @@ Result<Scene> read_scene(const std::filesystem::path& file,
 Result<Scene> parse_scene(std::string_view text, const std::string& file,
                           std::optional<std::uint64_t> seed_override = std::nullopt);
 
-/// Checks containment and pairwise overlap of scene.discs exactly (grid accelerated).
-/// Returns the first problem, with the JSON paths of the discs involved.
+/// Checks containment of scene.discs in the box at t = 0, that the largest disc fits
+/// between oscillating opposite walls at their closest, and pairwise overlap, all exactly
+/// (grid accelerated). Returns the first problem, with the JSON paths of the discs involved.
 Result<bool> validate_discs(const Scene& scene, const std::string& file);
 
 }  // namespace kinetri::scene
