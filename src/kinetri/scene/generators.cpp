@@ -236,17 +236,17 @@ std::uint64_t generator_count(const Generator& g) {
 namespace {
 
 void colour_layers(const Layers& layers, Scene& scene, std::size_t first) {
-  const std::size_t n = scene.discs.size() - first;
-  if (layers.bands == 0 || layers.colours.empty() || n == 0) return;
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), first);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return scene.discs[a].y < scene.discs[b].y; });
-  for (std::size_t k = 0; k < n; ++k) {
-    // k * bands / n in integers (< 2^64: n <= 10^7 discs, bands <= 10^6): the same bands
-    // on every machine, equal counts +- 1.
-    const auto band = static_cast<std::size_t>(std::uint64_t{k} * layers.bands / n);
-    scene.discs[order[k]].colour = layers.colours[band % layers.colours.size()];
+  if (layers.bands == 0 || layers.colours.empty() || scene.discs.size() == first) return;
+  double lo = scene.discs[first].y, hi = lo;
+  for (std::size_t k = first; k < scene.discs.size(); ++k)
+    lo = std::min(lo, scene.discs[k].y), hi = std::max(hi, scene.discs[k].y);
+  const double nb = static_cast<double>(layers.bands);
+  for (std::size_t k = first; k < scene.discs.size(); ++k) {
+    // Bands of equal height between the lowest and the highest centre; a disc on a
+    // boundary goes up (a grid row stays one colour).
+    const double t = hi > lo ? (scene.discs[k].y - lo) / (hi - lo) : 0;
+    const auto band = static_cast<std::size_t>(std::min(nb - 1, std::floor(nb * t)));
+    scene.discs[k].colour = layers.colours[band % layers.colours.size()];
   }
 }
 

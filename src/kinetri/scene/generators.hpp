@@ -16,9 +16,9 @@
 
 namespace kinetri::scene {
 
-/// Colours by initial height: the generator's discs ranked by y (ties by index) fall in
-/// `bands` bands of equal count (band of rank k: floor(k bands / n)), band b coloured
-/// colours[b % colours.size()].
+/// Colours by initial height: the generator's centres span [ymin, ymax]; band b of
+/// `bands` equal bands (b = floor(bands (y - ymin) / (ymax - ymin)), the top centre in the
+/// last) is coloured colours[b % colours.size()], from the bottom up.
 struct Layers {
   std::uint32_t bands = 0;  // 0: no layers
   std::vector<std::uint32_t> colours;

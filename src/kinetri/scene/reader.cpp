@@ -47,10 +47,40 @@ std::string num(double v) {
   return buf;
 }
 
+// Text from the file, safe inside a one-line message: control characters and bytes that
+// are not UTF-8 become \xNN, and anything longer than `max` bytes is cut (at a character
+// boundary) with "...". Keys, names and parser excerpts all go through here.
+std::string printable(std::string_view t, std::size_t max = 40) {
+  std::string out;
+  auto cont = [&](std::size_t i) { return i < t.size() && (static_cast<unsigned char>(t[i]) & 0xc0) == 0x80; };
+  for (std::size_t i = 0; i < t.size();) {
+    if (out.size() >= max) return out + "...";
+    const auto c = static_cast<unsigned char>(t[i]);
+    // Length of a well-formed UTF-8 sequence starting here (overlongs and surrogates
+    // are not excluded: nlohmann has already refused them in strings and keys).
+    const std::size_t n = c < 0x80 ? 1 : (c >= 0xc2 && c < 0xe0) ? 2 : (c >= 0xe0 && c < 0xf0) ? 3
+                        : (c >= 0xf0 && c < 0xf5) ? 4 : 0;
+    bool ok = n > 0 && i + n <= t.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = cont(i + k);
+    if (ok && !(n == 1 && (c < 0x20 || c == 0x7f))) {
+      out.append(t.substr(i, n));
+      i += n;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+      ++i;
+    }
+  }
+  return out;
+}
+
 std::string show(const json& j) {
-  std::string s = j.is_number_float() ? num(j.get<double>()) : j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
+  return printable(j.is_number_float() ? num(j.get<double>()) : j.dump(), 40);
+}
+
+std::string plural(std::size_t n, const char* what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
 }
 
 const char* type_name(const json& j) {
@@ -68,6 +98,9 @@ const char* type_name(const json& j) {
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
+  // Exact when at most 3 (callers suggest names within 2), else some value > 3: the
+  // distance is at least the difference in length, so a 16 MB key costs nothing.
+  if (std::max(a.size(), b.size()) - std::min(a.size(), b.size()) > 3) return 4;
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -116,13 +149,13 @@ class Reader {
         const std::size_t d = edit_distance(k, s);
         if (d < best_d) best_d = d, best = s;
       }
-      std::string msg = "unknown key '" + k + "'";
+      std::string msg = "unknown key '" + printable(k) + "'";
       if (!best.empty()) msg += " (did you mean '" + best + "'?)";
       else {
         msg += "; known keys:";
         for (const char* s : keys) msg += std::string(" ") + s;
       }
-      return fail(join(path, k), msg);
+      return fail(join(path, printable(k)), msg);
     }
     return true;
   }
@@ -243,7 +276,7 @@ class Reader {
     if (failed()) return std::nullopt;
     if (!j.is_array() || j.size() != n) {
       fail(path, "must be an array of " + std::to_string(n) + " numbers (got " +
-                     (j.is_array() ? std::to_string(j.size()) + " elements" : std::string(type_name(j))) + ")");
+                     (j.is_array() ? plural(j.size(), "element") : std::string(type_name(j))) + ")");
       return std::nullopt;
     }
     std::vector<double> out;
@@ -299,7 +332,7 @@ class Reader {
       if (d < best_d) best_d = d, best = m.name;
       names += (names.empty() ? "" : ", ") + m.name;
     }
-    fail(path, "unknown material '" + *n + "'" +
+    fail(path, "unknown material '" + printable(*n) + "'" +
                    (best.empty() ? "; materials: " + names + " (declare others in \"materials\")"
                                  : " (did you mean '" + best + "'?)"));
     return std::nullopt;
@@ -581,7 +614,7 @@ class Reader {
     if (!is_object(j, "materials")) return false;
     for (const auto& item : j.items()) {
       const std::string& name = item.key();
-      const std::string path = join("materials", name);
+      const std::string path = join("materials", printable(name));
       if (name.empty()) return fail("materials", "a material needs a non-empty name");
       if (sc.materials.size() >= kMaxMaterials && !sc.material_index(name))
         return fail(path, "too many materials (at most " + std::to_string(kMaxMaterials) + ")");
@@ -641,13 +674,13 @@ class Reader {
       const json& bt = c["between"];
       if (!bt.is_array() || bt.size() != 2)
         return fail(bp, "must be an array of two material names (got " +
-                            (bt.is_array() ? std::to_string(bt.size()) + " elements" : std::string(type_name(bt))) +
+                            (bt.is_array() ? plural(bt.size(), "element") : std::string(type_name(bt))) +
                             ")");
       auto a = material_ref(bt[0], bp + "[0]");
       auto b = material_ref(bt[1], bp + "[1]");
       if (!a || !b) return false;
       if (given[*a * n + *b] != SIZE_MAX)
-        return fail(bp, "the pair (" + sc.materials[*a].name + ", " + sc.materials[*b].name +
+        return fail(bp, "the pair (" + printable(sc.materials[*a].name) + ", " + printable(sc.materials[*b].name) +
                             ") is already given by contacts[" + std::to_string(given[*a * n + *b]) + "]");
       SceneContactLaw law{sc.restitution, sc.friction, sc.beta0};
       if (c.contains("restitution")) {
@@ -1001,6 +1034,15 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file,
                           std::optional<std::uint64_t> seed_override) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     return SceneError{file, "", "empty file (expected a JSON object with \"kinetri_scene\": 1)"};
+  // UTF-16 and UTF-32 (with a byte order mark, or ASCII text with NUL bytes between its
+  // characters): say so instead of reporting a syntax error at a strange byte.
+  const std::string_view head = text.substr(0, 4);
+  const bool bom16 = head.starts_with("\xff\xfe") || head.starts_with("\xfe\xff");
+  const bool bom32 = head == std::string_view("\0\0\xfe\xff", 4);
+  if (bom16 || bom32 || head.find('\0') != std::string_view::npos)
+    return SceneError{file, "", std::string("the file is UTF-16 or UTF-32 (") +
+                                    (bom16 || bom32 ? "it starts with a byte order mark" : "it has NUL bytes") +
+                                    "); scene files are UTF-8"};
   json root;
   // nlohmann keeps the last of duplicate keys silently; a scene with two "r" for one disc
   // is a mistake. A SAX wrapper around nlohmann's own DOM builder tracks the keys of
@@ -1009,12 +1051,13 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file,
   try {
     json::sax_parse(text, &sax);
   } catch (const DuplicateKey& d) {
-    return SceneError{file, "", "duplicate key '" + d.key + "' in an object (JSON keeps only one)"};
+    return SceneError{file, "", "duplicate key '" + printable(d.key) + "' in an object (JSON keeps only one)"};
   } catch (const json::parse_error& e) {
     const auto [line, col] = line_col(text, e.byte == 0 ? 0 : e.byte - 1);
     std::string what = e.what();
     // nlohmann's message carries its own position prefix; keep only the explanation.
     if (auto p = what.find(": "); p != std::string::npos) what = what.substr(p + 2);
+    what = printable(what, 200);
     return SceneError{file, "line " + std::to_string(line) + ", column " + std::to_string(col),
                       "invalid JSON: " + what};
   } catch (const json::out_of_range& e) {
@@ -1028,7 +1071,7 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file,
       const auto [line, col] = line_col(text, at);
       where = "line " + std::to_string(line) + ", column " + std::to_string(col);
     }
-    return SceneError{file, where, "number " + lit + " overflows a double (values must be finite)"};
+    return SceneError{file, where, "number " + printable(lit) + " overflows a double (values must be finite)"};
   } catch (const json::exception& e) {
     return SceneError{file, "", std::string("invalid JSON: ") + e.what()};
   }
