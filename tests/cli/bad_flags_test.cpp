@@ -32,13 +32,17 @@ std::string replace_out(std::string s, const std::string& out) {
 const BadFlag kCases[] = {
     {"UnknownFlag", kRing + " --until 0.01 --bogus --out OUT", "--bogus"},
     {"UnknownNumberType", kRing + " --until 0.01 --number nonsense --out OUT", "unknown number type 'nonsense'"},
-    {"NegativeUntil", kRing + " --until -1 --out OUT", "--until must be >= 0"},
-    {"NanUntil", kRing + " --until NaN --max-events 10 --out OUT", "--until must be >= 0 (got nan)"},
+    {"NegativeUntil", kRing + " --until -1 --out OUT", "--until must be a finite time >= 0 in seconds (got -1)"},
+    {"NanUntil", kRing + " --until NaN --max-events 10 --out OUT", "--until must be a finite time >= 0 in seconds (got nan)"},
+    {"NanUntilAlone", kRing + " --until NaN --out OUT", "--until must be a finite time >= 0 in seconds (got nan)"},
+    {"InfiniteUntil", kRing + " --until inf --out OUT", "--until must be a finite time >= 0 in seconds (got inf)"},
+    {"MaxEventsNegative", kRing + " --until 0.01 --max-events -5 --out OUT", "must be a non-negative integer (got '-5')"},
+    {"SeedNegative", kRing + " --until 0.01 --seed -1 --out OUT", "must be a non-negative integer (got '-1')"},
     {"UntilWithoutValue", kRing + " --max-events 10 --out OUT --until", "--until"},
-    {"MaxEventsNotANumber", kRing + " --until 0.01 --max-events abc --out OUT", "--max-events = abc"},
-    {"MaxEventsFraction", kRing + " --until 0.01 --max-events 1.5 --out OUT", "--max-events = 1.5"},
+    {"MaxEventsNotANumber", kRing + " --until 0.01 --max-events abc --out OUT", "must be a non-negative integer (got 'abc')"},
+    {"MaxEventsFraction", kRing + " --until 0.01 --max-events 1.5 --out OUT", "must be a non-negative integer (got '1.5')"},
     {"NoEnd", kRing + " --out OUT", "give --until T or --max-events N"},
-    {"SeedNotANumber", kRing + " --until 0.01 --seed abc --out OUT", "--seed = abc"},
+    {"SeedNotANumber", kRing + " --until 0.01 --seed abc --out OUT", "must be a non-negative integer (got 'abc')"},
     {"MissingSceneArgument", "--until 0.01 --out OUT", "scene is required"},
     {"MissingSceneFile", "/nonexistent/scene.json --until 0.01 --out OUT", "/nonexistent/scene.json: no such file"},
     {"DirectoryAsScene", kSource + "/data' --until 0.01 --out OUT",
@@ -69,7 +73,8 @@ TEST(RunBadFlags, OutPointingAtAFileIsRefusedAndTheFileKept) {
   std::ofstream(file) << "keep me\n";
   const auto r = testing::run_kinetri("run " + kRing + " --max-events 10 --quiet --out '" + file.string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("cannot create directory " + file.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--out " + file.string() + ": not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "") << "refused before simulating";
   EXPECT_TRUE(fs::is_regular_file(file));
   EXPECT_EQ(testing::read_all(file), "keep me\n");
   fs::remove(file);

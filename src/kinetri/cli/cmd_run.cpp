@@ -278,10 +278,15 @@ void add_run(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Simulate a scene; write DIR/summary.json and DIR/final.svg");
   cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
-  cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds (default: no limit)");
-  cmd->add_option("--max-events", opt->max_events, "Stop after this many events");
+  // Unsigned options: CLI11 would wrap "-5" to 2^64 - 5; refuse a sign instead.
+  const CLI::Validator unsigned_integer(
+      [](std::string& s) { return s.find_first_not_of("0123456789") == std::string::npos && !s.empty()
+                                      ? std::string() : "must be a non-negative integer (got '" + s + "')"; },
+      "UINT");
+  auto* until = cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds (default: no limit)");
+  cmd->add_option("--max-events", opt->max_events, "Stop after this many events")->check(unsigned_integer);
   cmd->add_option("--number", opt->number, std::string("Number type: ") + kNumberNames);
-  cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)");
+  cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)")->check(unsigned_integer);
   cmd->add_option("--out", opt->out, "Output directory (default: out)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar and no summary on stdout");
   auto* snaps = cmd->add_option("--snapshots", opt->snapshots,
@@ -290,7 +295,12 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--snapshot-triangulation", opt->snapshot_triangulation,
                 "Draw the triangulation's edges in the snapshots")->needs(snaps);
   cmd->add_option("--fps", opt->fps, "Frames per second of DIR/animation.mp4 (default 25)")->needs(snaps);
-  cmd->callback([opt, &exit_code] {
+  cmd->callback([opt, until, &exit_code] {
+    if (until->count() > 0 && !(std::isfinite(opt->until) && opt->until >= 0)) {
+      std::cerr << "kinetri run: --until must be a finite time >= 0 in seconds (got " << opt->until << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
     if (!std::isfinite(opt->until) && opt->max_events == std::numeric_limits<std::uint64_t>::max()) {
       std::cerr << "kinetri run: give --until T or --max-events N (a run needs an end)\n";
       exit_code = kExitBadInput;
@@ -312,6 +322,22 @@ void add_run(CLI::App& app, int& exit_code) {
       std::cerr << scene.error().format() << "\n";
       exit_code = kExitBadInput;
       return;
+    }
+    if (!with_number_type(opt->number, []<class T>() { return 0; })) {
+      std::cerr << "kinetri run: --number: unknown number type '" << opt->number << "' (known: " << kNumberNames << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    {
+      // The output directory must be usable before hours of simulation go into it.
+      std::error_code ec;
+      std::filesystem::create_directories(opt->out, ec);
+      if (ec || !std::filesystem::is_directory(opt->out)) {
+        std::cerr << "kinetri run: --out " << opt->out << ": not a directory that can be created or written"
+                  << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
+        exit_code = kExitBadInput;
+        return;
+      }
     }
     std::optional<Outcome> outcome;
     try {
