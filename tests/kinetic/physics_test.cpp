@@ -16,8 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 /// A box shaken vertically (floor and ceiling together) with Gamma = A (2 pi f)^2 / g,
 /// frictional inelastic impacts, optionally with the side walls sliding up and down in
 /// opposite directions (the seed's shear).
-EngineConfig shaken_box(int n, double gamma, bool shear, std::uint64_t seed) {
-  EngineConfig c = testing::lattice_gas(n, 1.0, 0.01, 0.03, 0.5, seed, -9.81);
+EngineConfig shaken_box(int n, double gamma, bool shear, std::uint64_t seed, double gy = -9.81) {
+  EngineConfig c = testing::lattice_gas(n, 1.0, 0.01, 0.03, 0.5, seed, gy);
   c.materials = 2;  // 0: discs, 1: walls
   c.laws = {{0.5, 0.5, 0.0}, {0.6, 0.4, 0.0}, {0.6, 0.4, 0.0}, {1.0, 0.0, 0.0}};
   const double f = 5, a = gamma * 9.81 / std::pow(2 * kPi * f, 2);
@@ -117,9 +117,13 @@ TEST(Physics, RestingDiscDoesNotStall) {
 // Energy ledger over a shaken, frictional, inelastic scene: E(0) - E(T) = dissipated -
 // wall work, to 1e-9 relative over 1e5 events; each event's change of E equals the
 // change of the ledger's sums to rounding; dissipation never decreases; both branches
-// of the friction law occur.
-TEST(Physics, EnergyBalanceShakenFrictionalInelastic) {
-  Engine<double> engine(shaken_box(100, 3.0, true, 7));
+// of the friction law occur. Under gravity most impacts of a bed on a shaking floor are
+// TC-elastic rattles (docs/physics.md); the gravity-free box keeps the dissipative
+// branches busy as well.
+class EnergyBalance : public ::testing::TestWithParam<double> {};
+
+TEST_P(EnergyBalance, ShakenFrictionalInelastic) {
+  Engine<double> engine(shaken_box(100, 3.0, true, 7, GetParam()));
   const Ledger<double> l0 = engine.ledger();
   Ledger<double> prev = l0;
   double worst_step = 0;
@@ -150,6 +154,9 @@ TEST(Physics, EnergyBalanceShakenFrictionalInelastic) {
   EXPECT_GT(engine.sticking_impacts(), 0u);
   EXPECT_GT(engine.sliding_impacts(), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Physics, EnergyBalance, ::testing::Values(-9.81, 0.0),
+                         [](const auto& info) { return info.param == 0 ? std::string("NoGravity") : std::string("Gravity"); });
 
 // The kinetic invariants hold with shaking and sliding walls: after every event (at the
 // check time, on exact trajectories) the triangulation is valid and regular, touching
