@@ -31,6 +31,19 @@ int kinetri_fuzz_scene(const std::uint8_t* data, std::size_t size) {
   KINETRI_FUZZ_CHECK(s.restitution >= 0 && s.restitution <= 1, "restitution " << hex(s.restitution));
   KINETRI_FUZZ_CHECK(s.origins.size() == s.discs.size(), "origins " << s.origins.size() << " discs " << s.discs.size());
   KINETRI_FUZZ_CHECK(s.discs.size() <= scene::kMaxDiscs, "too many discs");
+  KINETRI_FUZZ_CHECK(std::isfinite(s.tc) && s.tc >= 0, "tc " << hex(s.tc));
+  const std::size_t materials = std::max<std::size_t>(1, s.materials.size());
+  KINETRI_FUZZ_CHECK(s.laws.empty() || s.laws.size() == materials * materials, "laws " << s.laws.size());
+  for (const auto& l : s.laws)
+    KINETRI_FUZZ_CHECK(l.e >= 0 && l.e <= 1 && l.mu >= 0 && std::isfinite(l.mu) && l.beta0 >= -1 && l.beta0 <= 1,
+                       "law e " << hex(l.e) << " mu " << hex(l.mu) << " beta0 " << hex(l.beta0));
+  for (const auto& w : s.walls)
+    for (const auto* o : {&w.normal, &w.tangential})
+      KINETRI_FUZZ_CHECK(std::isfinite(o->amplitude) && o->amplitude >= 0 && std::isfinite(o->frequency) &&
+                             o->frequency >= 0 && std::isfinite(o->phase),
+                         "wall oscillation");
+  // Discs lie inside the box with the walls where they are at t = 0.
+  const scene::BoxAtZero box = s.box_at_zero();
   double r_max = 0;
   for (std::size_t i = 0; i < s.discs.size(); ++i) {
     const scene::SceneDisc& d = s.discs[i];
@@ -38,7 +51,8 @@ int kinetri_fuzz_scene(const std::uint8_t* data, std::size_t size) {
     KINETRI_FUZZ_CHECK(std::isfinite(d.mass) && d.mass > 0, "disc " << i << " mass " << hex(d.mass));
     KINETRI_FUZZ_CHECK(std::isfinite(d.vx) && std::isfinite(d.vy) && std::isfinite(d.w), "disc " << i << " velocity");
     KINETRI_FUZZ_CHECK(d.colour <= 0xFFFFFFu, "disc " << i << " colour");
-    KINETRI_FUZZ_CHECK(scene::inside_rect(d.x, d.y, d.r, 0, 0, s.width, s.height),
+    KINETRI_FUZZ_CHECK(d.material < materials, "disc " << i << " material " << d.material);
+    KINETRI_FUZZ_CHECK(scene::inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1),
                        "disc " << i << " (" << hex(d.x) << ", " << hex(d.y) << ", " << hex(d.r) << ") outside the box");
     r_max = std::max(r_max, d.r);
   }
