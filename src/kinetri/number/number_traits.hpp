@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <type_traits>
+
+#include <boost/math/constants/constants.hpp>
 
 #include "kinetri/number/sign.hpp"
 #include "kinetri/number/types.hpp"
@@ -46,6 +49,11 @@ struct IeeeTraits {
   static T sqrt(const T& x) { using std::sqrt; return sqrt(x); }
   static T abs(const T& x) { using std::abs; return abs(x); }
   static bool is_finite(const T& x) { using std::isfinite; return isfinite(x); }
+  /// The C library's sin and cos (glibc: within 1-2 ulps for every finite argument,
+  /// with exact argument reduction); pi correctly rounded.
+  static T sin(const T& x) { using std::sin; return sin(x); }
+  static T cos(const T& x) { using std::cos; return cos(x); }
+  static T pi() { return std::numbers::pi_v<T>; }
 };
 
 template <>
@@ -75,6 +83,10 @@ struct NumberTraits<Float128> {
   static Float128 sqrt(const Float128& x) { return boost::multiprecision::sqrt(x); }
   static Float128 abs(const Float128& x) { return boost::multiprecision::abs(x); }
   static bool is_finite(const Float128& x) { return boost::multiprecision::isfinite(x); }
+  /// libquadmath's sinq and cosq; pi correctly rounded (Boost.Math's constant).
+  static Float128 sin(const Float128& x) { return boost::multiprecision::sin(x); }
+  static Float128 cos(const Float128& x) { return boost::multiprecision::cos(x); }
+  static Float128 pi() { return boost::math::constants::pi<Float128>(); }
 };
 
 template <>
@@ -94,6 +106,14 @@ struct NumberTraits<Mpfr> {
   static Mpfr sqrt(const Mpfr& x) { return boost::multiprecision::sqrt(x); }
   static Mpfr abs(const Mpfr& x) { return boost::multiprecision::abs(x); }
   static bool is_finite(const Mpfr& x) { return boost::multiprecision::isfinite(x); }
+  /// MPFR's correctly rounded sin, cos and pi at the current precision.
+  static Mpfr sin(const Mpfr& x) { return boost::multiprecision::sin(x); }
+  static Mpfr cos(const Mpfr& x) { return boost::multiprecision::cos(x); }
+  static Mpfr pi() {
+    Mpfr r;
+    mpfr_const_pi(r.backend().data(), MPFR_RNDN);
+    return r;
+  }
 };
 
 template <>
@@ -133,6 +153,14 @@ struct NumberTraits<Interval> {
   static bool is_finite(const Interval& x) {
     return boost::multiprecision::isfinite(boost::multiprecision::lower(x)) &&
            boost::multiprecision::isfinite(boost::multiprecision::upper(x));
+  }
+  /// MPFI's enclosures of sin, cos and pi at the current precision.
+  static Interval sin(const Interval& x) { return boost::multiprecision::sin(x); }
+  static Interval cos(const Interval& x) { return boost::multiprecision::cos(x); }
+  static Interval pi() {
+    Interval r;
+    mpfi_const_pi(r.backend().data());
+    return r;
   }
 };
 

@@ -1,0 +1,453 @@
+// Certified first wall contact (verify/wall_roots_certified.hpp). MPFI encloses the gap
+// over intervals; every decision is a certain sign of an enclosure, or exact (rationals
+// at t = 0 and for the quadratic part). The search: pieces [a, b] left to right, each
+// accepted when the enclosure of the gap over it has a certain sign or that of its slope
+// does (then the gap is monotone and its signs at a and b, certain point enclosures, tell
+// whether it crosses); a piece that is neither is halved, down to a width the precision
+// resolves. The first piece going from + to - holds the first contact.
+#include "verify/wall_roots_certified.hpp"
+
+#include <mpfi.h>
+#include <mpfr.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "kinetri/polynomial/polynomial.hpp"
+#include "verify/exact_roots.hpp"
+
+namespace kinetri::verify {
+
+namespace {
+
+using number::Interval;
+using number::Mpfr;
+using number::Rational;
+using Kind = CertifiedWallContact::Kind;
+
+/// Sets the MPFR/MPFI precision for the scope and restores the caller's.
+class PrecisionGuard {
+ public:
+  explicit PrecisionGuard(unsigned bits) : mpfr_(Mpfr::default_precision()), mpfi_(Interval::default_precision()) {
+    number::set_mpfr_bits(bits);
+  }
+  ~PrecisionGuard() {
+    Mpfr::default_precision(mpfr_);
+    Interval::default_precision(mpfi_);
+  }
+  PrecisionGuard(const PrecisionGuard&) = delete;
+  PrecisionGuard& operator=(const PrecisionGuard&) = delete;
+
+ private:
+  unsigned mpfr_, mpfi_;
+};
+
+Interval iv(const Rational& q) {
+  Interval r;
+  mpfi_set_q(r.backend().data(), q.backend().data());
+  return r;
+}
+Interval iv(const Mpfr& x) {
+  Interval r;
+  mpfi_set_fr(r.backend().data(), x.backend().data());
+  return r;
+}
+Interval hull(const Mpfr& a, const Mpfr& b) {
+  Interval r;
+  mpfi_interv_fr(r.backend().data(), a.backend().data(), b.backend().data());
+  return r;
+}
+Mpfr left(const Interval& x) {
+  Mpfr r;
+  mpfi_get_left(r.backend().data(), x.backend().data());
+  return r;
+}
+Mpfr right(const Interval& x) {
+  Mpfr r;
+  mpfi_get_right(r.backend().data(), x.backend().data());
+  return r;
+}
+Mpfr mid(const Interval& x) {
+  Mpfr r;
+  mpfi_mid(r.backend().data(), x.backend().data());
+  return r;
+}
+int sign(const Interval& x) { return left(x) > 0 ? 1 : right(x) < 0 ? -1 : 0; }
+/// a intersected with b (both contain the exact value; an empty result would be a bug).
+Interval meet(const Interval& a, const Interval& b) {
+  Interval r;
+  mpfi_intersect(r.backend().data(), a.backend().data(), b.backend().data());
+  if (mpfi_is_empty(r.backend().data())) throw std::logic_error("certified_wall_contact: disjoint enclosures");
+  return r;
+}
+Interval join(const Interval& a, const Interval& b) {
+  Interval r;
+  mpfi_union(r.backend().data(), a.backend().data(), b.backend().data());
+  return r;
+}
+Rational rat(const Mpfr& x) {
+  Rational r;
+  mpfr_get_q(r.backend().data(), x.backend().data());
+  return r;
+}
+Mpfr pow2(long e) {
+  Mpfr r(1);
+  mpfr_mul_2si(r.backend().data(), r.backend().data(), e, MPFR_RNDN);
+  return r;
+}
+
+/// The gap and its derivatives as interval functions of time.
+struct Model {
+  Rational c0, c1, c2, a, w, s, c;
+  Interval ic0, ic1, ic2, two_c2, ia, iw, is, ic, rho_range, arho, awrho, aw, aw2, aw3, aw4, bend_down, bend_up, period;
+
+  explicit Model(const physics::WallGap<Rational>& g)
+      : c0(g.c0), c1(g.c1), c2(g.c2), a(g.amplitude), w(g.omega), s(g.sin_phase), c(g.cos_phase) {
+    ic0 = iv(c0);
+    ic1 = iv(c1);
+    ic2 = iv(c2);
+    two_c2 = iv(Rational(2 * c2));
+    ia = iv(a);
+    iw = iv(w);
+    is = iv(s);
+    ic = iv(c);
+    const Interval rho = boost::multiprecision::sqrt(Interval(is * is + ic * ic));
+    const Mpfr r = right(rho);
+    rho_range = hull(Mpfr(-r), r);
+    arho = ia * rho;
+    aw = ia * iw;
+    aw2 = aw * iw;
+    aw3 = aw2 * iw;
+    aw4 = aw3 * iw;
+    awrho = aw * rho;
+    bend_down = aw2 * rho - two_c2;
+    bend_up = aw2 * rho + two_c2;
+    if (w > 0) period = Interval(2) * number::NumberTraits<Interval>::pi() / iw;
+  }
+
+  Interval sin_term(const Interval& x) const {  // sin(w x + phi)
+    const Interval wx = iw * x;
+    return meet(Interval(boost::multiprecision::sin(wx) * ic + boost::multiprecision::cos(wx) * is), rho_range);
+  }
+  Interval cos_term(const Interval& x) const {  // cos(w x + phi)
+    const Interval wx = iw * x;
+    return meet(Interval(boost::multiprecision::cos(wx) * ic - boost::multiprecision::sin(wx) * is), rho_range);
+  }
+  Interval q_at(const Interval& x) const { return (ic2 * x + ic1) * x + ic0; }
+  /// The range of the quadratic over [xa, xb]: its values at the ends and at the vertex.
+  Interval q_range(const Mpfr& xa, const Mpfr& xb) const {
+    Interval r = join(q_at(iv(xa)), q_at(iv(xb)));
+    if (c2 != 0) {
+      const Rational v = -c1 / (2 * c2);
+      if (rat(xa) < v && v < rat(xb)) r = join(r, iv(Rational(c0 - c1 * c1 / (4 * c2))));
+    }
+    return r;
+  }
+  Interval dq(const Interval& x) const { return two_c2 * x + ic1; }
+  Interval gap_at(const Mpfr& t) const {
+    const Interval x = iv(t);
+    return q_at(x) - ia * sin_term(x);
+  }
+  Interval slope(const Interval& x) const { return dq(x) - aw * cos_term(x); }
+  Interval bend(const Interval& x) const { return two_c2 + aw2 * sin_term(x); }
+  Interval derivative(int k, const Interval& x) const {
+    if (k == 1) return slope(x);
+    if (k == 2) return bend(x);
+    if (k == 3) return aw3 * cos_term(x);
+    return -(aw4 * sin_term(x));
+  }
+  /// Enclosures of the gap and its slope over [xa, xb]: centred forms (mean value theorem
+  /// about the midpoint) intersected with the natural extensions.
+  void piece(const Mpfr& xa, const Mpfr& xb, Interval& gap, Interval& slope_out) const {
+    const Interval x = hull(xa, xb);
+    const Mpfr m = mid(x);
+    const Interval xm = x - iv(m);
+    const Interval im = iv(m);
+    slope_out = meet(slope(x), Interval(slope(im) + bend(x) * xm));
+    const Interval centred = gap_at(m) + slope_out * xm;
+    const Interval natural = q_range(xa, xb) - ia * sin_term(x);
+    gap = meet(centred, natural);
+  }
+};
+
+CertifiedWallContact contact(const Rational& lo, const Rational& hi, long pieces) {
+  CertifiedWallContact r;
+  r.kind = Kind::contact;
+  r.lo = lo;
+  r.hi = hi;
+  r.pieces = pieces;
+  return r;
+}
+CertifiedWallContact none(const Rational& hi, bool never, long pieces) {
+  CertifiedWallContact r;
+  r.kind = Kind::none;
+  r.hi = hi;
+  r.never = never;
+  r.pieces = pieces;
+  return r;
+}
+
+/// A static wall: the exact counterpart of kinetic::wall_contact_time on rationals.
+CertifiedWallContact static_contact(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon,
+                                    unsigned bits) {
+  const Rational c0 = g.omega == 0 ? Rational(g.c0 - g.amplitude * g.sin_phase) : g.c0;
+  const polynomial::Polynomial<Rational> gap{c0, g.c1, g.c2};
+  const Rational zero(0);
+  const auto root = [&](const ExactRoot& r) {
+    const auto [lo, hi] = r.approximate(static_cast<int>(bits));
+    return contact(lo, hi, 0);
+  };
+  const auto never = [&] { return none(horizon.value_or(zero), true, 0); };
+  if (gap.is_zero()) return never();
+  if (c0 > 0) {
+    const std::optional<ExactRoot> r = exact_first_failure(gap, zero, std::nullopt);
+    return r ? root(*r) : never();
+  }
+  if (polynomial::sign_after(gap.derivative(), zero) == Sign::negative) return contact(zero, zero, 0);
+  // Receding or at rest: the first change to negative after the gap turned positive.
+  Sign now = polynomial::sign_after(gap, zero);
+  bool valid = now == Sign::positive;
+  for (const auto& [r, multiplicity] : exact_real_roots(gap)) {
+    if (compare(r, zero) <= 0 || multiplicity % 2 == 0) continue;
+    now = -now;
+    if (!valid) valid = now == Sign::positive;
+    else if (now == Sign::negative) return root(r);
+  }
+  return never();
+}
+
+class Search {
+ public:
+  Search(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon, unsigned bits, long max_pieces)
+      : m_(g), horizon_(horizon), bits_(bits), max_pieces_(max_pieces) {}
+
+  CertifiedWallContact run() {
+    const Rational zero(0);
+    // Exact derivatives at 0.
+    const Rational d[5] = {m_.c0 - m_.a * m_.s, m_.c1 - m_.a * m_.w * m_.c, 2 * m_.c2 + m_.a * m_.w * m_.w * m_.s,
+                           m_.a * m_.w * m_.w * m_.w * m_.c, -m_.a * m_.w * m_.w * m_.w * m_.w * m_.s};
+    Mpfr t(0);
+    int sa;
+    const Mpfr base_width = Mpfr(mid(m_.period) / 16);
+    if (d[0] > 0) {
+      sa = 1;
+    } else {
+      int k = 1;
+      while (k < 4 && d[k] == 0) ++k;  // d[3], d[4] are not both 0 (s, c not both 0)
+      if (d[k] < 0) return contact(zero, zero, pieces_);
+      if (d[0] < 0) {
+        sa = -1;
+      } else {
+        // gap(0) = 0 and the first nonzero derivative positive: while gap^(k) > 0 on
+        // [0, b] the lower derivatives, 0 at 0, are positive on (0, b]: gap > 0 there.
+        Mpfr b = base_width;
+        for (;;) {
+          ++pieces_;
+          if (sign(m_.derivative(k, hull(t, b))) > 0 && sign(m_.gap_at(b)) > 0) break;
+          b = b / 2;
+          if (b < min_width(t)) return undecided(t, b);
+        }
+        t = b;
+        sa = 1;
+      }
+    }
+    armed_ = sa > 0;
+    Mpfr stretch = t;  // the gap has had the sign sa on [stretch, t]
+    Mpfr wd = base_width;
+    for (;;) {
+      if (pieces_ >= max_pieces_) return none(rat(t), false, pieces_);
+      if (horizon_ && !(rat(t) < *horizon_)) return none(rat(t), false, pieces_);
+      if (never(sa, t, stretch)) return none(horizon_.value_or(Rational(0)), true, pieces_);
+      ++pieces_;
+      Mpfr b = t + wd;
+      Interval gb = m_.gap_at(b);
+      if (sign(gb) == 0) {
+        b = t + wd * Mpfr(0.6875);
+        gb = m_.gap_at(b);
+      }
+      const int sb = sign(gb);
+      Interval gap, slope;
+      if (sb != 0) m_.piece(t, b, gap, slope);
+      if (sb == 0 || (sign(gap) == 0 && sign(slope) == 0)) {
+        wd = wd / 2;
+        if (wd < min_width(t)) return undecided(t, Mpfr(t + wd * 2));
+        continue;
+      }
+      // Constant sign, or monotone: the signs at the ends say whether it crosses once.
+      if (sa > 0 && sb < 0) return refine(t, b);
+      if (sb != sa) stretch = b;
+      if (sb > 0) armed_ = true;
+      t = b;
+      sa = sb;
+      if (wd < pow2(40) * (t + 1)) wd = wd * 2;
+    }
+  }
+
+ private:
+  Mpfr min_width(const Mpfr& t) const {
+    return Mpfr((t + mid(m_.period)) * pow2(-static_cast<long>(bits_) * 3 / 4));
+  }
+
+  CertifiedWallContact undecided(const Mpfr& lo, const Mpfr& hi) const {
+    CertifiedWallContact r;
+    r.kind = Kind::undecided;
+    r.lo = rat(lo);
+    r.hi = rat(hi);
+    r.pieces = pieces_;
+    return r;
+  }
+
+  /// Proofs that sign * gap, > 0 at t (for sign -1: not yet armed), keeps its sign forever.
+  bool never(int sgn, const Mpfr& t, const Mpfr& stretch) const {
+    if (sgn < 0 && armed_) return false;
+    const Rational rt = rat(t), fs(sgn);
+    const Rational fc2 = fs * m_.c2, fc1 = fs * m_.c1;
+    const Rational fq = fs * ((m_.c2 * rt + m_.c1) * rt + m_.c0), fdq = fs * (2 * m_.c2 * rt + m_.c1);
+    // Convex (concave) everywhere and rising (falling) here.
+    const Interval bend = sgn > 0 ? m_.bend_down : m_.bend_up;
+    if (sign(bend) < 0 || right(bend) == 0) {
+      const Interval sl = m_.slope(iv(t));
+      if (sgn > 0 ? left(sl) >= 0 : right(sl) <= 0) return true;
+    }
+    // sign q' non-decreasing and above A w rho.
+    if (fc2 >= 0 && fdq > rat(right(m_.awrho))) return true;
+    // The band sign q - A rho > 0 from t on.
+    if (fq > rat(right(m_.arho))) {
+      if (fc2 > 0 && fdq >= 0) return true;
+      if (fc2 == 0 && fc1 >= 0) return true;
+    }
+    if (fc2 > 0 && fs * (m_.c0 - m_.c1 * m_.c1 / (4 * m_.c2)) > rat(right(m_.arho))) return true;
+    // Periodicity: the sign held over a whole period from where sign q is non-decreasing.
+    if (fc2 > 0 || (fc2 == 0 && fc1 >= 0)) {
+      Rational tv(0);
+      if (fc2 > 0) {
+        tv = -m_.c1 / (2 * m_.c2);
+        if (tv < 0) tv = 0;
+      }
+      const Rational t0 = rat(stretch) < tv ? tv : rat(stretch);
+      if (rt - t0 >= rat(right(m_.period))) return true;
+    }
+    return false;
+  }
+
+  /// The root in (lo, hi), where the gap is > 0 at lo, < 0 at hi and strictly decreasing:
+  /// interval Newton steps (the root lies in m - gap(m) / gap'([lo, hi])), bisection when
+  /// they stall, until the enclosure is 2^-(bits - 16) relative or cannot shrink.
+  CertifiedWallContact refine(Mpfr lo, Mpfr hi) {
+    const Mpfr rel = pow2(-static_cast<long>(bits_) + 16);
+    for (int iter = 0; iter < 4 * static_cast<int>(bits_); ++iter) {
+      if (!(hi - lo > rel * hi)) break;
+      ++pieces_;
+      const Interval x = hull(lo, hi);
+      const Mpfr m = mid(x);
+      const Interval gm = m_.gap_at(m);
+      const Interval xm = x - iv(m);
+      const Interval d = meet(m_.slope(x), Interval(m_.slope(iv(m)) + m_.bend(x) * xm));
+      Mpfr nlo = lo, nhi = hi;
+      if (sign(d) < 0) {
+        const Interval y = meet(x, Interval(iv(m) - gm / d));
+        nlo = left(y);
+        nhi = right(y);
+      }
+      if (nhi - nlo > (hi - lo) / 2) {
+        const int sm = sign(gm);
+        if (sm == 0) break;
+        if (sm > 0 && nlo < m) nlo = m;
+        if (sm < 0 && m < nhi) nhi = m;
+      }
+      if (nlo == lo && nhi == hi) break;
+      lo = nlo;
+      hi = nhi;
+    }
+    return contact(rat(lo), rat(hi), pieces_);
+  }
+
+  Model m_;
+  std::optional<Rational> horizon_;
+  unsigned bits_;
+  long max_pieces_;
+  long pieces_ = 0;
+  bool armed_ = false;
+};
+
+void validate(const physics::WallGap<Rational>& g) {
+  if (g.amplitude < 0 || g.omega < 0)
+    throw std::invalid_argument("certified_wall_contact: amplitude and omega must be >= 0");
+}
+
+}  // namespace
+
+CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
+                                            const std::optional<Rational>& horizon, unsigned bits, long max_pieces) {
+  validate(g);
+  PrecisionGuard guard(bits);
+  if (g.amplitude == 0 || g.omega == 0 || (g.sin_phase == 0 && g.cos_phase == 0))
+    return static_contact(g, horizon, bits);
+  return Search(g, horizon, bits, max_pieces).run();
+}
+
+std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t, unsigned bits) {
+  validate(g);
+  PrecisionGuard guard(bits);
+  const Model m(g);
+  const Interval x = iv(t);
+  const Interval v = m.q_at(x) - m.ia * m.sin_term(x);
+  return {rat(left(v)), rat(right(v))};
+}
+
+Rational wall_gap_tolerance(const physics::WallGap<Rational>& g, const Rational& u, const Rational& h) {
+  using boost::multiprecision::abs;
+  const Rational sum = abs(g.c0) + abs(g.c1) * h + abs(g.c2) * h * h +
+                       g.amplitude * (abs(g.sin_phase) + abs(g.cos_phase)) * (g.omega * h + 8);
+  return 64 * u * sum;
+}
+
+namespace {
+std::string show(const Rational& q) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", q.convert_to<double>());
+  return buf;
+}
+physics::WallGap<Rational> lifted(physics::WallGap<Rational> g, const Rational& by) {
+  g.c0 += by;
+  return g;
+}
+}  // namespace
+
+std::string check_wall_search(const physics::WallGap<Rational>& g, const std::optional<Rational>& contact,
+                              const std::optional<Rational>& searched_to, const Rational& u, const Rational& dt,
+                              const Rational& check_horizon, unsigned bits) {
+  using K = CertifiedWallContact::Kind;
+  using boost::multiprecision::abs;
+  const Rational end = contact ? *contact : searched_to ? *searched_to : check_horizon;
+  const Rational stop = (end < check_horizon ? end : check_horizon) + dt;
+  const Rational tau = wall_gap_tolerance(g, u, stop);
+  const Rational g0 = g.c0 - g.amplitude * g.sin_phase, g1 = g.c1 - g.amplitude * g.omega * g.cos_phase;
+  const Rational slope_tau = 64 * u * (abs(g.c1) + 8 * g.amplitude * g.omega * (abs(g.sin_phase) + abs(g.cos_phase)));
+  // Never later. From gap(0) >= 0: gap + tau closing before the answer is a dip deeper
+  // than tau that was missed. From an overlap with a clear slope, the exact answer.
+  if (g0 >= 0 || abs(g1) > slope_tau) {
+    const CertifiedWallContact up = certified_wall_contact(g0 >= 0 ? lifted(g, tau) : g, stop, bits);
+    if (up.kind != K::none && up.hi + dt < end)
+      return std::string(contact ? "contact at " + show(*contact) : "no contact before " + show(end)) + ", but " +
+             (g0 >= 0 ? "gap + tau" : "the gap") + " already closes in [" + show(up.lo) + ", " + show(up.hi) + "]" +
+             (up.kind == K::undecided ? " (graze)" : "");
+  }
+  if (!contact) return "";
+  // Never earlier (the tolerance for times up to the contact): the gap at the contact is
+  // within tau of 0 ...
+  const Rational tau_c = wall_gap_tolerance(g, u, *contact + dt);
+  const auto [glo, ghi] = certified_gap(g, *contact, bits);
+  if (glo > tau_c)
+    return "contact at " + show(*contact) + " where the certified gap is " + show(glo) + " > tau " + show(tau_c);
+  // ... and, from a clearly open start, gap - tau closes no later than the contact.
+  if (g0 > tau_c) {
+    const CertifiedWallContact down = certified_wall_contact(lifted(g, -tau_c), *contact + dt, bits);
+    if (down.kind == K::none || down.lo > *contact + dt)
+      return "contact at " + show(*contact) + ", but gap - tau stays positive until " +
+             (down.kind == K::none ? show(down.hi) : show(down.lo));
+  }
+  return "";
+}
+
+}  // namespace kinetri::verify
