@@ -386,12 +386,14 @@ CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
   return Search(g, horizon, bits, max_pieces).run();
 }
 
-std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t, unsigned bits) {
+std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t, unsigned bits,
+                                            int order) {
   validate(g);
+  if (order < 0 || order > 4) throw std::invalid_argument("certified_gap: order must be 0 .. 4");
   PrecisionGuard guard(bits);
   const Model m(g);
   const Interval x = iv(t);
-  const Interval v = m.q_at(x) - m.ia * m.sin_term(x);
+  const Interval v = order == 0 ? Interval(m.q_at(x) - m.ia * m.sin_term(x)) : m.derivative(order, x);
   return {rat(left(v)), rat(right(v))};
 }
 

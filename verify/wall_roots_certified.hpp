@@ -42,9 +42,10 @@ CertifiedWallContact certified_wall_contact(const physics::WallGap<number::Ratio
                                             const std::optional<number::Rational>& horizon, unsigned bits,
                                             long max_pieces = 200000);
 
-/// An enclosure [lo, hi] of the exact gap at t.
+/// An enclosure [lo, hi] of the exact gap (order 0) or its derivative of that order
+/// (1 .. 4) at t.
 std::pair<number::Rational, number::Rational> certified_gap(const physics::WallGap<number::Rational>& g,
-                                                            const number::Rational& t, unsigned bits);
+                                                            const number::Rational& t, unsigned bits, int order = 0);
 
 /// The gap tolerance the floating search is held to (docs/walls.md, "Tolerance"): 64 u
 /// (|c0| + |c1| h + |c2| h^2 + A (|s| + |c|) (omega h + 8)) for times up to h, at least

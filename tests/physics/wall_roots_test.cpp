@@ -131,6 +131,59 @@ TYPED_TEST(WallRootsTyped, CeilingMissedAndParallelFlight) {
   EXPECT_EQ(stats.evaluations, 1);
 }
 
+TYPED_TEST(WallRootsTyped, PeriodicityProofNeedsAWholePeriod) {
+  using T = TypeParam;
+  // Parallel to the wall inside its reach, the wall moving away for the first half
+  // period: the gap stays open for half a period and closes in the second half. "Never"
+  // may be concluded only after a whole period with the gap open.
+  const double a = 1e-3, w = 300.0;
+  const WallGap<T> g = make_gap<T>(0.5 * a, 0.0, 0.0, a, w, kPi + 0.1);
+  const WallSearch<T> r = search_checked(g, inf<T>());
+  ASSERT_TRUE(r.contact);
+  EXPECT_GT(as_double(*r.contact), (kPi - 0.1) / w);
+  EXPECT_LT(as_double(*r.contact), 2 * kPi / w);
+  // Slightly receding instead (c1 > 0, sign q non-decreasing): the same first contact.
+  const WallSearch<T> rr = search_checked(make_gap<T>(0.5 * a, 1e-4, 0.0, a, w, kPi + 0.1), inf<T>());
+  ASSERT_TRUE(rr.contact);
+  EXPECT_LT(as_double(*rr.contact), 2 * kPi / w);
+  // Out of reach after a whole period (0.2 mm short of the wall's peak): never.
+  const WallSearch<T> out = search_checked(make_gap<T>(1.2 * a, 0.0, 0.0, a, w, kPi + 0.1), inf<T>());
+  EXPECT_FALSE(out.contact);
+}
+
+TYPED_TEST(WallRootsTyped, ErrorBoundsContainTheExactValues) {
+  using T = TypeParam;
+  using Tr = number::NumberTraits<T>;
+  // The rounding argument itself: at random times, up to omega t = 1e12 (where the
+  // rounding of omega t dominates), the computed gap and derivatives are within their
+  // bounds of the certified exact values. Half the cases have a constant quadratic, so
+  // that the sinusoid's error terms are the ones tested.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 200; ++i) {
+    const double w = std::pow(10.0, 4 * u(rng)), phase = 2 * kPi * u(rng);
+    const bool flat = i % 2 == 0;
+    const WallGap<T> g = make_gap<T>(u(rng) - 0.5, flat ? 0.0 : 2 * u(rng) - 1, flat ? 0.0 : 10 * u(rng) - 5,
+                                     flat ? u(rng) : 1e-3 * u(rng), w, phase);
+    const detail::WallModel<T> m(g);
+    const T t(std::pow(10.0, 12 * u(rng) - 4) / w);
+    const detail::WallPoint<T> p = detail::evaluate(m, t);
+    const auto exact = verify::to_rational_gap(g);
+    const Rational rt = Tr::to_rational(t);
+    const auto inside = [&](const T& v, const T& e, int order) {
+      const auto [lo, hi] = verify::certified_gap(exact, rt, 400, order);
+      return Tr::to_rational(T(v - e)) <= lo && hi <= Tr::to_rational(T(v + e));
+    };
+    EXPECT_TRUE(inside(p.g, p.eg, 0)) << i;
+    EXPECT_TRUE(inside(p.d1, p.e1, 1)) << i;
+    for (int k = 2; k <= 4; ++k) {
+      T v, e;
+      detail::higher_derivative(m, p, k, v, e);
+      EXPECT_TRUE(inside(v, e, k)) << i << " order " << k;
+    }
+  }
+}
+
 // --- grazes ---
 
 /// A gap with a local minimum of value eps at t0: c1 and c0 chosen, in T, so that

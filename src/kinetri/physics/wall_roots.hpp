@@ -406,6 +406,7 @@ class WallSearcher {
       const T r = d.order == 1 ? pos_.bend : d.order == 2 ? m_.m3 : d.order == 3 ? m_.m4 : m_.m5;
       if (!(T(0) < r)) return none(inf());  // order 1, convex: rises forever, never closes
       T tn = advance(t, T(d.margin / r * m_.one_down));
+      if (!Tr::is_finite(tn)) return none(std::numeric_limits<T>::max());
       if (!(t < tn)) {
         if (armed) return contact(t);
         tn = neighbour(t, true);
