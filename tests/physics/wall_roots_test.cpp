@@ -8,9 +8,12 @@
 // closes, docs/walls.md).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "kinetri/physics/wall_roots.hpp"
 #include "verify/wall_roots_certified.hpp"
@@ -450,6 +453,24 @@ TYPED_TEST(WallRootsTyped, RefusesBadInput) {
   g.c1 = std::numeric_limits<T>::quiet_NaN();
   EXPECT_THROW(first_wall_contact(g, inf<T>()), std::invalid_argument);
   EXPECT_THROW(first_wall_contact(ok, T(-1)), std::invalid_argument);
+}
+
+TEST(WallRootsCertified, CostPerCall) {
+  // Printed, not asserted: the certified search on the three typical scenes at 256 bits.
+  const std::vector<WallGap<double>> scenes = {make_gap<double>(0.1, 0.0, -kG2, 1e-3, 2 * kPi * 50, 0.3),
+                                               make_gap<double>(1e-3 * std::sin(1.1), 1e-3 * 2 * kPi * 50 * std::cos(1.1) + 0.05,
+                                                                -kG2, 1e-3, 2 * kPi * 50, 1.1),
+                                               make_gap<double>(0.05, -0.3, 0.0, 2e-3, 2 * kPi * 30, 0.7)};
+  for (const auto& g : scenes) {
+    const auto start = std::chrono::steady_clock::now();
+    const int reps = 20;
+    long pieces = 0;
+    for (int i = 0; i < reps; ++i)
+      pieces += verify::certified_wall_contact(verify::to_rational_gap(g), Rational(10), 256).pieces;
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / reps;
+    std::printf("[cost] certified_wall_contact (256 bits): %.3f ms per call, %.1f pieces\n", ms,
+                static_cast<double>(pieces) / reps);
+  }
 }
 
 TEST(WallRootsCertified, AgreesWithTheExactOracleOnStaticWalls) {

@@ -257,7 +257,7 @@ struct WallSide {
   T tv;
   bool band_done = false;
   bool band_forever = false;   // sign * q - A rho > 0 for every t (verified)
-  std::optional<T> band_end;   // sign * q - A rho > 0 at band_end, verified (see band())
+  std::optional<T> band_end;   // sign * q - A rho > 0 at band_end, verified (compute_band)
 };
 
 template <class T>
@@ -295,6 +295,12 @@ T no_wall_contact_before(const WallGap<T>& g);
 /// - gap(0) <= 0 within rounding (touching or overlapping) and approaching (the first
 ///   derivative of the gap, of order 1..4, that T sees with a certain sign is negative,
 ///   or none is certain): 0. Receding: the first closing after the gap reopens.
+/// - Where T cannot tell the gap's sign later on (a near graze, or the gap near zero
+///   while reopening), the gap is taken as closing unless it certainly rises: the answer
+///   is then that point, at which the exact gap is within twice T's error bound of 0.
+/// From an open start the exact gap is > 0 on [0, contact): a reported contact is never
+/// later than the exact first crossing, but by one ulp when the steps fall below T's
+/// resolution (docs/walls.md, "Guarantee").
 /// amplitude == 0, omega == 0 or sin_phase == cos_phase == 0: the static quadratic,
 /// kinetic::wall_contact_time(c0 - A s, c1, c2) (c0 - A s rounded once when omega == 0),
 /// bit for bit. Searches [0, horizon] (horizon >= 0, may be +infinity); a contact found
