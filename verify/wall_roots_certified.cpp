@@ -28,7 +28,8 @@ using Kind = CertifiedWallContact::Kind;
 /// Sets the MPFR/MPFI precision for the scope and restores the caller's.
 class PrecisionGuard {
  public:
-  explicit PrecisionGuard(unsigned bits) : mpfr_(Mpfr::default_precision()), mpfi_(Interval::default_precision()) {
+  explicit PrecisionGuard(unsigned bits)
+      : mpfr_(Mpfr::default_precision()), mpfi_(Interval::default_precision()) {
     number::set_mpfr_bits(bits);
   }
   ~PrecisionGuard() {
@@ -77,7 +78,8 @@ int sign(const Interval& x) { return left(x) > 0 ? 1 : right(x) < 0 ? -1 : 0; }
 Interval meet(const Interval& a, const Interval& b) {
   Interval r;
   mpfi_intersect(r.backend().data(), a.backend().data(), b.backend().data());
-  if (mpfi_is_empty(r.backend().data())) throw std::logic_error("certified_wall_contact: disjoint enclosures");
+  if (mpfi_is_empty(r.backend().data()))
+    throw std::logic_error("certified_wall_contact: disjoint enclosures");
   return r;
 }
 Interval join(const Interval& a, const Interval& b) {
@@ -99,7 +101,8 @@ Mpfr pow2(long e) {
 /// The gap and its derivatives as interval functions of time.
 struct Model {
   Rational c0, c1, c2, a, w, s, c;
-  Interval ic0, ic1, ic2, two_c2, ia, iw, is, ic, rho_range, arho, awrho, aw, aw2, aw3, aw4, bend_down, bend_up, period;
+  Interval ic0, ic1, ic2, two_c2, ia, iw, is, ic, rho_range, arho, awrho, aw, aw2, aw3, aw4, bend_down,
+      bend_up, period;
 
   explicit Model(const physics::WallGap<Rational>& g)
       : c0(g.c0), c1(g.c1), c2(g.c2), a(g.amplitude), w(g.omega), s(g.sin_phase), c(g.cos_phase) {
@@ -127,11 +130,13 @@ struct Model {
 
   Interval sin_term(const Interval& x) const {  // sin(w x + phi)
     const Interval wx = iw * x;
-    return meet(Interval(boost::multiprecision::sin(wx) * ic + boost::multiprecision::cos(wx) * is), rho_range);
+    return meet(Interval(boost::multiprecision::sin(wx) * ic + boost::multiprecision::cos(wx) * is),
+                rho_range);
   }
   Interval cos_term(const Interval& x) const {  // cos(w x + phi)
     const Interval wx = iw * x;
-    return meet(Interval(boost::multiprecision::cos(wx) * ic - boost::multiprecision::sin(wx) * is), rho_range);
+    return meet(Interval(boost::multiprecision::cos(wx) * ic - boost::multiprecision::sin(wx) * is),
+                rho_range);
   }
   Interval q_at(const Interval& x) const { return (ic2 * x + ic1) * x + ic0; }
   /// The range of the quadratic over [xa, xb]: its values at the ends and at the vertex.
@@ -188,8 +193,8 @@ CertifiedWallContact none(const Rational& hi, bool never, long pieces) {
 }
 
 /// A static wall: the exact counterpart of kinetic::wall_contact_time on rationals.
-CertifiedWallContact static_contact(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon,
-                                    unsigned bits) {
+CertifiedWallContact static_contact(const physics::WallGap<Rational>& g,
+                                    const std::optional<Rational>& horizon, unsigned bits) {
   const Rational c0 = g.omega == 0 ? Rational(g.c0 - g.amplitude * g.sin_phase) : g.c0;
   const polynomial::Polynomial<Rational> gap{c0, g.c1, g.c2};
   const Rational zero(0);
@@ -218,14 +223,16 @@ CertifiedWallContact static_contact(const physics::WallGap<Rational>& g, const s
 
 class Search {
  public:
-  Search(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon, unsigned bits, long max_pieces)
+  Search(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon, unsigned bits,
+         long max_pieces)
       : m_(g), horizon_(horizon), bits_(bits), max_pieces_(max_pieces) {}
 
   CertifiedWallContact run() {
     const Rational zero(0);
     // Exact derivatives at 0.
-    const Rational d[5] = {m_.c0 - m_.a * m_.s, m_.c1 - m_.a * m_.w * m_.c, 2 * m_.c2 + m_.a * m_.w * m_.w * m_.s,
-                           m_.a * m_.w * m_.w * m_.w * m_.c, -m_.a * m_.w * m_.w * m_.w * m_.w * m_.s};
+    const Rational d[5] = {m_.c0 - m_.a * m_.s, m_.c1 - m_.a * m_.w * m_.c,
+                           2 * m_.c2 + m_.a * m_.w * m_.w * m_.s, m_.a * m_.w * m_.w * m_.w * m_.c,
+                           -m_.a * m_.w * m_.w * m_.w * m_.w * m_.s};
     Mpfr t(0);
     int sa;
     const Mpfr base_width = Mpfr(mid(m_.period) / 16);
@@ -378,7 +385,8 @@ void validate(const physics::WallGap<Rational>& g) {
 }  // namespace
 
 CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
-                                            const std::optional<Rational>& horizon, unsigned bits, long max_pieces) {
+                                            const std::optional<Rational>& horizon, unsigned bits,
+                                            long max_pieces) {
   validate(g);
   PrecisionGuard guard(bits);
   if (g.amplitude == 0 || g.omega == 0 || (g.sin_phase == 0 && g.cos_phase == 0))
@@ -386,8 +394,8 @@ CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
   return Search(g, horizon, bits, max_pieces).run();
 }
 
-std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t, unsigned bits,
-                                            int order) {
+std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t,
+                                            unsigned bits, int order) {
   validate(g);
   if (order < 0 || order > 4) throw std::invalid_argument("certified_gap: order must be 0 .. 4");
   PrecisionGuard guard(bits);
@@ -417,23 +425,24 @@ physics::WallGap<Rational> lifted(physics::WallGap<Rational> g, const Rational& 
 }  // namespace
 
 std::string check_wall_search(const physics::WallGap<Rational>& g, const std::optional<Rational>& contact,
-                              const std::optional<Rational>& searched_to, const Rational& u, const Rational& dt,
-                              const Rational& check_horizon, unsigned bits) {
+                              const std::optional<Rational>& searched_to, const Rational& u,
+                              const Rational& dt, const Rational& check_horizon, unsigned bits) {
   using K = CertifiedWallContact::Kind;
   using boost::multiprecision::abs;
   const Rational end = contact ? *contact : searched_to ? *searched_to : check_horizon;
   const Rational stop = (end < check_horizon ? end : check_horizon) + dt;
   const Rational tau = wall_gap_tolerance(g, u, stop);
   const Rational g0 = g.c0 - g.amplitude * g.sin_phase, g1 = g.c1 - g.amplitude * g.omega * g.cos_phase;
-  const Rational slope_tau = 64 * u * (abs(g.c1) + 8 * g.amplitude * g.omega * (abs(g.sin_phase) + abs(g.cos_phase)));
+  const Rational slope_tau =
+      64 * u * (abs(g.c1) + 8 * g.amplitude * g.omega * (abs(g.sin_phase) + abs(g.cos_phase)));
   // Never later. From gap(0) >= 0: gap + tau closing before the answer is a dip deeper
   // than tau that was missed. From an overlap with a clear slope, the exact answer.
   if (g0 >= 0 || abs(g1) > slope_tau) {
     const CertifiedWallContact up = certified_wall_contact(g0 >= 0 ? lifted(g, tau) : g, stop, bits);
     if (up.kind != K::none && up.hi + dt < end)
-      return std::string(contact ? "contact at " + show(*contact) : "no contact before " + show(end)) + ", but " +
-             (g0 >= 0 ? "gap + tau" : "the gap") + " already closes in [" + show(up.lo) + ", " + show(up.hi) + "]" +
-             (up.kind == K::undecided ? " (graze)" : "");
+      return std::string(contact ? "contact at " + show(*contact) : "no contact before " + show(end)) +
+             ", but " + (g0 >= 0 ? "gap + tau" : "the gap") + " already closes in [" + show(up.lo) + ", " +
+             show(up.hi) + "]" + (up.kind == K::undecided ? " (graze)" : "");
   }
   if (!contact) return "";
   // Never earlier (the tolerance for times up to the contact): the gap at the contact is
@@ -441,7 +450,8 @@ std::string check_wall_search(const physics::WallGap<Rational>& g, const std::op
   const Rational tau_c = wall_gap_tolerance(g, u, *contact + dt);
   const auto [glo, ghi] = certified_gap(g, *contact, bits);
   if (glo > tau_c)
-    return "contact at " + show(*contact) + " where the certified gap is " + show(glo) + " > tau " + show(tau_c);
+    return "contact at " + show(*contact) + " where the certified gap is " + show(glo) + " > tau " +
+           show(tau_c);
   // ... and, from a clearly open start, gap - tau closes no later than the contact.
   if (g0 > tau_c) {
     const CertifiedWallContact down = certified_wall_contact(lifted(g, -tau_c), *contact + dt, bits);

@@ -45,7 +45,8 @@ CertifiedWallContact certified_wall_contact(const physics::WallGap<number::Ratio
 /// An enclosure [lo, hi] of the exact gap (order 0) or its derivative of that order
 /// (1 .. 4) at t.
 std::pair<number::Rational, number::Rational> certified_gap(const physics::WallGap<number::Rational>& g,
-                                                            const number::Rational& t, unsigned bits, int order = 0);
+                                                            const number::Rational& t, unsigned bits,
+                                                            int order = 0);
 
 /// The gap tolerance the floating search is held to (docs/walls.md, "Tolerance"): 64 u
 /// (|c0| + |c1| h + |c2| h^2 + A (|s| + |c|) (omega h + 8)) for times up to h, at least
@@ -67,9 +68,11 @@ number::Rational wall_gap_tolerance(const physics::WallGap<number::Rational>& g,
 ///   gap(0) > tau, the gap lowered by tau (c0 - tau) has a certified contact or undecided
 ///   graze starting no later than the answer + dt.
 /// The certified searches stop at min(answer or searched_to, check_horizon) + dt.
-std::string check_wall_search(const physics::WallGap<number::Rational>& g, const std::optional<number::Rational>& contact,
+std::string check_wall_search(const physics::WallGap<number::Rational>& g,
+                              const std::optional<number::Rational>& contact,
                               const std::optional<number::Rational>& searched_to, const number::Rational& u,
-                              const number::Rational& dt, const number::Rational& check_horizon, unsigned bits);
+                              const number::Rational& dt, const number::Rational& check_horizon,
+                              unsigned bits);
 
 /// The exact inputs of a floating WallGap (every finite binary float is a rational).
 template <class T>
@@ -94,13 +97,15 @@ std::string check_wall_search(const physics::WallGap<T>& g, const physics::WallS
                               const number::Rational& check_horizon) {
   using Tr = number::NumberTraits<T>;
   const int bits = floating_bits<T>();
-  const number::Rational u = number::Rational(1) / number::Rational(boost::multiprecision::pow(
-                                                       boost::multiprecision::mpz_int(2), static_cast<unsigned>(bits)));
+  const number::Rational u =
+      number::Rational(1) / number::Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2),
+                                                                        static_cast<unsigned>(bits)));
   std::optional<number::Rational> contact, searched_to;
   if (r.contact) contact = Tr::to_rational(*r.contact);
   if (Tr::is_finite(r.searched_to)) searched_to = Tr::to_rational(r.searched_to);
   const number::Rational end = contact ? *contact : searched_to ? *searched_to : check_horizon;
-  const number::Rational tiny = u / number::Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2), 1000u));
+  const number::Rational tiny =
+      u / number::Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2), 1000u));
   const number::Rational dt = 8 * u * end + tiny;
   const unsigned cert_bits = static_cast<unsigned>(bits * 2 + 64 > 256 ? bits * 2 + 64 : 256);
   return check_wall_search(to_rational_gap(g), contact, searched_to, u, dt, check_horizon, cert_bits);

@@ -42,7 +42,8 @@ std::vector<WallGap<double>> scene(Scene which) {
         out.push_back({a * s, a * w * c + 0.05 * u(rng), -kG2, a, w, s, c});
         break;
       case Scene::sideways:  // 1-10 cm from a side wall, 0.05-1 m/s toward it or away
-        out.push_back({0.01 + 0.09 * u(rng), (u(rng) < 0.5 ? -1 : 1) * (0.05 + 0.95 * u(rng)), 0.0, a, w, s, c});
+        out.push_back(
+            {0.01 + 0.09 * u(rng), (u(rng) < 0.5 ? -1 : 1) * (0.05 + 0.95 * u(rng)), 0.0, a, w, s, c});
         break;
     }
   }

@@ -129,8 +129,9 @@ void check_random() {
   const std::string why = verify::check_wall_search(g, r, Rational(2));
   if (!why.empty()) {
     char params[256];
-    std::snprintf(params, sizeof params, " [%s: c0 %.17g c1 %.17g c2 %.17g A %.17g w %.17g phase %.17g t0 %.17g eps %.3g]",
-                  k.family, number::to_double(g.c0), number::to_double(g.c1), number::to_double(g.c2), k.a, k.w,
+    std::snprintf(params, sizeof params,
+                  " [%s: c0 %.17g c1 %.17g c2 %.17g A %.17g w %.17g phase %.17g t0 %.17g eps %.3g]", k.family,
+                  number::to_double(g.c0), number::to_double(g.c1), number::to_double(g.c2), k.a, k.w,
                   k.phase, k.t0, k.eps);
     RC_FAIL(why + params);
   }

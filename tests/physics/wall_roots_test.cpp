@@ -69,7 +69,8 @@ WallSearch<T> search_checked(const WallGap<T>& g, const T& horizon, double check
 /// The midpoint of the certified first contact, which must exist and be decided.
 template <class T>
 double certified_contact(const WallGap<T>& g, double horizon = 10.0) {
-  const verify::CertifiedWallContact c = verify::certified_wall_contact(verify::to_rational_gap(g), Rational(horizon), 320);
+  const verify::CertifiedWallContact c =
+      verify::certified_wall_contact(verify::to_rational_gap(g), Rational(horizon), 320);
   EXPECT_EQ(c.kind, verify::CertifiedWallContact::Kind::contact);
   return Rational((c.lo + c.hi) / 2).convert_to<double>();
 }
@@ -129,7 +130,8 @@ TYPED_TEST(WallRootsTyped, CeilingMissedAndParallelFlight) {
   EXPECT_LT(as_double(*in.contact), 2 * kPi / 300.0);
   // Parallel, out of reach: never (a single closed-form check).
   WallSearchStats stats;
-  const WallSearch<T> out = first_wall_contact(make_gap<T>(2e-3, 0.0, 0.0, 1e-3, 300.0, 0.2), inf<T>(), stats);
+  const WallSearch<T> out =
+      first_wall_contact(make_gap<T>(2e-3, 0.0, 0.0, 1e-3, 300.0, 0.2), inf<T>(), stats);
   EXPECT_FALSE(out.contact);
   EXPECT_EQ(stats.evaluations, 1);
 }
@@ -283,10 +285,12 @@ TYPED_TEST(WallRootsTyped, ExactZeroAtNowDecidedByHigherDerivatives) {
     bool now;
   };
   // gap'' < 0: closing now. gap'' > 0: rising. gap'' = 0: gap''' = A w^3 c decides.
-  for (const Case k : {Case{-1.5, cr, true}, Case{-0.5, cr, false}, Case{-1.0, -cr, true}, Case{-1.0, cr, false}}) {
+  for (const Case k :
+       {Case{-1.5, cr, true}, Case{-0.5, cr, false}, Case{-1.0, -cr, true}, Case{-1.0, cr, false}}) {
     const WallGap<T> g{T(a * s), T(a * w * k.c), T(k.c2), T(a), T(w), T(s), T(k.c)};
     const WallSearch<T> r = search_checked(g, inf<T>());
-    const verify::CertifiedWallContact c = verify::certified_wall_contact(verify::to_rational_gap(g), Rational(10), 256);
+    const verify::CertifiedWallContact c =
+        verify::certified_wall_contact(verify::to_rational_gap(g), Rational(10), 256);
     ASSERT_TRUE(r.contact) << k.c2;
     ASSERT_EQ(c.kind, verify::CertifiedWallContact::Kind::contact);
     EXPECT_EQ(as_double(*r.contact) == 0.0, k.now) << k.c2 << " " << k.c;
@@ -364,7 +368,8 @@ TYPED_TEST(WallRootsTyped, StaticWallIsTheEnginesQuadraticBitForBit) {
     const T c0(i % 7 == 0 ? 0.0 : u(rng)), c1(u(rng)), c2(i % 5 == 0 ? 0.0 : u(rng));
     const T a(std::abs(u(rng))), w(10 * std::abs(u(rng))), s(u(rng)), c(u(rng));
     const std::optional<T> want = kinetic::wall_contact_time(c0, c1, c2);
-    for (const WallGap<T>& g : {WallGap<T>{c0, c1, c2, T(0), w, s, c}, WallGap<T>{c0, c1, c2, a, w, T(0), T(0)}}) {
+    for (const WallGap<T>& g :
+         {WallGap<T>{c0, c1, c2, T(0), w, s, c}, WallGap<T>{c0, c1, c2, a, w, T(0), T(0)}}) {
       const WallSearch<T> r = first_wall_contact(g, inf<T>());
       ASSERT_EQ(r.contact.has_value(), want.has_value());
       if (want) {
@@ -432,7 +437,8 @@ TYPED_TEST(WallRootsTyped, NoContactBeforeIsTheQuadraticsBand) {
   const T tau = no_wall_contact_before(g);
   // c0 - g t^2 / 2 = A at sqrt((0.1 - 1e-3) / 4.905).
   EXPECT_NEAR(as_double(tau), std::sqrt(0.099 / kG2), 1e-6);
-  const verify::CertifiedWallContact c = verify::certified_wall_contact(verify::to_rational_gap(g), Rational(1), 256);
+  const verify::CertifiedWallContact c =
+      verify::certified_wall_contact(verify::to_rational_gap(g), Rational(1), 256);
   ASSERT_EQ(c.kind, verify::CertifiedWallContact::Kind::contact);
   EXPECT_LT(number::NumberTraits<T>::to_rational(tau), c.lo);
   EXPECT_EQ(as_double(no_wall_contact_before(make_gap<T>(0.1, 0.3, 0.0, 1e-3, 100, 0))),
@@ -457,17 +463,19 @@ TYPED_TEST(WallRootsTyped, RefusesBadInput) {
 
 TEST(WallRootsCertified, CostPerCall) {
   // Printed, not asserted: the certified search on the three typical scenes at 256 bits.
-  const std::vector<WallGap<double>> scenes = {make_gap<double>(0.1, 0.0, -kG2, 1e-3, 2 * kPi * 50, 0.3),
-                                               make_gap<double>(1e-3 * std::sin(1.1), 1e-3 * 2 * kPi * 50 * std::cos(1.1) + 0.05,
-                                                                -kG2, 1e-3, 2 * kPi * 50, 1.1),
-                                               make_gap<double>(0.05, -0.3, 0.0, 2e-3, 2 * kPi * 30, 0.7)};
+  const std::vector<WallGap<double>> scenes = {
+      make_gap<double>(0.1, 0.0, -kG2, 1e-3, 2 * kPi * 50, 0.3),
+      make_gap<double>(1e-3 * std::sin(1.1), 1e-3 * 2 * kPi * 50 * std::cos(1.1) + 0.05, -kG2, 1e-3,
+                       2 * kPi * 50, 1.1),
+      make_gap<double>(0.05, -0.3, 0.0, 2e-3, 2 * kPi * 30, 0.7)};
   for (const auto& g : scenes) {
     const auto start = std::chrono::steady_clock::now();
     const int reps = 20;
     long pieces = 0;
     for (int i = 0; i < reps; ++i)
       pieces += verify::certified_wall_contact(verify::to_rational_gap(g), Rational(10), 256).pieces;
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / reps;
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / reps;
     std::printf("[cost] certified_wall_contact (256 bits): %.3f ms per call, %.1f pieces\n", ms,
                 static_cast<double>(pieces) / reps);
   }
@@ -476,8 +484,8 @@ TEST(WallRootsCertified, CostPerCall) {
 TEST(WallRootsCertified, AgreesWithTheExactOracleOnStaticWalls) {
   // amplitude 0 goes to the algebraic oracle: (t - 1)(t - 3) from 2 > 0 at 0... first
   // failure at 1, exactly enclosed.
-  const physics::WallGap<Rational> g{Rational(3), Rational(-4), Rational(1), Rational(0), Rational(5), Rational(0),
-                                     Rational(1)};
+  const physics::WallGap<Rational> g{Rational(3), Rational(-4), Rational(1), Rational(0),
+                                     Rational(5), Rational(0),  Rational(1)};
   const verify::CertifiedWallContact c = verify::certified_wall_contact(g, std::nullopt, 128);
   ASSERT_EQ(c.kind, verify::CertifiedWallContact::Kind::contact);
   EXPECT_LE(c.lo, 1);

@@ -33,7 +33,8 @@ struct WallGap {
 template <class T>
 struct WallSearch {
   std::optional<T> contact;  // time since now of the first contact, if found before searched_to
-  T searched_to;             // the search proved there is no contact in [0, searched_to) (contact: == *contact); +infinity if never
+  T searched_to;             // the search proved there is no contact in [0, searched_to) (contact: ==
+                             // *contact); +infinity if never
 };
 
 /// What a search cost (benchmarks, tests).
