@@ -115,9 +115,9 @@ TEST_P(SeedScene, ImpactLawsInThePapersRange) {
     EXPECT_TRUE(l.mu >= 0.4 && l.mu <= 0.6);
     EXPECT_EQ(l.beta0, 0.0);  // rigid Coulomb (Wang & Mason)
   }
-  EXPECT_EQ(s.tc, 1e-5);
+  EXPECT_EQ(s.tc, 3e-5);  // docs/physics.md: the TC event budget
   const kinetic::EngineConfig c = kinetic::engine_config(s);
-  EXPECT_EQ(c.tc, 1e-5);
+  EXPECT_EQ(c.tc, 3e-5);
   EXPECT_EQ(c.laws[glass * c.materials + kWallMaterial].e, 0.6);
   EXPECT_EQ(c.discs.size(), 1003u);
 }
