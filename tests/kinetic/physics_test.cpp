@@ -206,3 +206,29 @@ TEST(Physics, SlidingWallDoesWorkThroughFriction) {
 
 }  // namespace
 }  // namespace kinetri::kinetic
+
+namespace kinetri::kinetic {
+namespace {
+
+// A disc at rest exactly on the floor under gravity, or one a plastic impact (e = 0)
+// would stop dead there, is a resting contact: refused with a message, not an event
+// cycle.
+TEST(Physics, RestingContactWithAWallIsRefused) {
+  EngineConfig c;
+  c.gy = -9.81;
+  c.laws = {{0.5, 0.0, 0}};
+  c.discs.push_back({0.5, 0.05, 0.05, 1.0});
+  try {
+    Engine<double> e(c);
+    FAIL() << "accepted a disc resting on the floor";
+  } catch (const UnsupportedScene& e) {
+    EXPECT_NE(std::string(e.what()).find("disc 0 starts at rest on the bottom wall"), std::string::npos) << e.what();
+  }
+  c.discs[0].y = 0.05 + 1e-6;  // a little above: it falls and bounces
+  EXPECT_NO_THROW(Engine<double>{c});
+  c.laws = {{0.0, 0.0, 0}};
+  EXPECT_THROW(Engine<double>{c}, UnsupportedScene);
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic

@@ -2,6 +2,7 @@
 // (the CLI converts a validated Scene into this), and what it reports.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,11 @@ struct ContactLaw {
 struct Oscillation {
   double amplitude = 0, frequency = 0, phase = 0;
   bool active() const { return amplitude != 0 && frequency != 0; }
+  /// The displacement at time t in double (for checks and pictures; the engine evaluates
+  /// it in its own number type).
+  double displacement_at(double t) const {
+    return active() ? amplitude * std::sin(2 * 3.14159265358979323846 * frequency * t + phase) : 0.0;
+  }
 };
 
 /// One wall of the box: at rest on its line (x = 0, x = width, y = 0, y = height) and

@@ -26,6 +26,8 @@ using triangulation::HalfEdge;
 using triangulation::kInfinite;
 using triangulation::VertexId;
 
+inline constexpr const char* kWallNames[4] = {"left", "right", "bottom", "top"};
+
 namespace detail {
 template <class T>
 T sin_of(const T& x) {
@@ -74,6 +76,35 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     throw UnsupportedScene(
         "inelastic impacts under gravity with tc = 0: a resting disc would make infinitely many impacts "
         "in finite time (inelastic collapse); give the TC model a duration tc > 0");
+  // A resting contact with a wall (touching, no normal velocity, pushed into it by
+  // gravity) needs a contact force, which event-driven hard discs do not have: the
+  // impact would exchange nothing and recur at the same instant for ever. So would a
+  // disc stopped dead on a floor by e = 0.
+  if (model_.gravity) {
+    for (std::size_t i = 0; i < config.discs.size(); ++i) {
+      const DiscInit& d = config.discs[i];
+      const double off[4] = {config.walls[0].normal.displacement_at(0), config.walls[1].normal.displacement_at(0),
+                             config.walls[2].normal.displacement_at(0), config.walls[3].normal.displacement_at(0)};
+      const bool rest[4] = {
+          d.x - d.r == off[0] && d.vx == 0 && config.gx < 0 && !config.walls[0].normal.active(),
+          d.x + d.r == config.width + off[1] && d.vx == 0 && config.gx > 0 && !config.walls[1].normal.active(),
+          d.y - d.r == off[2] && d.vy == 0 && config.gy < 0 && !config.walls[2].normal.active(),
+          d.y + d.r == config.height + off[3] && d.vy == 0 && config.gy > 0 && !config.walls[3].normal.active()};
+      for (int k = 0; k < 4; ++k)
+        if (rest[k])
+          throw UnsupportedScene("disc " + std::to_string(i) + " starts at rest on the " + kWallNames[k] +
+                                 " wall, pushed into it by gravity: a resting contact, which event-driven hard "
+                                 "discs cannot hold (start it a little above, e.g. 1e-6 m, or give it a velocity)");
+    }
+    for (std::uint32_t k = 0; k < 4; ++k)
+      for (const DiscInit& d : config.discs) {
+        const std::size_t at = static_cast<std::size_t>(d.material) * materials_ + config.walls[k].material;
+        if (!config.laws.empty() && at < config.laws.size() && config.laws[at].e == 0)
+          throw UnsupportedScene(std::string("restitution 0 between a disc and the ") + kWallNames[k] +
+                                 " wall under gravity: a disc stopped dead on a wall stays in a resting contact, "
+                                 "which event-driven hard discs cannot hold; use e > 0");
+      }
+  }
   g_ = {Traits::from_double(config.gx), Traits::from_double(config.gy)};
   width_ = Traits::from_double(config.width);
   height_ = Traits::from_double(config.height);
@@ -232,7 +263,8 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
 
 template <class T>
 T Engine<T>::wall_offset(std::uint32_t k, const T& t) const {
-  if (number::sign_of(amp_[k]) == Sign::zero) return T(0);
+  // An oscillation with A = 0 or f = 0 is no motion, whatever its phase (the scene format's rule).
+  if (number::sign_of(amp_[k]) == Sign::zero || number::sign_of(omega_[k]) == Sign::zero) return T(0);
   return amp_[k] * detail::sin_of(T(omega_[k] * t + phase_[k]));
 }
 
@@ -265,10 +297,8 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
   for (std::uint32_t k = 0; k < 4; ++k) {
     const T toward = k % 2 == 0 ? T(1) : T(-1);  // +offset closes the left/bottom gap
     std::optional<T> t;
-    if (number::sign_of(amp_[k]) == Sign::zero) {
+    if (number::sign_of(amp_[k]) == Sign::zero || number::sign_of(omega_[k]) == Sign::zero) {
       t = wall_contact_time(gaps[k][0], gaps[k][1], gaps[k][2]);
-    } else if (number::sign_of(omega_[k]) == Sign::zero) {
-      t = wall_contact_time(T(gaps[k][0] - toward * wall_offset(k, now_)), gaps[k][1], gaps[k][2]);
     } else {
       const T theta = omega_[k] * now_ + phase_[k];
       const T s = detail::sin_of(theta), c = detail::cos_of(theta);
