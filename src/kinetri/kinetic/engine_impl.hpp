@@ -303,6 +303,14 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
       const T theta = omega_[k] * now_ + phase_[k];
       const T s = detail::sin_of(theta), c = detail::cos_of(theta);
       const physics::WallGap<T> g{gaps[k][0], gaps[k][1], gaps[k][2], amp_[k], omega_[k], toward * s, toward * c};
+      // While the disc's free flight stays beyond the wall's reach A no contact can
+      // happen (a closed form, ~30 ns): recheck then instead of searching now, since
+      // most discs have another event before they get there.
+      const T clear = physics::no_wall_contact_before(g);
+      if (number::sign_of(clear) == Sign::positive) {
+        if (!(clear == std::numeric_limits<T>::infinity()) && (!recheck || clear < *recheck)) recheck = clear;
+        continue;
+      }
       const physics::WallSearch<T> found = physics::first_wall_contact(g, wall_horizon_);
       t = found.contact;
       if (!t && !(found.searched_to == std::numeric_limits<T>::infinity()) && (!recheck || found.searched_to < *recheck))
