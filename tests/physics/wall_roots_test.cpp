@@ -495,3 +495,23 @@ TEST(WallRootsCertified, AgreesWithTheExactOracleOnStaticWalls) {
 
 }  // namespace
 }  // namespace kinetri::physics
+
+namespace kinetri::physics {
+namespace {
+
+// Found by seed-shear at t = 9.42 s: a disc overlapping the rising floor by round-off
+// (gap -3.6e-17 m) and receding at 0.7 m/s. Safe steps crept towards the edge of
+// certainty and the search ran out of steps 1.8e-17 s later, which the engine's clock
+// (t = 9.42) cannot represent: the run stalled. The search must get past the reopening.
+TEST(WallRoots, OverlapByRoundOffRecedingGetsPastTheReopening) {
+  const WallGap<double> g{-0x1.c33199c9ddc0ep-9, 0x1.57f9097ce8dc4p+0, -0x1.39eb851eb851fp+2, 0x1.eb851eb851eb8p-7,
+                          0x1.5fdbbe9bba775p+5,  -0x1.d5fe55879c4e3p-3, 0x1.f255da3cbcafp-1};
+  WallSearchStats stats;
+  const WallSearch<double> r = first_wall_contact(g, 0.0357, stats);
+  EXPECT_LT(stats.steps, 100);
+  EXPECT_TRUE(r.contact || r.searched_to >= 0.0357) << "searched only to " << r.searched_to;
+  EXPECT_EQ(verify::check_wall_search(g, r, Rational(0.5)), "");
+}
+
+}  // namespace
+}  // namespace kinetri::physics

@@ -198,6 +198,7 @@ class Engine {
   mutable std::vector<std::uint64_t> cache_stamp_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
+  bool wall_search_stuck_ = false;  // a moving-wall search could not advance the clock (error_ says where)
 };
 
 extern template class Engine<double>;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ostream>
 #include <limits>
@@ -27,6 +28,17 @@ using triangulation::kInfinite;
 using triangulation::VertexId;
 
 inline constexpr const char* kWallNames[4] = {"left", "right", "bottom", "top"};
+
+namespace detail {
+/// x as a C99 hex float (exact, for reproducers in messages).
+template <class T>
+std::string hexfloat(const T& x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", number::NumberTraits<T>::to_double(x));
+  return buf;
+}
+}  // namespace detail
+using detail::hexfloat;
 
 namespace detail {
 template <class T>
@@ -306,15 +318,26 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
       // While the disc's free flight stays beyond the wall's reach A no contact can
       // happen (a closed form, ~30 ns): recheck then instead of searching now, since
       // most discs have another event before they get there.
+      // (A bound too small to move the clock, now + clear == now, would recheck for ever.)
       const T clear = physics::no_wall_contact_before(g);
-      if (number::sign_of(clear) == Sign::positive) {
+      if (now_ < T(now_ + clear)) {
         if (!(clear == std::numeric_limits<T>::infinity()) && (!recheck || clear < *recheck)) recheck = clear;
         continue;
       }
       const physics::WallSearch<T> found = physics::first_wall_contact(g, wall_horizon_);
       t = found.contact;
-      if (!t && !(found.searched_to == std::numeric_limits<T>::infinity()) && (!recheck || found.searched_to < *recheck))
-        recheck = found.searched_to;
+      if (!t && !(found.searched_to == std::numeric_limits<T>::infinity())) {
+        if (!(now_ < T(now_ + found.searched_to))) {
+          error_ = "the contact search of disc " + std::to_string(i) + " with the " + kWallNames[k] +
+                   " wall made no progress at t = " + std::to_string(Traits::to_double(now_)) + " (gap " +
+                   hexfloat(g.c0) + " + " + hexfloat(g.c1) + " t + " + hexfloat(g.c2) + " t^2 - " + hexfloat(g.amplitude) +
+                   " sin(" + hexfloat(g.omega) + " t + phi), sin phi " + hexfloat(g.sin_phase) + ", cos phi " +
+                   hexfloat(g.cos_phase) + "; searched to " + hexfloat(found.searched_to) + ")";
+          wall_search_stuck_ = true;
+        } else if (!recheck || found.searched_to < *recheck) {
+          recheck = found.searched_to;
+        }
+      }
     }
     if (t && (!best || *t < *best)) {
       best = t;
@@ -504,7 +527,7 @@ template <class T>
 bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
-  while (!queue_.empty() && !(until < queue_.top().time) &&
+  while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
          ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
           (queue_.top().kind == EventKind::disc_wall && queue_.top().data == kWallRecheck))) {
     const Event<T> r = queue_.top();
@@ -514,7 +537,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
     if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
     else schedule_wall(r.slot - wall_slot0_);
   }
-  if (queue_.empty() || until < queue_.top().time) return false;
+  if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
   if (same_time_events_ > 1000 + 100 * motion_.size()) {

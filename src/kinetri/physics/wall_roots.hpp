@@ -377,6 +377,13 @@ class WallSearcher {
           continue;
         }
         const T L = is_open ? T(p.g - p.eg) : T(-p.g - p.eg);
+        // Within twice the error bound of zero, safe steps would only creep towards the
+        // edge of certainty (a Zeno sequence that ran out of steps 1e-17 s after an
+        // overlap by round-off): decide there as near zero instead.
+        if (!(p.eg < L)) {
+          state = State::near;
+          continue;
+        }
         const T D = is_open ? T(p.d1 - p.e1) : T(-p.d1 - p.e1);
         const std::optional<T> h = safe_step(m_, L, D, sd.bend);
         if (!h) return none(inf());  // f convex with f' >= 0: keeps its sign forever
