@@ -232,3 +232,47 @@ TEST(Physics, RestingContactWithAWallIsRefused) {
 
 }  // namespace
 }  // namespace kinetri::kinetic
+
+#include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/scene/reader.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+// The seed's scenes themselves (1003 discs, shaking and sliding walls, friction, TC):
+// the kinetic invariants after every event of a stretch taken once the poured discs
+// have landed on the shaking floor, checked on exact trajectories at the check time;
+// and the clock keeps moving (no stall).
+class SeedSceneInvariants : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SeedSceneInvariants, HoldAfterEveryEventOnTheShakingFloor) {
+  const auto s = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/" + GetParam());
+  ASSERT_TRUE(s) << s.error().format();
+  Engine<double> engine(engine_config(s.value()));
+  ASSERT_EQ(engine.run(0.6, 5'000'000), StopReason::until_reached) << engine.error();  // landed, shaking
+  int checked = 0;
+  double worst_overlap = 0;
+  const StopReason stop = engine.run(1e9, 300, [&](const Engine<double>& en, const Event<double>&) {
+    const double t = en.check_time();
+    ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
+    ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
+    worst_overlap = std::max(worst_overlap, en.current_max_overlap(t));
+    ++checked;
+  });
+  EXPECT_EQ(stop, StopReason::max_events) << engine.error();
+  EXPECT_EQ(checked, 300);
+  EXPECT_LE(worst_overlap, 1e-12);
+  EXPECT_LE(engine.max_overlap(), 1e-12);
+  EXPECT_GT(engine.counts().disc_wall, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Physics, SeedSceneInvariants,
+                         ::testing::Values("seed-vertical.json", "seed-horizontal.json", "seed-shear.json",
+                                           "seed-grid.json"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(5, n.size() - 10);
+                         });
+
+}  // namespace
+}  // namespace kinetri::kinetic
