@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_2.h>
+#include <gmpxx.h>
 
 #include <algorithm>
 #include <unordered_map>
@@ -17,35 +18,28 @@ using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 template <class K>
 using Rt = CGAL::Regular_triangulation_2<K>;
 
-}  // namespace
-
-OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<double>> discs) {
+/// Inserts the weighted points one by one (input order) and reads the edges back.
+OracleTriangulation triangulate(const std::vector<Epeck::Weighted_point_2>& points) {
   using K = Epeck;
-  using Wp = K::Weighted_point_2;
   Rt<K> rt;
   std::unordered_map<Rt<K>::Vertex_handle, std::uint32_t> index;
-  std::vector<Rt<K>::Vertex_handle> handles(discs.size());
-  for (std::uint32_t i = 0; i < discs.size(); ++i) {
-    const K::FT r(discs[i].r);
-    const Wp wp(K::Point_2(discs[i].x, discs[i].y), r * r);
-    handles[i] = rt.insert(wp);
-  }
+  std::vector<Rt<K>::Vertex_handle> handles(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i) handles[i] = rt.insert(points[i]);
   OracleTriangulation out;
   out.dimension = rt.dimension();
   // A hidden point's insert returns the vertex that hides it (or a null handle); map the
   // live vertices back to their input index by comparing weighted points exactly.
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) index[v] = 0xFFFFFFFFu;
-  std::vector<bool> visible(discs.size(), false);
-  for (std::uint32_t i = 0; i < discs.size(); ++i) {
+  std::vector<bool> visible(points.size(), false);
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
     auto v = handles[i];
     if (v == Rt<K>::Vertex_handle() || !index.count(v)) continue;
-    const K::FT r(discs[i].r);
-    if (v->point() == Wp(K::Point_2(discs[i].x, discs[i].y), r * r) && index[v] == 0xFFFFFFFFu) {
+    if (v->point() == points[i] && index[v] == 0xFFFFFFFFu) {
       index[v] = i;
       visible[i] = true;
     }
   }
-  for (std::uint32_t i = 0; i < discs.size(); ++i)
+  for (std::uint32_t i = 0; i < points.size(); ++i)
     if (!visible[i]) out.hidden.push_back(i);
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     auto f = e->first;
@@ -56,6 +50,30 @@ OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<do
   }
   std::sort(out.edges.begin(), out.edges.end());
   return out;
+}
+
+}  // namespace
+
+OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<double>> discs) {
+  std::vector<Epeck::Weighted_point_2> points;
+  points.reserve(discs.size());
+  for (const auto& d : discs) {
+    const Epeck::FT r(d.r);
+    points.emplace_back(Epeck::Point_2(d.x, d.y), r * r);
+  }
+  return triangulate(points);
+}
+
+OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<number::Rational>> discs) {
+  // Epeck's exact number type is GMP's (mpq_class here): built from the mpq exactly.
+  const auto ft = [](const number::Rational& q) { return Epeck::FT(mpq_class(q.backend().data())); };
+  std::vector<Epeck::Weighted_point_2> points;
+  points.reserve(discs.size());
+  for (const auto& d : discs) {
+    const Epeck::FT r = ft(d.r);
+    points.emplace_back(Epeck::Point_2(ft(d.x), ft(d.y)), r * r);
+  }
+  return triangulate(points);
 }
 
 template <class K>

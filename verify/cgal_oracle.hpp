@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinetri/geometry/predicates.hpp"
+#include "kinetri/number/types.hpp"
 
 namespace kinetri::verify {
 
@@ -24,6 +25,9 @@ struct OracleTriangulation {
 /// Regular triangulation by CGAL with an exact kernel (Epeck). Discs are inserted in
 /// input order, one by one, which fixes CGAL's choice among equal-weight duplicates.
 OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<double>> discs);
+/// The same for discs with rational coordinates and radii (the exact positions of the
+/// engine's trajectories at some time): Epeck built from the rationals exactly.
+OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<number::Rational>> discs);
 
 /// Construction time benchmarks: CGAL with the inexact-constructions kernel (Epick) and
 /// the exact one (Epeck), range insertion (spatially sorted). Returns the vertex count.

@@ -13,5 +13,6 @@ inline constexpr int kExitBadInput = 2;
 
 void add_triangulate(CLI::App& app, int& exit_code);
 void add_run(CLI::App& app, int& exit_code);
+void add_verify(CLI::App& app, int& exit_code);
 
 }  // namespace kinetri::cli

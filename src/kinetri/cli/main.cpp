@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   int exit_code = kinetri::cli::kExitOk;
   kinetri::cli::add_triangulate(app, exit_code);
   kinetri::cli::add_run(app, exit_code);
+  kinetri::cli::add_verify(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,75 @@
+#include "kinetri/cli/verify_common.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "kinetri/cli/number_dispatch.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
+#include "verify/shadow_verifier.hpp"
+
+namespace kinetri::cli {
+
+CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
+  CaseResult out;
+  verify::RunSpec spec;
+  spec.until = c.until;
+  spec.max_events = c.max_events;
+  spec.baseline = c.baseline;
+  spec.options.oracle_every = c.oracle_every;
+  spec.options.worst = c.worst;
+  spec.options.command = c.command;
+  try {
+    const kinetic::EngineConfig config = kinetic::engine_config(s);
+    const auto r = with_number_type(c.number, [&]<class T>() { return verify::verify_run<T>(config, spec); });
+    if (!r) {
+      if (c.number == "certified") {
+        out.status = CaseResult::Status::unavailable;
+        out.message =
+            "certified: not available yet (certified mode is being built; it is accepted here as soon as the "
+            "number dispatch knows it)";
+      } else {
+        out.status = CaseResult::Status::unknown_number;
+        out.message = "unknown number type '" + c.number + "' (known: " + kNumberNames + "; certified: not yet)";
+      }
+      return out;
+    }
+    out.report = *r;
+  } catch (const kinetic::UnsupportedScene& e) {
+    out.status = CaseResult::Status::unsupported;
+    out.message = e.what();
+  } catch (const std::invalid_argument& e) {
+    out.status = CaseResult::Status::unsupported;
+    out.message = std::string("cannot verify: ") + e.what();
+  }
+  return out;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string verify_command(const std::string& scene_file, const std::string& number,
+                           const std::optional<std::uint64_t>& seed, double until, std::uint64_t oracle_every) {
+  std::ostringstream cmd;
+  cmd << "kinetri verify " << scene_file << " --number " << number;
+  if (seed) cmd << " --seed " << *seed;
+  if (std::isfinite(until)) cmd << " --until " << until;
+  cmd << " --oracle-every " << oracle_every;
+  return cmd.str();
+}
+
+std::string short_number(double x) {
+  if (x < 0) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", x);
+  return buf;
+}
+
+}  // namespace kinetri::cli

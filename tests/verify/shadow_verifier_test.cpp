@@ -1,0 +1,227 @@
+// The shadow verifier: clean runs report no broken invariant and leave the simulation
+// unchanged; faults planted through EngineInspector (a perturbed root, a predicate
+// decision turned around, two events swapped, a skipped flip) are found and named.
+#include "verify/shadow_verifier.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "kinetic/engine_scenes.hpp"
+#include "kinetri/kinetic/engine_inspector.hpp"
+
+namespace kinetri::verify {
+namespace {
+
+using kinetic::Engine;
+using kinetic::EngineConfig;
+using kinetic::Event;
+using kinetic::EventKind;
+using Insp = kinetic::EngineInspector<double>;
+constexpr double kForever = std::numeric_limits<double>::infinity();
+
+VerifyOptions options(std::uint64_t oracle_every = 250) {
+  VerifyOptions o;
+  o.oracle_every = oracle_every;
+  o.command = "kinetri verify test";
+  return o;
+}
+
+template <class T = double>
+VerifyReport verify(const EngineConfig& c, std::uint64_t events, const FaultHook<T>& hook = {},
+                    std::uint64_t oracle_every = 250) {
+  Engine<T> engine(c);
+  ShadowVerifier<T> v(engine, options(oracle_every));
+  if (hook) v.set_fault_hook(hook);
+  v.run(kForever, events);
+  return v.report();
+}
+
+std::string broken_list(const VerifyReport& r) {
+  std::string s;
+  for (const auto& b : r.broken()) s += b + " ";
+  for (const auto& f : r.worst)
+    if (f.violation) s += "\n  event " + std::to_string(f.event) + " " + f.kind + ": " + f.what;
+  return s;
+}
+
+/// The earliest queued event that is not a recheck, of one of the kinds (any if empty).
+std::optional<Event<double>> earliest_real(const Engine<double>& e, std::initializer_list<EventKind> kinds = {}) {
+  const auto& q = Insp::queue(e);
+  std::optional<Event<double>> best;
+  for (std::uint32_t s = 0; s < q.slots(); ++s) {
+    if (!q.contains(s)) continue;
+    const Event<double>& ev = q.at(s);
+    if (Insp::is_recheck(ev)) continue;
+    if (kinds.size() && std::find(kinds.begin(), kinds.end(), ev.kind) == kinds.end()) continue;
+    if (!best || kinetic::EventQueue<double>::less(ev, *best)) best = ev;
+  }
+  return best;
+}
+
+TEST(ShadowVerifier, CleanGasHoldsEveryInvariantAndChangesNothing) {
+  const EngineConfig c = kinetic::testing::lattice_gas(80, 1.0, 0.01, 0.04, 1.0, 7);
+  Engine<double> plain(c);
+  plain.run(kForever, 3000);
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options());
+  v.run(kForever, 3000);
+  const VerifyReport r = v.report();
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_EQ(engine.event_hash(), plain.event_hash()) << "the verifier changed the simulation";
+  EXPECT_EQ(r.events_checked, 3000u);
+  EXPECT_GT(r.rechecks_checked, 0u);
+  EXPECT_GT(r.predicates.checked, 10000u);
+  EXPECT_GT(r.flip_roots.checked, 100u);
+  EXPECT_GT(r.collision_times.checked, 100u);
+  EXPECT_GT(r.wall_times.checked, 10u);
+  EXPECT_GE(r.oracle_checks, 12u);
+  // Double roots are good to far better than a part in a million.
+  EXPECT_LT(r.flip_roots.max_rel_error, 1e-8);
+  EXPECT_LT(r.collision_times.max_rel_error, 1e-10);
+  EXPECT_LT(r.energy_balance_error, 1e-12);
+}
+
+TEST(ShadowVerifier, CleanGasUnderGravityHoldsEveryInvariant) {
+  // Bounces on the floor: the wall gap turns valid after a contact (after_turning_valid).
+  const EngineConfig c = kinetic::testing::lattice_gas(50, 1.0, 0.01, 0.03, 1.0, 11, -9.81);
+  Engine<double> plain(c);
+  plain.run(kForever, 3000);
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options());
+  v.run(kForever, 3000);
+  const VerifyReport r = v.report();
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_EQ(engine.event_hash(), plain.event_hash());
+  EXPECT_GT(r.wall_times.checked, 100u);
+  EXPECT_LT(r.energy_balance_error, 1e-12);
+}
+
+TEST(ShadowVerifier, AllPairsModeIsVerifiedToo) {
+  EngineConfig c;
+  c.discs.push_back({0.2, 0.5, 0.05, 1.0, 1.0, 0.3});
+  c.discs.push_back({0.8, 0.5, 0.07, 2.0, -0.5, 0.1});
+  c.discs.push_back({0.5, 0.2, 0.04, 1.0, 0.2, 0.9});
+  const VerifyReport r = verify(c, 300);
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_GT(r.collision_times.checked, 20u);
+  EXPECT_EQ(r.flip_roots.checked, 0u);
+}
+
+TEST(ShadowVerifier, LongDoubleAndMpfrRunsAreVerified) {
+  const EngineConfig c = kinetic::testing::lattice_gas(30, 1.0, 0.01, 0.04, 1.0, 3);
+  const VerifyReport rl = verify<long double>(c, 500);
+  EXPECT_TRUE(rl.broken().empty()) << broken_list(rl);
+  number::set_mpfr_bits(200);
+  const VerifyReport rm = verify<number::Mpfr>(c, 300);
+  EXPECT_TRUE(rm.broken().empty()) << broken_list(rm);
+  // More bits, smaller errors: each type's roots are good to about its own precision.
+  const VerifyReport rd = verify<double>(c, 300);
+  EXPECT_LT(rm.collision_times.max_rel_error, 1e-40);
+  EXPECT_LT(rm.collision_times.max_rel_error, rd.collision_times.max_rel_error);
+  EXPECT_LT(rl.collision_times.max_rel_error, 1e-15);
+}
+
+/// The finding for event k, if the report lists one.
+const Finding* finding_at(const VerifyReport& r, std::uint64_t k, bool violation) {
+  for (const Finding& f : r.worst)
+    if (f.event == k && f.violation == violation) return &f;
+  return nullptr;
+}
+
+TEST(ShadowVerifierFaults, PerturbedRootIsMeasuredAndNamed) {
+  const EngineConfig c = kinetic::testing::lattice_gas(60, 1.0, 0.01, 0.04, 1.0, 5);
+  const std::uint64_t k = 400;
+  std::uint32_t slot = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event != k) return;
+    // The next real event moves later by a part in 10^4 of its distance from now.
+    const auto ev = earliest_real(e);
+    ASSERT_TRUE(ev);
+    slot = ev->slot;
+    ASSERT_TRUE(Insp::set_event_time(e, ev->slot, e.now() + (ev->time - e.now()) * (1 + 1e-4)));
+  };
+  const VerifyReport r = verify(c, 1000, hook);
+  const double worst_error = std::max({r.flip_roots.max_rel_error, r.collision_times.max_rel_error,
+                                       r.wall_times.max_rel_error});
+  EXPECT_GT(worst_error, 1e-9);
+  // Named at the event that uses it, the next one.
+  const Finding* f = finding_at(r, k + 1, false);
+  ASSERT_NE(f, nullptr) << "the perturbed root is not among the worst";
+  EXPECT_GT(f->value, 1e-9);
+  EXPECT_NE(f->command.find("--max-events 401"), std::string::npos);
+  (void)slot;
+}
+
+TEST(ShadowVerifierFaults, PredicateDecisionTurnedAroundIsAWrongSign) {
+  const EngineConfig c = kinetic::testing::lattice_gas(60, 1.0, 0.01, 0.04, 1.0, 9);
+  const std::uint64_t k = 300;
+  bool planted = false;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event != k) return;
+    // A valid interior edge (a recheck pending: its certificate is positive) is made to
+    // fail now, as if the power test's sign had come out negative.
+    const auto& q = Insp::queue(e);
+    for (std::uint32_t s = 0; s < q.slots() && !planted; ++s)
+      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0) {
+        Insp::set_event(e, {e.now(), EventKind::flip, s, 0});
+        planted = true;
+      }
+  };
+  const VerifyReport r = verify(c, 600, hook);
+  ASSERT_TRUE(planted);
+  EXPECT_GE(r.predicates.wrong_sign, 1u);
+  EXPECT_NE(finding_at(r, k, true), nullptr) << broken_list(r);
+  EXPECT_FALSE(r.broken().empty());
+}
+
+TEST(ShadowVerifierFaults, SwappedEventsAreAnOrderInversion) {
+  const EngineConfig c = kinetic::testing::lattice_gas(60, 1.0, 0.01, 0.04, 1.0, 13);
+  const std::uint64_t k = 500;
+  bool planted = false;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event != k) return;
+    // The next collision trades times with the next flip after it.
+    const auto first = earliest_real(e, {EventKind::disc_disc});
+    ASSERT_TRUE(first);
+    const auto& q = Insp::queue(e);
+    std::optional<Event<double>> later;
+    for (std::uint32_t s = 0; s < q.slots(); ++s) {
+      if (!q.contains(s) || Insp::is_recheck(q.at(s)) || q.at(s).kind != EventKind::flip) continue;
+      if (!(first->time < q.at(s).time)) continue;
+      if (!later || q.at(s).time < later->time) later = q.at(s);
+    }
+    ASSERT_TRUE(later);
+    planted = Insp::swap_event_times(e, first->slot, later->slot);
+  };
+  const VerifyReport r = verify(c, 800, hook);
+  ASSERT_TRUE(planted);
+  EXPECT_GE(r.order_inversions, 1u) << broken_list(r);
+  bool named = false;
+  for (const Finding& f : r.worst) named = named || (f.violation && f.what.find("order inversion") != std::string::npos);
+  EXPECT_TRUE(named);
+}
+
+TEST(ShadowVerifierFaults, SkippedFlipIsFound) {
+  const EngineConfig c = kinetic::testing::lattice_gas(60, 1.0, 0.01, 0.04, 1.0, 17);
+  const std::uint64_t k = 200;
+  bool planted = false;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event < k || planted) return;
+    const auto flip = earliest_real(e, {EventKind::flip});
+    if (flip) planted = Insp::erase_event(e, flip->slot);
+  };
+  const VerifyReport r = verify(c, 800, hook, 50);
+  ASSERT_TRUE(planted);
+  // The flip's exact time passes while the engine goes on: a missed flip; the edge stays
+  // illegal: the state check finds the triangulation wrong.
+  EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
+  EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
+  bool named = false;
+  for (const Finding& f : r.worst) named = named || (f.violation && f.what.find("missed") != std::string::npos);
+  EXPECT_TRUE(named);
+}
+
+}  // namespace
+}  // namespace kinetri::verify

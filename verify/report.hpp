@@ -1,0 +1,85 @@
+// The shadow verifier's report (`kinetri verify`, out/verify.json): counts of every
+// check, the invariants that broke, and the worst cases with a command reproducing each.
+// Field meanings: docs/verifier.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace kinetri::verify {
+
+/// Roots of one class of certificates (flip and hull, contacts, walls).
+struct RootStats {
+  /// Event times the run used (popped events): |t - exact| / |exact|, an upper bound.
+  std::uint64_t checked = 0;
+  double max_rel_error = 0;
+  /// Every root computed, also those replaced before their time (often far off, where a
+  /// certificate's leading coefficient is rounding noise: not an error that matters).
+  std::uint64_t computed = 0;
+  double max_rel_error_computed = 0;
+  std::uint64_t missed = 0;    // a root (of this class) before the time the engine claimed
+  std::uint64_t spurious = 0;  // an event the engine processed that exactly never happens
+  /// Schedules that differed from the exact one when computed (a root not found, or found
+  /// where there is none); harmless unless the run reaches them (then missed/spurious).
+  std::uint64_t disagreements = 0;
+};
+
+/// One case for the `worst` list.
+struct Finding {
+  std::uint64_t event = 0;  // 1-based index of the event being processed (or the next one)
+  double time = 0;          // the engine's clock
+  std::string kind;         // flip, hull, disc_disc, disc_wall, oracle, ...
+  std::vector<std::uint32_t> discs;
+  std::string what;         // which check, in words
+  double value = 0;         // the error, or the count
+  bool violation = false;   // an invariant broke (else: a root error, for the ranking)
+  std::string command;      // reproduces the run up to this event
+};
+
+struct VerifyReport {
+  std::string scene, number;
+  std::uint64_t discs = 0;
+  std::uint64_t events_checked = 0, rechecks_checked = 0, slots_checked = 0;
+  struct {
+    std::uint64_t checked = 0, wrong_sign = 0;
+  } predicates;
+  RootStats flip_roots, collision_times, wall_times;
+  std::uint64_t wall_moving_unchecked = 0;  // moving-wall contacts not checked (see note)
+  std::string wall_note;
+  std::uint64_t order_inversions = 0;  // exact events the engine let pass (processed a later one first)
+  std::uint64_t exact_ties = 0;        // events exactly simultaneous with the popped one
+  std::uint64_t unscheduled = 0;       // certificates whose discs changed, not rescheduled
+  std::uint64_t oracle_checks = 0, oracle_mismatches = 0;
+  std::uint64_t contact_edge_violations = 0, overlaps = 0;
+  double energy_balance_error = 0;  // max over the checks, exact ledger
+  std::uint64_t kernel_solves = 0;  // slots the algebraic kernel decided (cheap proofs failed)
+  double seconds = 0, baseline_seconds = -1, baseline_events = 0;
+  double sim_time = 0;
+  double max_overlap_engine = 0;  // the engine's own max_overlap (at its collisions)
+  std::string stop_reason, engine_error;
+  std::vector<Finding> worst;
+
+  /// Names of the invariants that broke (empty: none).
+  std::vector<std::string> broken() const;
+  nlohmann::json to_json() const;
+};
+
+/// Keeps the first `limit` violations and the `limit` largest root errors.
+class WorstList {
+ public:
+  explicit WorstList(std::size_t limit = 10) : limit_(limit) {}
+  void add(Finding f);
+  /// Violations in order of occurrence, then errors from the largest.
+  std::vector<Finding> list() const;
+  /// The smallest error that would still enter the list (0 while it is not full).
+  double error_threshold() const;
+
+ private:
+  std::size_t limit_;
+  std::vector<Finding> violations_, errors_;
+};
+
+}  // namespace kinetri::verify

@@ -1,0 +1,710 @@
+// ShadowVerifier<T> member definitions; included by the per-type instantiation files
+// (shadow_verifier_<type>.cpp).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "kinetri/kinetic/engine_inspector.hpp"
+#include "kinetri/polynomial/certificates.hpp"
+#include "verify/shadow_verifier.hpp"
+#include "verify/slot_check.hpp"
+#include "verify/state_checks.hpp"
+
+namespace kinetri::verify {
+
+using kinetic::EventKind;
+using triangulation::HalfEdge;
+using triangulation::kInfinite;
+using triangulation::VertexId;
+
+namespace shadow_detail {
+
+/// A disc on its exact trajectory at the verifier's now.
+struct ExactDisc {
+  Dyadic x, y, vx, vy, r;
+};
+
+/// The shadow schedule's entry of one slot: its exact event (exists, kind, enclosure
+/// [lo, hi] of its time, or only lo for a recheck whose claim held), the components it
+/// came from (for the algebraic kernel, lazily), and the claim that was checked.
+struct Shadow {
+  bool live = false, exists = false, bounded_below = false, passed = false, unverified = false;
+  bool in_order = false;
+  double key = 0;
+  EventKind kind = EventKind::flip;
+  std::uint32_t data = 0;
+  Dyadic lo, hi;
+  std::optional<ExactTime> exact;
+  std::vector<Component> comps;
+  Dyadic at;
+  Claim claim;
+  bool has_error = false;  // the claim's root was checked: its error, for when it is popped
+  double error = 0;
+  int error_class = 0;
+};
+
+inline const char* class_name(int c) { return c == 0 ? "flip/hull" : c == 1 ? "disc_disc" : "disc_wall"; }
+
+}  // namespace shadow_detail
+
+template <class T>
+struct ShadowVerifier<T>::State {
+  using Insp = kinetic::EngineInspector<T>;
+  using Traits = number::NumberTraits<T>;
+  using Shadow = shadow_detail::Shadow;
+  using ExactDisc = shadow_detail::ExactDisc;
+
+  kinetic::Engine<T>& engine;
+  VerifyOptions opt;
+  FaultHook<T> hook;
+  VerifyReport rep;
+  WorstList worst;
+  std::vector<std::uint32_t> log;
+  std::vector<Shadow> shadow;
+  std::set<std::pair<double, std::uint32_t>> order;
+  std::vector<ExactDisc> discs;
+  std::vector<std::uint64_t> disc_stamp;
+  std::uint64_t stamp = 1;
+  T now_t;
+  Dyadic now_d;
+  Dyadic gx_half, gy_half, width_d, height_d;
+  bool static_wall[4] = {true, true, true, true};
+  Dyadic e0, d0, w0;  // the exact ledger at the start
+  std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
+  std::uint64_t last_hooked = 0;
+  bool oracle_due = false;
+  double seconds = 0;
+  std::uint64_t since_oracle = 0;
+
+  State(kinetic::Engine<T>& e, const VerifyOptions& o) : engine(e), opt(o), worst(o.worst) {
+    const std::size_t n = e.size();
+    discs.resize(n);
+    disc_stamp.assign(n, 0);
+    shadow.resize(Insp::queue(e).slots());
+    gx_half = to_dyadic(Insp::gravity(e).x) * Dyadic(0.5);
+    gy_half = to_dyadic(Insp::gravity(e).y) * Dyadic(0.5);
+    width_d = to_dyadic(Insp::width(e));
+    height_d = to_dyadic(Insp::height(e));
+    for (std::uint32_t k = 0; k < 4; ++k) static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
+    if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
+      rep.wall_note =
+          "moving walls: contact times are not algebraic and are not checked (certified interval enclosures "
+          "are the walls branch's verify/wall_roots_certified, not yet available); overlaps with moving walls "
+          "are not checked either";
+    rep.discs = n;
+    rep.number = Traits::name();
+    refresh_now();
+    e0 = exact_energy();
+    d0 = to_dyadic(Insp::dissipated(e));
+    w0 = to_dyadic(Insp::wall_work(e));
+  }
+
+  // --- exact state ---
+  void refresh_now() {
+    now_t = engine.now();
+    now_d = to_dyadic(now_t);
+    ++stamp;
+  }
+  const ExactDisc& disc(VertexId v) {
+    if (disc_stamp[v] == stamp) return discs[v];
+    const kinetic::Motion<T>& m = Insp::motions(engine)[v];
+    const Dyadic dt = now_d - to_dyadic(m.t_ref);
+    const Dyadic vx = to_dyadic(m.vx), vy = to_dyadic(m.vy);
+    const Dyadic dt2 = dt * dt;
+    ExactDisc& d = discs[v];
+    d.x = to_dyadic(m.x) + vx * dt + gx_half * dt2;
+    d.y = to_dyadic(m.y) + vy * dt + gy_half * dt2;
+    d.vx = vx + Dyadic(2.0) * gx_half * dt;
+    d.vy = vy + Dyadic(2.0) * gy_half * dt;
+    d.r = to_dyadic(Insp::radii(engine)[v]);
+    disc_stamp[v] = stamp;
+    return d;
+  }
+  polynomial::MovingDisc<Dyadic> md(VertexId v) {
+    const ExactDisc& d = disc(v);
+    return {d.x, d.y, d.vx, d.vy, d.r};
+  }
+  Dyadic exact_energy() {
+    Dyadic sum(0.0);
+    const auto& m = Insp::masses(engine);
+    const auto& w = Insp::spins(engine);
+    for (VertexId i = 0; i < engine.size(); ++i) {
+      const ExactDisc& d = disc(i);
+      const Dyadic mi = to_dyadic(m[i]), wi = to_dyadic(w[i]);
+      sum = sum + mi * (Dyadic(0.5) * (d.vx * d.vx + d.vy * d.vy) + Dyadic(0.25) * d.r * d.r * wi * wi) -
+            mi * Dyadic(2.0) * (gx_half * d.x + gy_half * d.y);
+    }
+    return sum;
+  }
+
+  // --- findings ---
+  std::string command(std::uint64_t index) const {
+    return opt.command + " --max-events " + std::to_string(index);
+  }
+  void find(const std::string& kind, std::vector<std::uint32_t> who, const std::string& what, double value,
+            bool violation) {
+    Finding f;
+    f.event = event_index;
+    f.time = Traits::to_double(now_t);
+    f.kind = kind;
+    f.discs = std::move(who);
+    f.what = what;
+    f.value = value;
+    f.violation = violation;
+    f.command = command(event_index);
+    worst.add(std::move(f));
+  }
+  RootStats& stats(int cls) { return cls == 0 ? rep.flip_roots : cls == 1 ? rep.collision_times : rep.wall_times; }
+
+  // --- slots ---
+  bool edge_slot_live(std::uint32_t s) const {
+    const triangulation::Tds& tds = engine.tds();
+    return triangulation::face_of(s) < tds.face_capacity() && tds.face_alive(triangulation::face_of(s)) &&
+           s < tds.twin(s);
+  }
+  bool is_wall_slot(std::uint32_t s) const { return s >= Insp::wall_slot0(engine); }
+
+  /// The discs a slot's certificates read (for findings).
+  std::vector<std::uint32_t> slot_discs(std::uint32_t s) const {
+    if (is_wall_slot(s)) return {s - Insp::wall_slot0(engine)};
+    if (!Insp::triangulated(engine)) {
+      const auto& p = Insp::pairs(engine)[s];
+      return {p.first, p.second};
+    }
+    std::vector<std::uint32_t> out;
+    if (!edge_slot_live(s)) return out;
+    const triangulation::Tds& tds = engine.tds();
+    for (VertexId v : {tds.origin(s), tds.target(s), tds.apex(s), tds.apex(tds.twin(s))})
+      if (v != kInfinite) out.push_back(v);
+    return out;
+  }
+
+  /// The exact components of a live slot, in the engine's tie order.
+  std::vector<Component> components(std::uint32_t s, bool just_flipped) {
+    std::vector<Component> comps;
+    if (is_wall_slot(s)) {
+      const VertexId i = s - Insp::wall_slot0(engine);
+      const ExactDisc& d = disc(i);
+      const Dyadic gaps[4][3] = {{d.x - d.r, d.vx, gx_half},
+                                 {width_d - d.r - d.x, -d.vx, -gx_half},
+                                 {d.y - d.r, d.vy, gy_half},
+                                 {height_d - d.r - d.y, -d.vy, -gy_half}};
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        if (!static_wall[k]) continue;
+        Component c;
+        c.kind = EventKind::disc_wall;
+        c.data = k;
+        c.mode = Mode::wall;
+        c.poly = DyPoly{gaps[k][0], gaps[k][1], gaps[k][2]};
+        comps.push_back(std::move(c));
+      }
+      return comps;
+    }
+    VertexId u, w;
+    if (!Insp::triangulated(engine)) {
+      u = Insp::pairs(engine)[s].first;
+      w = Insp::pairs(engine)[s].second;
+    } else {
+      const triangulation::Tds& tds = engine.tds();
+      u = tds.origin(s);
+      w = tds.target(s);
+      const VertexId a = tds.apex(s), b = tds.apex(tds.twin(s));
+      Component cert;
+      cert.kind = EventKind::hull;
+      cert.mode = just_flipped ? Mode::after_turning_valid : Mode::first_failure;
+      cert.check_predicate = !just_flipped;
+      if (u == kInfinite || w == kInfinite) {
+        // A spoke: the hull p -> x -> q stays convex at x.
+        const VertexId x = u == kInfinite ? w : u;
+        const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
+        cert.poly = polynomial::orient_polynomial(md(p), md(x), md(q));
+        comps.push_back(std::move(cert));
+        return comps;
+      }
+      if (a == kInfinite || b == kInfinite) {
+        cert.poly = b == kInfinite ? polynomial::orient_polynomial(md(u), md(w), md(a))
+                                   : polynomial::orient_polynomial(md(w), md(u), md(b));
+      } else {
+        cert.kind = EventKind::flip;
+        cert.poly = -polynomial::power_polynomial(md(u), md(w), md(a), md(b));
+      }
+      comps.push_back(std::move(cert));
+    }
+    Component contact;
+    contact.kind = EventKind::disc_disc;
+    contact.mode = Mode::contact;
+    contact.poly = polynomial::contact_polynomial(md(u), md(w));
+    comps.push_back(std::move(contact));
+    return comps;
+  }
+
+  void drop_shadow(std::uint32_t s) {
+    Shadow& e = shadow[s];
+    if (e.in_order) order.erase({e.key, s});
+    e = Shadow();
+  }
+
+  void verify_slot(std::uint32_t s, bool just_flipped) {
+    const kinetic::EventQueue<T>& queue = Insp::queue(engine);
+    const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
+    if (!live) {
+      // A slot that holds no certificate (a dead face, a non-canonical half-edge) must hold
+      // no event either.
+      if (queue.contains(s)) {
+        const int cls = kind_class(queue.at(s).kind);
+        ++stats(cls).spurious;
+        find(kinetic::to_string(queue.at(s).kind), {}, "event queued in a slot that holds no certificate", 1, true);
+      }
+      drop_shadow(s);
+      return;
+    }
+    ++rep.slots_checked;
+    std::vector<Component> comps = components(s, just_flipped);
+    Claim claim;
+    bool moving_wall = false;
+    if (queue.contains(s)) {
+      const kinetic::Event<T>& ev = queue.at(s);
+      claim.t = to_dyadic(ev.time);
+      claim.unit = ulps(ev.time, 1, 1.0);
+      claim.kind = ev.kind;
+      claim.data = ev.data;
+      claim.type = Insp::is_recheck(ev) ? Claim::Type::recheck : Claim::Type::event;
+      if (ev.kind == EventKind::disc_wall && ev.data < 4 && !static_wall[ev.data]) {
+        // A moving wall's contact: only "no static wall first" can be checked.
+        claim.type = Claim::Type::recheck;
+        moving_wall = true;
+        ++rep.wall_moving_unchecked;
+      }
+    }
+    const SlotVerdict v = check_slot(comps, now_d, claim);
+    rep.predicates.checked += static_cast<std::uint64_t>(v.predicates);
+    if (v.wrong_signs > 0) {
+      rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
+      find(claim.type == Claim::Type::none ? "none" : kinetic::to_string(claim.kind), slot_discs(s),
+           "wrong predicate sign (the queue's 'fails now' decision against the exact sign)", v.wrong_signs, true);
+    }
+    if (v.used_kernel) ++rep.kernel_solves;
+    if (v.root_checked && !moving_wall) {
+      RootStats& st = stats(v.root_class);
+      ++st.computed;
+      st.max_rel_error_computed = std::max(st.max_rel_error_computed, v.rel_error);
+    }
+    if (v.missed_class >= 0) {
+      ++stats(v.missed_class).missed;
+      find(shadow_detail::class_name(v.missed_class), slot_discs(s),
+           "missed: a root before the recheck time (the no-root bound is false)", 1, true);
+    }
+    if (v.spurious_class >= 0) {
+      ++stats(v.spurious_class).spurious;
+      find(kinetic::to_string(claim.kind), slot_discs(s), "spurious: an event kind this slot cannot have", 1, true);
+    }
+    if (v.disagreement_class >= 0) ++stats(v.disagreement_class).disagreements;
+    // The shadow schedule's entry.
+    drop_shadow(s);
+    Shadow& e = shadow[s];
+    e.live = true;
+    e.comps = std::move(comps);
+    e.at = now_d;
+    e.claim = claim;
+    e.has_error = v.root_checked && !moving_wall;
+    e.error = v.rel_error;
+    e.error_class = v.root_class;
+    if (moving_wall) {
+      e.unverified = true;
+      return;
+    }
+    if (!v.exists) return;
+    e.exists = true;
+    e.bounded_below = v.bounded_below;
+    e.kind = v.kind;
+    e.data = v.data;
+    e.lo = v.lo;
+    e.hi = v.hi;
+    e.exact = v.exact;
+    e.key = enclose(v.lo).first;
+    order.insert({e.key, s});
+    e.in_order = true;
+  }
+
+  /// The exact event of a shadow entry by the algebraic kernel (cached).
+  const ExactTime& ensure_exact(Shadow& e) {
+    if (!e.exact) {
+      ExactTime t;
+      const int x = exact_event(e.comps, e.at, t);
+      ++rep.kernel_solves;
+      e.exact = t;
+      if (x >= 0) {
+        e.kind = e.comps[static_cast<std::size_t>(x)].kind;
+        e.data = e.comps[static_cast<std::size_t>(x)].data;
+      }
+    }
+    return *e.exact;
+  }
+
+  /// A reference time for the order check: [lo, hi], and an exact value when known.
+  struct Ref {
+    Dyadic lo, hi;
+    std::optional<ExactTime> exact;
+  };
+
+  /// Sign of (time of entry - reference), exactly.
+  int compare_to(Shadow& e, Ref& ref) {
+    if (!e.bounded_below && e.hi < ref.lo) return -1;
+    if (ref.hi < e.lo) return 1;
+    const ExactTime& te = ensure_exact(e);
+    if (!ref.exact) ref.exact = ExactTime::rational(to_rational(ref.lo));  // ref is a point here
+    return compare(te, *ref.exact);
+  }
+
+  void check_pop(const kinetic::Event<T>& ev) {
+    const std::uint32_t s = ev.slot;
+    Shadow& e = shadow[s];
+    if (e.unverified) return;
+    const Dyadic te = to_dyadic(ev.time);
+    const bool as_checked = e.live && e.claim.type == Claim::Type::event && e.claim.kind == ev.kind &&
+                            e.claim.data == ev.data && e.claim.t == te;
+    Ref ref;
+    ref.lo = ref.hi = te;
+    if (as_checked && e.has_error) {
+      // The time the run uses: its error as checked when it was scheduled.
+      RootStats& st = stats(e.error_class);
+      ++st.checked;
+      st.max_rel_error = std::max(st.max_rel_error, e.error);
+      if (e.error > worst.error_threshold())
+        find(kinetic::to_string(ev.kind), slot_discs(s),
+             std::string("root error of a ") + kinetic::to_string(ev.kind) + " time (relative, upper bound)",
+             e.error, false);
+    }
+    if (!e.live) {
+      ++stats(kind_class(ev.kind)).spurious;
+      find(kinetic::to_string(ev.kind), {}, "popped an event of a slot that holds no certificate", 1, true);
+    } else {
+      // The popped component's own exact time.
+      int q = -1;
+      for (std::size_t i = 0; i < e.comps.size(); ++i)
+        if (e.comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || e.comps[i].data == ev.data))
+          q = static_cast<int>(i);
+      const bool slot_event = e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
+      if (slot_event && !e.bounded_below) {
+        ref.lo = e.lo;
+        ref.hi = e.hi;
+        ref.exact = e.exact;
+        if (!as_checked && (te < e.lo || e.hi < te)) {
+          const double err = relative_error(te, ensure_exact(e));
+          RootStats& st = stats(kind_class(ev.kind));
+          ++st.checked;
+          st.max_rel_error = std::max(st.max_rel_error, err);
+          find(kinetic::to_string(ev.kind), slot_discs(s),
+               "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
+        }
+      } else {
+        const ExactTime own = q >= 0 ? exact_time(e.comps[static_cast<std::size_t>(q)], e.at) : ExactTime::never();
+        ++rep.kernel_solves;
+        if (!own.finite()) {
+          ++stats(kind_class(ev.kind)).spurious;
+          find(kinetic::to_string(ev.kind), slot_discs(s), "spurious: popped an event that exactly never happens", 1,
+               true);
+        } else {
+          const auto [blo, bhi] = own.bounds();
+          ref.lo = Dyadic(blo);
+          ref.hi = Dyadic(bhi);
+          ref.exact = own;
+          if (!as_checked) {
+            const double err = relative_error(te, own);
+            RootStats& st = stats(kind_class(ev.kind));
+            ++st.checked;
+            st.max_rel_error = std::max(st.max_rel_error, err);
+            find(kinetic::to_string(ev.kind), slot_discs(s),
+                 "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
+          }
+        }
+      }
+    }
+    // Order: every other slot whose exact event is earlier than the popped one.
+    const double hi_key = enclose(ref.hi).second;
+    std::vector<std::uint32_t> earlier;
+    for (auto it = order.begin(); it != order.end() && it->first <= hi_key; ++it) {
+      const std::uint32_t o = it->second;
+      if (o == s || shadow[o].passed) continue;
+      const int c = compare_to(shadow[o], ref);
+      if (c < 0) earlier.push_back(o);
+      else if (c == 0) ++rep.exact_ties;
+    }
+    for (std::uint32_t o : earlier) {
+      Shadow& x = shadow[o];
+      x.passed = true;
+      std::vector<std::uint32_t> who = slot_discs(s);
+      for (std::uint32_t d : slot_discs(o)) who.push_back(d);
+      // Queued (now) as this very event, only later: an inversion; not queued as it: missed.
+      const kinetic::EventQueue<T>& queue = Insp::queue(engine);
+      const bool queued = queue.contains(o) && !Insp::is_recheck(queue.at(o)) && queue.at(o).kind == x.kind &&
+                          (x.kind != EventKind::disc_wall || queue.at(o).data == x.data);
+      if (queued) {
+        ++rep.order_inversions;
+        find(kinetic::to_string(ev.kind), who,
+             std::string("order inversion: a queued ") + kinetic::to_string(x.kind) +
+                 " event is exactly earlier than the event popped",
+             1, true);
+      } else {
+        ++stats(kind_class(x.kind)).missed;
+        find(kinetic::to_string(x.kind), who,
+             std::string("missed: a ") + kinetic::to_string(x.kind) +
+                 " event the engine did not schedule is exactly earlier than the event popped",
+             1, true);
+      }
+    }
+  }
+
+  /// Slots whose certificates must have been recomputed by the event just processed.
+  void dependent_slots(const kinetic::Event<T>& ev, VertexId a, VertexId b, VertexId pa, VertexId pb,
+                       std::vector<std::uint32_t>& out, std::uint32_t& flipped) {
+    const triangulation::Tds& tds = engine.tds();
+    const auto es = [&](HalfEdge h) { return Insp::edge_slot(engine, h); };
+    flipped = kinetic::EventQueue<T>::kAbsent;
+    const std::uint32_t w0 = Insp::wall_slot0(engine);
+    if (ev.kind == EventKind::flip || ev.kind == EventKind::hull) {
+      HalfEdge hab = triangulation::kNoEdge;
+      tds.for_each_outgoing(pa, [&](HalfEdge h) {
+        if (tds.target(h) == pb) hab = h;
+      });
+      if (hab == triangulation::kNoEdge) return;
+      flipped = es(hab);
+      const HalfEdge g = tds.twin(hab);
+      for (HalfEdge h : {hab, triangulation::next(hab), triangulation::prev(hab), triangulation::next(g),
+                         triangulation::prev(g)})
+        out.push_back(es(h));
+      return;
+    }
+    const VertexId i = a, j = ev.kind == EventKind::disc_wall ? a : b;
+    if (Insp::triangulated(engine)) {
+      for (VertexId v : {i, j})
+        tds.for_each_outgoing(v, [&](HalfEdge h) {
+          out.push_back(es(h));
+          out.push_back(es(triangulation::next(h)));
+        });
+    } else {
+      const auto& pairs = Insp::pairs(engine);
+      for (std::uint32_t s = 0; s < pairs.size(); ++s)
+        if (pairs[s].first == i || pairs[s].second == i || pairs[s].first == j || pairs[s].second == j)
+          out.push_back(s);
+    }
+    out.push_back(w0 + i);
+    out.push_back(w0 + j);
+  }
+
+  void verify_after(std::vector<std::uint32_t> dependent, std::uint32_t flipped) {
+    std::sort(dependent.begin(), dependent.end());
+    dependent.erase(std::unique(dependent.begin(), dependent.end()), dependent.end());
+    std::vector<std::uint32_t> touched = log;
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (std::uint32_t s : dependent)
+      if (!std::binary_search(touched.begin(), touched.end(), s)) {
+        ++rep.unscheduled;
+        find("reschedule", slot_discs(s), "a certificate whose discs changed was not rescheduled", 1, true);
+      }
+    std::vector<std::uint32_t> all = touched;
+    all.insert(all.end(), dependent.begin(), dependent.end());
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    for (std::uint32_t s : all) verify_slot(s, s == flipped);
+  }
+
+  // --- state checks every K events ---
+  bool state_check() {
+    const T tc = engine.check_time();
+    if (!(now_t < tc)) return false;  // events at the same time are pending: check later
+    ++rep.oracle_checks;
+    const std::vector<RationalDisc> dq = engine.discs_exact(tc);
+    if (Insp::triangulated(engine)) {
+      if (!engine.triangulation_is_valid(nullptr, tc)) {
+        ++rep.oracle_mismatches;
+        find("oracle", {}, "the triangulation is not valid and regular halfway to the next event (exact)", 1, true);
+      }
+      const OracleComparison cmp = compare_with_cgal(engine.tds(), dq);
+      rep.oracle_mismatches += cmp.mismatched.size() + cmp.hidden.size();
+      for (std::size_t k = 0; k < cmp.mismatched.size() && k < 3; ++k)
+        find("oracle", {cmp.mismatched[k].first, cmp.mismatched[k].second},
+             "edge not in CGAL's regular triangulation (exact kernel) and not degenerate", 1, true);
+      for (std::size_t k = 0; k < cmp.hidden.size() && k < 3; ++k)
+        find("oracle", {cmp.hidden[k]}, "CGAL hides this disc (it overlaps another)", 1, true);
+      const auto cv = engine.contact_edge_violations(opt.contact_tolerance, tc);
+      rep.contact_edge_violations += cv.size();
+      for (std::size_t k = 0; k < cv.size() && k < 3; ++k)
+        find("contact_edge", {cv[k].first, cv[k].second}, "discs within the contact tolerance are not an edge", 1,
+             true);
+    }
+    const auto ov = exact_overlaps(dq, config_width(), config_height(), static_wall);
+    rep.overlaps += ov.size();
+    for (std::size_t k = 0; k < ov.size() && k < 3; ++k)
+      find("overlap", {ov[k].first, ov[k].second}, "exact overlap (second index >= 0xFFFFFFF0: a wall)", 1, true);
+    // Energy balance, exact from the state (at now; free flight conserves it).
+    const Dyadic e1 = exact_energy();
+    const Dyadic gap = e0 - e1 - (to_dyadic(Insp::dissipated(engine)) - d0) + (to_dyadic(Insp::wall_work(engine)) - w0);
+    const double scale = std::max(std::fabs(e0.to_double()), std::fabs(e1.to_double()));
+    const double err = scale > 0 ? std::fabs(gap.to_double()) / scale : std::fabs(gap.to_double());
+    rep.energy_balance_error = std::max(rep.energy_balance_error, err);
+    return true;
+  }
+  double config_width() const { return Insp::config(engine).width; }
+  double config_height() const { return Insp::config(engine).height; }
+
+  void initial() {
+    const kinetic::EventQueue<T>& queue = Insp::queue(engine);
+    if (Insp::triangulated(engine)) {
+      engine.tds().for_each_edge([&](HalfEdge h) { verify_slot(h, false); });
+    } else {
+      for (std::uint32_t s = 0; s < Insp::pairs(engine).size(); ++s) verify_slot(s, false);
+    }
+    for (std::uint32_t i = 0; i < engine.size(); ++i) verify_slot(Insp::wall_slot0(engine) + i, false);
+    // No other slot may hold an event.
+    for (std::uint32_t s = 0; s < Insp::wall_slot0(engine); ++s)
+      if (queue.contains(s) && !shadow[s].live) verify_slot(s, false);
+  }
+
+  kinetic::StopReason run(double until, std::uint64_t max_events) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const T until_t = Traits::from_double(until);
+    kinetic::StopReason stop = kinetic::StopReason::max_events;
+    std::uint64_t processed = 0;
+    while (true) {
+      if (!engine.error().empty()) {
+        stop = kinetic::StopReason::error;
+        break;
+      }
+      if (processed >= max_events) break;
+      event_index = engine.counts().total + 1;
+      if (Insp::recheck_due(engine, until_t)) {
+        const std::uint32_t slot = Insp::queue(engine).top().slot;
+        log.clear();
+        Insp::set_log(engine, &log);
+        Insp::process_recheck(engine);
+        Insp::set_log(engine, nullptr);
+        ++rep.rechecks_checked;
+        refresh_now();
+        verify_after({slot}, kinetic::EventQueue<T>::kAbsent);
+        continue;
+      }
+      if (hook && last_hooked != event_index) {
+        last_hooked = event_index;
+        hook(engine, FaultPhase::before_step, event_index);
+        continue;  // the queue may have changed: look at its top again
+      }
+      const kinetic::EventQueue<T>& queue = Insp::queue(engine);
+      if (queue.empty() || until_t < queue.top().time) {
+        stop = queue.empty() ? kinetic::StopReason::no_more_events : kinetic::StopReason::until_reached;
+        break;
+      }
+      const kinetic::Event<T> ev = queue.top();
+      VertexId a = 0, b = 0, pa = 0, pb = 0;
+      const triangulation::Tds& tds = engine.tds();
+      if (ev.kind == EventKind::flip || ev.kind == EventKind::hull) {
+        const HalfEdge f = ev.kind == EventKind::hull ? Insp::resolve_hull_event(engine, ev.slot) : ev.slot;
+        a = tds.origin(f);
+        b = tds.target(f);
+        pa = tds.apex(f);
+        pb = tds.apex(tds.twin(f));
+      } else if (ev.kind == EventKind::disc_disc) {
+        if (Insp::triangulated(engine)) {
+          a = tds.origin(ev.slot);
+          b = tds.target(ev.slot);
+        } else {
+          a = Insp::pairs(engine)[ev.slot].first;
+          b = Insp::pairs(engine)[ev.slot].second;
+        }
+      } else {
+        a = b = ev.slot - Insp::wall_slot0(engine);
+      }
+      check_pop(ev);
+      log.clear();
+      Insp::set_log(engine, &log);
+      const bool ok = engine.step(until_t);
+      if (ok && hook) hook(engine, FaultPhase::after_step, event_index);
+      Insp::set_log(engine, nullptr);
+      if (!ok) {
+        stop = engine.error().empty() ? kinetic::StopReason::no_more_events : kinetic::StopReason::error;
+        break;
+      }
+      ++processed;
+      ++rep.events_checked;
+      refresh_now();
+      std::vector<std::uint32_t> dep;
+      std::uint32_t flipped = kinetic::EventQueue<T>::kAbsent;
+      dependent_slots(ev, a, b, pa, pb, dep, flipped);
+      verify_after(std::move(dep), flipped);
+      if (opt.oracle_every > 0 && ++since_oracle >= opt.oracle_every) {
+        since_oracle = 0;
+        oracle_due = true;
+      }
+      if (oracle_due && state_check()) oracle_due = false;
+    }
+    refresh_now();
+    state_check();
+    rep.stop_reason = stop == kinetic::StopReason::until_reached    ? "until"
+                      : stop == kinetic::StopReason::max_events     ? "max_events"
+                      : stop == kinetic::StopReason::no_more_events ? "no_more_events"
+                                                                    : "error";
+    rep.engine_error = engine.error();
+    if (!rep.engine_error.empty()) find("engine", {}, "the engine stopped: " + rep.engine_error, 1, true);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return stop;
+  }
+};
+
+template <class T>
+ShadowVerifier<T>::ShadowVerifier(kinetic::Engine<T>& engine, const VerifyOptions& options)
+    : s_(std::make_unique<State>(engine, options)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  s_->initial();
+  s_->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class T>
+ShadowVerifier<T>::~ShadowVerifier() = default;
+
+template <class T>
+void ShadowVerifier<T>::set_fault_hook(FaultHook<T> hook) {
+  s_->hook = std::move(hook);
+}
+
+template <class T>
+kinetic::StopReason ShadowVerifier<T>::run(double until, std::uint64_t max_events) {
+  return s_->run(until, max_events);
+}
+
+template <class T>
+VerifyReport ShadowVerifier<T>::report() const {
+  VerifyReport r = s_->rep;
+  r.worst = s_->worst.list();
+  r.seconds = s_->seconds;
+  r.sim_time = number::NumberTraits<T>::to_double(s_->engine.now());
+  r.max_overlap_engine = s_->engine.max_overlap();
+  return r;
+}
+
+template <class T>
+VerifyReport verify_run(const kinetic::EngineConfig& config, const RunSpec& spec) {
+  double base = -1, base_events = 0;
+  if (spec.baseline) {
+    kinetic::Engine<T> plain(config);
+    const auto t0 = std::chrono::steady_clock::now();
+    plain.run(spec.until, spec.max_events);
+    base = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    base_events = static_cast<double>(plain.counts().total);
+  }
+  kinetic::Engine<T> engine(config);
+  ShadowVerifier<T> verifier(engine, spec.options);
+  verifier.run(spec.until, spec.max_events);
+  VerifyReport r = verifier.report();
+  r.baseline_seconds = base;
+  r.baseline_events = base_events;
+  return r;
+}
+
+}  // namespace kinetri::verify

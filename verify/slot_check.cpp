@@ -1,0 +1,439 @@
+#include "verify/slot_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kinetri::verify {
+
+using kinetic::EventKind;
+
+namespace {
+
+int sg(const Dyadic& x) { return x.sign(); }
+const Dyadic& zero_dy() {
+  static const Dyadic z(0.0);
+  return z;
+}
+
+/// A component's semantics decided exactly at now.
+enum class Resolved { never, now, first_failure, after_turning_valid, contact_root, contact_double };
+
+Resolved resolve(const Component& c) {
+  const DyPoly& p = c.poly;
+  switch (c.mode) {
+    case Mode::first_failure:
+      if (p.is_zero()) return Resolved::never;
+      return sign_after_at(p, zero_dy()) == Sign::negative ? Resolved::now : Resolved::first_failure;
+    case Mode::after_turning_valid:
+      if (p.is_zero()) return Resolved::never;
+      return sign_after_at(p, zero_dy()) == Sign::positive ? Resolved::first_failure
+                                                             : Resolved::after_turning_valid;
+    case Mode::contact: {
+      // P = a s^2 + b2 s + c, b2 = 2 d.dv: approaching iff b2 < 0.
+      if (!(sg(p[1]) < 0)) return Resolved::never;
+      if (sg(p[0]) <= 0) return Resolved::now;
+      const int disc = sg(p[1] * p[1] - Dyadic(4.0) * p[2] * p[0]);
+      if (disc < 0) return Resolved::never;
+      return disc == 0 ? Resolved::contact_double : Resolved::contact_root;
+    }
+    case Mode::wall: {
+      if (p.is_zero()) return Resolved::never;
+      if (sg(p[0]) > 0) return Resolved::first_failure;
+      if (sign_after_at(p.derivative(), zero_dy()) == Sign::negative) return Resolved::now;
+      return Resolved::after_turning_valid;
+    }
+  }
+  return Resolved::never;
+}
+
+/// No firing in [0, b] (b > 0) for the resolved semantics, proved by signs and Descartes.
+bool quiet_until(const Component& c, Resolved r, const Dyadic& b) {
+  const DyPoly& p = c.poly;
+  switch (r) {
+    case Resolved::never: return true;
+    case Resolved::now: return false;
+    case Resolved::first_failure:
+      if (sg(p(b)) <= 0) return false;
+      return p.degree() <= 1 || descartes_variations(p, zero_dy(), b) == 0;
+    case Resolved::after_turning_valid:
+      // Exactly one root in (0, b) (where p turns positive) and p(b) > 0.
+      if (sg(p(b)) <= 0) return false;
+      return descartes_variations(p, zero_dy(), b) == 1;
+    case Resolved::contact_root:
+    case Resolved::contact_double: {
+      // Before the vertex of the parabola and still apart: the smaller root is later.
+      if (sg(p(b)) <= 0) return false;
+      return sg(Dyadic(2.0) * p[2] * b + p[1]) < 0;
+    }
+  }
+  return false;
+}
+
+/// Never fires, proved by Descartes on (0, inf).
+bool quiet_forever(const Component& c, Resolved r) {
+  const DyPoly& p = c.poly;
+  switch (r) {
+    case Resolved::never: return true;
+    case Resolved::first_failure: return descartes_variations_from(p, zero_dy()) == 0;
+    case Resolved::after_turning_valid: return descartes_variations_from(p, zero_dy()) == 1;
+    default: return false;
+  }
+}
+
+/// The reference time lies in (lo, hi] (0 <= lo < hi), proved by signs and Descartes.
+bool fires_in(const Component& c, Resolved r, const Dyadic& lo, const Dyadic& hi) {
+  const DyPoly& p = c.poly;
+  const int ph = sg(p(hi));
+  const bool negative_at_hi = ph < 0 || (ph == 0 && sign_after_at(p, hi) == Sign::negative);
+  switch (r) {
+    case Resolved::first_failure:
+      if (!negative_at_hi) return false;
+      if (lo.is_zero()) return true;  // positive just after 0, failing by hi
+      if (sg(p(lo)) <= 0) return false;
+      // Degree <= 2: a failure in (0, lo) and a sign change in (lo, hi] need 3 roots.
+      return p.degree() <= 2 || descartes_variations(p, zero_dy(), lo) == 0;
+    case Resolved::after_turning_valid:
+      if (!negative_at_hi || lo.is_zero() || sg(p(lo)) <= 0) return false;
+      // Degree <= 2: negative after 0, positive at lo, negative at hi: one root each side.
+      return p.degree() <= 2 || descartes_variations(p, zero_dy(), lo) == 1;
+    case Resolved::contact_root:
+      // P(0) > 0 and P(vertex) < 0: the smaller root is the only one where P turns negative.
+      return ph < 0 && (lo.is_zero() || sg(p(lo)) > 0);
+    default: return false;
+  }
+}
+
+/// Whether (lo, hi) holds exactly one root of p (for bisection by signs).
+bool single_root(const Component& c, Resolved r, const Dyadic& lo, const Dyadic& hi) {
+  if (c.poly.degree() <= 2 || r == Resolved::contact_root) return true;
+  return descartes_variations(c.poly, lo, hi) == 1;
+}
+
+int component_of(const std::vector<Component>& comps, EventKind kind, std::uint32_t data) {
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const Component& c = comps[i];
+    if (c.kind != kind) continue;
+    if (kind == EventKind::disc_wall && c.data != data) continue;
+    return static_cast<int>(i);
+  }
+  return -1;
+}
+
+double to_d(const Dyadic& x) { return x.to_double(); }
+
+}  // namespace
+
+// --- ExactTime ---
+
+ExactTime ExactTime::rational(const Rational& q) {
+  ExactTime t;
+  t.kind_ = Kind::rational;
+  t.q_ = q;
+  return t;
+}
+
+ExactTime ExactTime::algebraic(const ExactRoot& r) {
+  ExactTime t;
+  // A root isolated to a point is rational: keep it as such (cheaper comparisons).
+  if (r.lower() == r.upper()) return rational(r.lower());
+  t.kind_ = Kind::algebraic;
+  t.root_ = std::make_shared<ExactRoot>(r);
+  return t;
+}
+
+namespace {
+double down(const Rational& q) {
+  double d = q.convert_to<double>();
+  while (Rational(d) > q) d = std::nextafter(d, -std::numeric_limits<double>::infinity());
+  return d;
+}
+double up(const Rational& q) {
+  double d = q.convert_to<double>();
+  while (Rational(d) < q) d = std::nextafter(d, std::numeric_limits<double>::infinity());
+  return d;
+}
+}  // namespace
+
+std::pair<double, double> ExactTime::bounds() const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  switch (kind_) {
+    case Kind::never: return {inf, inf};
+    case Kind::rational: return {down(q_), up(q_)};
+    case Kind::algebraic: {
+      const auto [lo, hi] = root_->approximate(64);
+      return {down(lo), up(hi)};
+    }
+  }
+  return {inf, inf};
+}
+
+std::pair<Rational, Rational> ExactTime::approximate(int bits) const {
+  if (kind_ == Kind::rational) return {q_, q_};
+  if (kind_ == Kind::algebraic) return root_->approximate(bits);
+  return {Rational(0), Rational(0)};
+}
+
+int compare(const ExactTime& a, const ExactTime& b) {
+  using K = ExactTime::Kind;
+  if (a.kind_ == K::never || b.kind_ == K::never) return (a.kind_ == K::never) - (b.kind_ == K::never);
+  if (a.kind_ == K::rational && b.kind_ == K::rational) return a.q_ < b.q_ ? -1 : (b.q_ < a.q_ ? 1 : 0);
+  if (a.kind_ == K::rational) return -verify::compare(*b.root_, a.q_);
+  if (b.kind_ == K::rational) return verify::compare(*a.root_, b.q_);
+  return verify::compare(*a.root_, *b.root_);
+}
+
+int ExactTime::compare(const Rational& q) const {
+  switch (kind_) {
+    case Kind::never: return 1;
+    case Kind::rational: return q_ < q ? -1 : (q < q_ ? 1 : 0);
+    case Kind::algebraic: return verify::compare(*root_, q);
+  }
+  return 1;
+}
+
+double relative_error(const Dyadic& t, const ExactTime& x) {
+  if (!x.finite()) return std::numeric_limits<double>::infinity();
+  const auto [lo, hi] = x.approximate(400);
+  const Rational tq = to_rational(t);
+  const Rational e1 = boost::multiprecision::abs(tq - lo), e2 = boost::multiprecision::abs(tq - hi);
+  const Rational err = e1 > e2 ? e1 : e2;
+  const Rational scale = boost::multiprecision::abs(lo) > boost::multiprecision::abs(hi) ? boost::multiprecision::abs(lo)
+                                                                                     : boost::multiprecision::abs(hi);
+  if (scale == 0) return err.convert_to<double>();
+  return Rational(err / scale).convert_to<double>();
+}
+
+ExactTime exact_time(const Component& c, const Dyadic& now) {
+  const Resolved r = resolve(c);
+  const Rational now_q = to_rational(now);
+  switch (r) {
+    case Resolved::never: return ExactTime::never();
+    case Resolved::now: return ExactTime::rational(now_q);
+    case Resolved::contact_double:
+      // P = a (s - s0)^2 with s0 = -b2 / (2a).
+      return ExactTime::rational(now_q - to_rational(c.poly[1]) / (2 * to_rational(c.poly[2])));
+    default: break;
+  }
+  const polynomial::Polynomial<Rational> abs_p = to_absolute_time(c.poly, now);
+  if (r == Resolved::first_failure) {
+    const std::optional<ExactRoot> root = exact_first_failure(abs_p, now_q, std::nullopt);
+    return root ? ExactTime::algebraic(*root) : ExactTime::never();
+  }
+  if (r == Resolved::contact_root) {
+    for (const auto& [root, m] : exact_real_roots(abs_p))
+      if (verify::compare(root, now_q) > 0) return ExactTime::algebraic(root);
+    return ExactTime::never();  // unreachable: both roots are after now
+  }
+  // after_turning_valid: negative just after now; the first odd root after now turns it
+  // positive, the next odd one where it turns negative is the failure.
+  int sign = -1;
+  bool valid = false;
+  for (const auto& [root, m] : exact_real_roots(abs_p)) {
+    if (verify::compare(root, now_q) <= 0 || m % 2 == 0) continue;
+    sign = -sign;
+    if (sign > 0) valid = true;
+    else if (valid) return ExactTime::algebraic(root);
+  }
+  return ExactTime::never();
+}
+
+int exact_event(const std::vector<Component>& comps, const Dyadic& now, ExactTime& time) {
+  int best = -1;
+  time = ExactTime::never();
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const ExactTime t = exact_time(comps[i], now);
+    if (!t.finite()) continue;
+    if (best < 0 || compare(t, time) < 0) {
+      best = static_cast<int>(i);
+      time = t;
+    }
+  }
+  return best;
+}
+
+int kind_class(EventKind k) {
+  switch (k) {
+    case EventKind::flip:
+    case EventKind::hull: return 0;
+    case EventKind::disc_disc: return 1;
+    case EventKind::disc_wall: return 2;
+  }
+  return 0;
+}
+
+SlotVerdict check_slot(const std::vector<Component>& comps, const Dyadic& now, const Claim& claim) {
+  SlotVerdict v;
+  std::vector<Resolved> res(comps.size());
+  for (std::size_t i = 0; i < comps.size(); ++i) res[i] = resolve(comps[i]);
+  const bool is_event = claim.type == Claim::Type::event;
+  const int q = is_event ? component_of(comps, claim.kind, claim.data) : -1;
+  const Dyadic sq = claim.type == Claim::Type::none ? zero_dy() : Dyadic(claim.t - now);
+  const bool at_now = claim.type != Claim::Type::none && sq.is_zero();
+
+  // Predicates: the queue shows, per component, whether the engine decided it fires now.
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    if (!comps[i].check_predicate || comps[i].mode == Mode::after_turning_valid) continue;
+    // A component after the queued one in tie order is hidden by a queued event at now.
+    if (is_event && at_now && q >= 0 && static_cast<int>(i) > q) continue;
+    const bool engine_now = is_event && at_now && q == static_cast<int>(i);
+    const bool exact_now = res[i] == Resolved::now;
+    ++v.predicates;
+    if (engine_now != exact_now) ++v.wrong_signs;
+  }
+
+  // Cheap proofs of the claim.
+  bool proved = true;
+  Dyadic lo, hi;
+  if (claim.type == Claim::Type::none) {
+    for (std::size_t i = 0; i < comps.size() && proved; ++i) proved = quiet_forever(comps[i], res[i]);
+  } else if (claim.type == Claim::Type::recheck) {
+    // No component fires before B (a recheck at now claims only "not now").
+    for (std::size_t i = 0; i < comps.size() && proved; ++i)
+      proved = sq.is_zero() ? res[i] != Resolved::now : quiet_until(comps[i], res[i], sq);
+  } else if (q < 0) {
+    proved = false;  // a kind this slot cannot have: the kernel path reports it
+  } else {
+    // The queued component fires at t_q (a bracket around it), the others not before.
+    for (std::size_t i = 0; i < comps.size() && proved; ++i) {
+      if (static_cast<int>(i) == q) continue;
+      if (sq.is_zero()) {
+        // Ties at now go to the earlier component: an earlier one must not fire now.
+        proved = !(static_cast<int>(i) < q && res[i] == Resolved::now);
+      } else {
+        proved = quiet_until(comps[i], res[i], sq);
+        // An earlier component (tie order) firing exactly at t_q is a tie the engine
+        // resolves the other way; quiet_until is strict, so the kernel decides that.
+      }
+    }
+    if (proved) {
+      const Component& c = comps[static_cast<std::size_t>(q)];
+      const Resolved r = res[static_cast<std::size_t>(q)];
+      if (r == Resolved::now) {
+        proved = sq.is_zero();
+        lo = hi = zero_dy();
+        if (proved) {
+          v.root_checked = true;
+          v.rel_error = 0;
+        }
+      } else if (r == Resolved::first_failure || r == Resolved::after_turning_valid ||
+                 r == Resolved::contact_root) {
+        proved = false;
+        for (const double k : {1.0, 8.0, 64.0, 512.0}) {
+          const Dyadic step = Dyadic(k) * claim.unit;
+          Dyadic a = sq - step;
+          const Dyadic b = sq + step;
+          if (sg(a) < 0) a = zero_dy();
+          if (!(a < b)) continue;
+          if (fires_in(c, r, a, b)) {
+            lo = a;
+            hi = b;
+            proved = true;
+            break;
+          }
+        }
+        if (proved) {
+          // Narrow (lo, hi] around t_q by signs where it provably holds one root.
+          Dyadic a = lo, b = hi;
+          if (single_root(c, r, lo, hi)) {
+            if (a < sq && sq < b) {
+              const int s = sg(c.poly(sq));
+              if (s == 0) a = b = sq;
+              else if (s > 0) a = sq;
+              else b = sq;
+            }
+            for (int k = 0; k < 4 && a < b; ++k) {
+              const Dyadic m = (a + b) * Dyadic(0.5);
+              const int s = sg(c.poly(m));
+              if (s == 0) {
+                a = b = m;
+              } else if (s > 0) {
+                a = m;
+              } else {
+                b = m;
+              }
+            }
+          }
+          const Dyadic d1 = sq - a, d2 = b - sq;
+          const double err = std::max(std::fabs(to_d(d1)), std::fabs(to_d(d2)));
+          const double t_abs = std::fabs(to_d(claim.t));
+          v.root_checked = true;
+          v.rel_error = t_abs > 0 ? err / t_abs : err;
+          lo = a;
+          hi = b;
+        }
+      } else {
+        proved = false;  // never, or a grazing double root: the kernel decides
+      }
+    }
+  }
+
+  if (proved) {
+    v.root_class = is_event ? kind_class(claim.kind) : 0;
+    if (claim.type == Claim::Type::none) {
+      v.exists = false;
+    } else if (claim.type == Claim::Type::recheck) {
+      v.exists = true;
+      v.bounded_below = true;
+      v.kind = claim.kind;
+      v.data = claim.data;
+      v.lo = claim.t;
+      v.hi = claim.t;
+    } else {
+      v.exists = true;
+      v.kind = claim.kind;
+      v.data = claim.data;
+      v.lo = now + lo;
+      v.hi = now + hi;
+    }
+    return v;
+  }
+
+  // The algebraic kernel decides: the exact event of the slot against the claim.
+  v.used_kernel = true;
+  ExactTime tx;
+  const int x = exact_event(comps, now, tx);
+  if (x >= 0) {
+    v.exists = true;
+    v.kind = comps[static_cast<std::size_t>(x)].kind;
+    v.data = comps[static_cast<std::size_t>(x)].data;
+    v.exact = tx;
+    const auto [blo, bhi] = tx.bounds();
+    v.lo = Dyadic(blo);
+    v.hi = Dyadic(bhi);
+  }
+  const Rational tq = to_rational(claim.t);
+  switch (claim.type) {
+    case Claim::Type::none:
+      if (x >= 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    case Claim::Type::recheck:
+      if (x >= 0 && tx.compare(tq) < 0) v.missed_class = kind_class(v.kind);
+      if (x >= 0 && tx.compare(tq) >= 0) {
+        // The claim held after all (the cheap proof was too weak): keep the exact time.
+      }
+      break;
+    case Claim::Type::event: {
+      const int cls = kind_class(claim.kind);
+      if (q < 0) {
+        // The engine queued a kind this slot cannot have.
+        v.spurious_class = cls;
+        if (x >= 0) v.missed_class = kind_class(v.kind);
+        break;
+      }
+      const ExactTime own = exact_time(comps[static_cast<std::size_t>(q)], now);
+      if (!own.finite()) {
+        v.disagreement_class = cls;
+      } else {
+        v.root_checked = true;
+        v.root_class = cls;
+        v.rel_error = relative_error(claim.t, own);
+      }
+      if (x >= 0 && x != q && tx.compare(tq) < 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    }
+  }
+  return v;
+}
+
+}  // namespace kinetri::verify
