@@ -66,6 +66,7 @@ nlohmann::json VerifyReport::to_json() const {
   j["energy_balance_error"] = energy_balance_error;
   j["max_overlap_engine"] = max_overlap_engine;
   j["kernel_solves"] = kernel_solves;
+  j["filter_decided"] = filter_decided;
   j["seconds"] = seconds;
   if (baseline_seconds >= 0) {
     j["baseline"] = {{"seconds", baseline_seconds},

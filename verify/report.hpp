@@ -56,6 +56,7 @@ struct VerifyReport {
   std::uint64_t contact_edge_violations = 0, overlaps = 0;
   double energy_balance_error = 0;  // max over the checks, exact ledger
   std::uint64_t kernel_solves = 0;  // slots the algebraic kernel decided (cheap proofs failed)
+  std::uint64_t filter_decided = 0;  // slots the double filter settled (plus an exact bracket)
   double seconds = 0, baseline_seconds = -1, baseline_events = 0;
   double sim_time = 0;
   double max_overlap_engine = 0;  // the engine's own max_overlap (at its collisions)

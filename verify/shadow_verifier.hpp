@@ -35,6 +35,7 @@ struct VerifyOptions {
   std::uint64_t oracle_every = 10000;  // K: state checks every K events (0: only at the end)
   double contact_tolerance = 1e-9;     // the contact-edge property: gap <= tol (r1 + r2)
   std::size_t worst = 10;              // violations and root errors kept in `worst`
+  bool filter = true;                  // the certified double filter first (verify/filter.hpp)
   /// Reproduction commands are this prefix plus " --max-events N".
   std::string command = "kinetri verify SCENE";
 };

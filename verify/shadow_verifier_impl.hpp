@@ -12,6 +12,7 @@
 
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/polynomial/certificates.hpp"
+#include "verify/filter.hpp"
 #include "verify/shadow_verifier.hpp"
 #include "verify/slot_check.hpp"
 #include "verify/state_checks.hpp"
@@ -30,9 +31,24 @@ struct ExactDisc {
   Dyadic x, y, vx, vy, r;
 };
 
+/// What a slot's certificates are built from, copied at the time it was checked: the
+/// kind of holder, its discs in their roles, and their motions, so the exact components
+/// can be built later (lazily, for the algebraic kernel) after the engine moved on.
+template <class T>
+struct SlotInput {
+  enum class Type : std::uint8_t { power, hull_edge, spoke, pair, wall } type = Type::pair;
+  bool just_flipped = false;
+  std::uint8_t n = 0;
+  VertexId ids[4] = {0, 0, 0, 0};
+  kinetic::Motion<T> m[4];
+  T r[4];
+  T now;
+};
+
 /// The shadow schedule's entry of one slot: its exact event (exists, kind, enclosure
-/// [lo, hi] of its time, or only lo for a recheck whose claim held), the components it
-/// came from (for the algebraic kernel, lazily), and the claim that was checked.
+/// [lo, hi] of its time, or only lo for a recheck whose claim held), the slot's input
+/// (exact components are built from it when needed), and the claim that was checked.
+template <class T>
 struct Shadow {
   bool live = false, exists = false, bounded_below = false, passed = false, unverified = false;
   bool in_order = false;
@@ -41,6 +57,8 @@ struct Shadow {
   std::uint32_t data = 0;
   Dyadic lo, hi;
   std::optional<ExactTime> exact;
+  SlotInput<T> input;
+  bool comps_ready = false;
   std::vector<Component> comps;
   Dyadic at;
   Claim claim;
@@ -57,7 +75,8 @@ template <class T>
 struct ShadowVerifier<T>::State {
   using Insp = kinetic::EngineInspector<T>;
   using Traits = number::NumberTraits<T>;
-  using Shadow = shadow_detail::Shadow;
+  using Shadow = shadow_detail::Shadow<T>;
+  using Input = shadow_detail::SlotInput<T>;
   using ExactDisc = shadow_detail::ExactDisc;
 
   kinetic::Engine<T>& engine;
@@ -126,10 +145,6 @@ struct ShadowVerifier<T>::State {
     disc_stamp[v] = stamp;
     return d;
   }
-  polynomial::MovingDisc<Dyadic> md(VertexId v) {
-    const ExactDisc& d = disc(v);
-    return {d.x, d.y, d.vx, d.vy, d.r};
-  }
   Dyadic exact_energy() {
     Dyadic sum(0.0);
     const auto& m = Insp::masses(engine);
@@ -185,69 +200,129 @@ struct ShadowVerifier<T>::State {
     return out;
   }
 
-  /// The exact components of a live slot, in the engine's tie order.
-  std::vector<Component> components(std::uint32_t s, bool just_flipped) {
-    std::vector<Component> comps;
+  /// The slot's input: holder kind, discs in their roles, their motions now.
+  Input snapshot(std::uint32_t s, bool just_flipped) const {
+    Input in;
+    in.just_flipped = just_flipped;
+    in.now = now_t;
+    const auto put = [&](VertexId v) { in.ids[in.n++] = v; };
     if (is_wall_slot(s)) {
-      const VertexId i = s - Insp::wall_slot0(engine);
-      const ExactDisc& d = disc(i);
-      const Dyadic gaps[4][3] = {{d.x - d.r, d.vx, gx_half},
-                                 {width_d - d.r - d.x, -d.vx, -gx_half},
-                                 {d.y - d.r, d.vy, gy_half},
-                                 {height_d - d.r - d.y, -d.vy, -gy_half}};
-      for (std::uint32_t k = 0; k < 4; ++k) {
-        if (!static_wall[k]) continue;
-        Component c;
-        c.kind = EventKind::disc_wall;
-        c.data = k;
-        c.mode = Mode::wall;
-        c.poly = DyPoly{gaps[k][0], gaps[k][1], gaps[k][2]};
-        comps.push_back(std::move(c));
-      }
-      return comps;
-    }
-    VertexId u, w;
-    if (!Insp::triangulated(engine)) {
-      u = Insp::pairs(engine)[s].first;
-      w = Insp::pairs(engine)[s].second;
+      in.type = Input::Type::wall;
+      put(s - Insp::wall_slot0(engine));
+    } else if (!Insp::triangulated(engine)) {
+      in.type = Input::Type::pair;
+      put(Insp::pairs(engine)[s].first);
+      put(Insp::pairs(engine)[s].second);
     } else {
       const triangulation::Tds& tds = engine.tds();
-      u = tds.origin(s);
-      w = tds.target(s);
-      const VertexId a = tds.apex(s), b = tds.apex(tds.twin(s));
-      Component cert;
-      cert.kind = EventKind::hull;
-      cert.mode = just_flipped ? Mode::after_turning_valid : Mode::first_failure;
-      cert.check_predicate = !just_flipped;
+      const VertexId u = tds.origin(s), w = tds.target(s), a = tds.apex(s), b = tds.apex(tds.twin(s));
       if (u == kInfinite || w == kInfinite) {
-        // A spoke: the hull p -> x -> q stays convex at x.
-        const VertexId x = u == kInfinite ? w : u;
-        const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
-        cert.poly = polynomial::orient_polynomial(md(p), md(x), md(q));
-        comps.push_back(std::move(cert));
-        return comps;
-      }
-      if (a == kInfinite || b == kInfinite) {
-        cert.poly = b == kInfinite ? polynomial::orient_polynomial(md(u), md(w), md(a))
-                                   : polynomial::orient_polynomial(md(w), md(u), md(b));
+        // A spoke: the hull p -> x -> q stays convex at x: orient(p, x, q).
+        in.type = Input::Type::spoke;
+        put(u == kInfinite ? a : b);
+        put(u == kInfinite ? w : u);
+        put(u == kInfinite ? b : a);
+      } else if (a == kInfinite || b == kInfinite) {
+        // A hull edge: its finite face stays counterclockwise, orient(u, w, a) or
+        // orient(w, u, b); the contact of the first two.
+        in.type = Input::Type::hull_edge;
+        put(b == kInfinite ? u : w);
+        put(b == kInfinite ? w : u);
+        put(b == kInfinite ? a : b);
       } else {
-        cert.kind = EventKind::flip;
-        cert.poly = -polynomial::power_polynomial(md(u), md(w), md(a), md(b));
+        in.type = Input::Type::power;
+        for (VertexId v : {u, w, a, b}) put(v);
       }
-      comps.push_back(std::move(cert));
     }
-    Component contact;
-    contact.kind = EventKind::disc_disc;
-    contact.mode = Mode::contact;
-    contact.poly = polynomial::contact_polynomial(md(u), md(w));
-    comps.push_back(std::move(contact));
-    return comps;
+    const auto& motions = Insp::motions(engine);
+    const auto& radii = Insp::radii(engine);
+    for (std::uint8_t k = 0; k < in.n; ++k) {
+      in.m[k] = motions[in.ids[k]];
+      in.r[k] = radii[in.ids[k]];
+    }
+    return in;
+  }
+
+  /// The slot's components in arithmetic N (Dyadic: exact; Ae: the filter), in the
+  /// engine's tie order; `only` >= 0 builds just that one (same index).
+  template <class C, class N, class Conv>
+  std::vector<C> build(const Input& in, Conv conv, int only = -1) const {
+    using Poly = polynomial::Polynomial<N>;
+    const N now = conv(in.now);
+    const N half = N(0.5);
+    const N gxh = conv(Insp::gravity(engine).x) * half, gyh = conv(Insp::gravity(engine).y) * half;
+    polynomial::MovingDisc<N> d[4];
+    for (std::uint8_t k = 0; k < in.n; ++k) {
+      const kinetic::Motion<T>& m = in.m[k];
+      const N dt = now - conv(m.t_ref);
+      const N vx = conv(m.vx), vy = conv(m.vy);
+      d[k] = {conv(m.x) + vx * dt + gxh * dt * dt, conv(m.y) + vy * dt + gyh * dt * dt,
+              vx + N(2.0) * gxh * dt, vy + N(2.0) * gyh * dt, conv(in.r[k])};
+    }
+    std::vector<C> out;
+    const auto want = [&](int i) { return only < 0 || only == i; };
+    const auto add = [&](EventKind kind, std::uint32_t data, Mode mode, Poly poly, bool predicate) {
+      C c;
+      c.kind = kind;
+      c.data = data;
+      c.mode = mode;
+      c.poly = std::move(poly);
+      c.check_predicate = predicate;
+      out.push_back(std::move(c));
+    };
+    const Mode cert_mode = in.just_flipped ? Mode::after_turning_valid : Mode::first_failure;
+    switch (in.type) {
+      case Input::Type::wall: {
+        const N w = conv(Insp::width(engine)), h = conv(Insp::height(engine));
+        const auto& a = d[0];
+        const N gaps[4][3] = {{a.x - a.r, a.vx, gxh},
+                              {w - a.r - a.x, -a.vx, -gxh},
+                              {a.y - a.r, a.vy, gyh},
+                              {h - a.r - a.y, -a.vy, -gyh}};
+        int index = 0;
+        for (std::uint32_t k = 0; k < 4; ++k) {
+          if (!static_wall[k]) continue;
+          if (want(index)) add(EventKind::disc_wall, k, Mode::wall, Poly{gaps[k][0], gaps[k][1], gaps[k][2]}, true);
+          ++index;
+        }
+        return out;
+      }
+      case Input::Type::spoke:
+        if (want(0)) add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]), !in.just_flipped);
+        return out;
+      case Input::Type::hull_edge:
+        if (want(0)) add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]), !in.just_flipped);
+        break;
+      case Input::Type::power:
+        if (want(0))
+          add(EventKind::flip, 0, cert_mode, -polynomial::power_polynomial(d[0], d[1], d[2], d[3]), !in.just_flipped);
+        break;
+      case Input::Type::pair: break;
+    }
+    const int contact_index = in.type == Input::Type::pair ? 0 : 1;
+    if (want(contact_index)) add(EventKind::disc_disc, 0, Mode::contact, polynomial::contact_polynomial(d[0], d[1]), true);
+    return out;
+  }
+  std::vector<Component> exact_components(const Input& in, int only = -1) const {
+    return build<Component, Dyadic>(in, [](const T& x) { return to_dyadic(x); }, only);
+  }
+  std::vector<AeComponent> filter_components(const Input& in) const {
+    return build<AeComponent, Ae>(in, [](const T& x) { return to_ae(x); });
+  }
+  const std::vector<Component>& comps_of(Shadow& e) {
+    if (!e.comps_ready) {
+      e.comps = exact_components(e.input);
+      e.comps_ready = true;
+    }
+    return e.comps;
   }
 
   void drop_shadow(std::uint32_t s) {
+    // Flags only: the entry's big members are overwritten when it is set again.
     Shadow& e = shadow[s];
     if (e.in_order) order.erase({e.key, s});
-    e = Shadow();
+    e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.comps_ready = e.has_error = false;
+    e.exact.reset();
   }
 
   void verify_slot(std::uint32_t s, bool just_flipped) {
@@ -265,7 +340,7 @@ struct ShadowVerifier<T>::State {
       return;
     }
     ++rep.slots_checked;
-    std::vector<Component> comps = components(s, just_flipped);
+    const Input input = snapshot(s, just_flipped);
     Claim claim;
     bool moving_wall = false;
     if (queue.contains(s)) {
@@ -282,7 +357,56 @@ struct ShadowVerifier<T>::State {
         ++rep.wall_moving_unchecked;
       }
     }
-    const SlotVerdict v = check_slot(comps, now_d, claim);
+    SlotVerdict v;
+    bool done = false;
+    std::vector<Component> comps;
+    bool have_comps = false;
+    if (opt.filter) {
+      const std::vector<AeComponent> ac = filter_components(input);
+      int q = -1;
+      if (claim.type == Claim::Type::event)
+        for (std::size_t i = 0; i < ac.size(); ++i)
+          if (ac[i].kind == claim.kind && (claim.kind != EventKind::disc_wall || ac[i].data == claim.data))
+            q = static_cast<int>(i);
+      const bool zero = claim.type != Claim::Type::none && queue.at(s).time == now_t;
+      const Ae sq = claim.type == Claim::Type::none ? Ae(0.0) : to_ae(queue.at(s).time) - to_ae(now_t);
+      const int type = claim.type == Claim::Type::none ? 0 : claim.type == Claim::Type::event ? 1 : 2;
+      const FilterOutcome f = filter_slot(ac, type, q, sq, zero);
+      if (f.decided) {
+        v.predicates = f.predicates;
+        v.wrong_signs = f.wrong_signs;
+        if (type == 0) {
+          done = true;
+        } else if (type == 2) {
+          v.exists = v.bounded_below = true;
+          v.kind = claim.kind;
+          v.data = claim.data;
+          v.lo = v.hi = claim.t;
+          done = true;
+        } else {
+          v.exists = true;
+          v.kind = claim.kind;
+          v.data = claim.data;
+          v.root_class = kind_class(claim.kind);
+          if (f.queued_resolved == Resolved::now) {
+            v.lo = v.hi = now_d;
+            v.root_checked = true;
+            v.rel_error = 0;
+            done = true;
+          } else {
+            const std::vector<Component> one = exact_components(input, f.queued);
+            done = bracket_root(one.front(), f.queued_resolved, now_d, claim, v);
+          }
+        }
+        if (!done) v = SlotVerdict();
+      }
+    }
+    if (done) ++rep.filter_decided;
+    if (!done) {
+      comps = exact_components(input);
+      have_comps = true;
+      v = check_slot(comps, now_d, claim);
+    }
     rep.predicates.checked += static_cast<std::uint64_t>(v.predicates);
     if (v.wrong_signs > 0) {
       rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
@@ -309,7 +433,9 @@ struct ShadowVerifier<T>::State {
     drop_shadow(s);
     Shadow& e = shadow[s];
     e.live = true;
+    e.input = input;
     e.comps = std::move(comps);
+    e.comps_ready = have_comps;
     e.at = now_d;
     e.claim = claim;
     e.has_error = v.root_checked && !moving_wall;
@@ -336,7 +462,7 @@ struct ShadowVerifier<T>::State {
   const ExactTime& ensure_exact(Shadow& e) {
     if (!e.exact) {
       ExactTime t;
-      const int x = exact_event(e.comps, e.at, t);
+      const int x = exact_event(comps_of(e), e.at, t);
       ++rep.kernel_solves;
       e.exact = t;
       if (x >= 0) {
@@ -387,8 +513,9 @@ struct ShadowVerifier<T>::State {
     } else {
       // The popped component's own exact time.
       int q = -1;
-      for (std::size_t i = 0; i < e.comps.size(); ++i)
-        if (e.comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || e.comps[i].data == ev.data))
+      const std::vector<Component>& comps = e.live ? comps_of(e) : e.comps;
+      for (std::size_t i = 0; i < comps.size(); ++i)
+        if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
           q = static_cast<int>(i);
       const bool slot_event = e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
       if (slot_event && !e.bounded_below) {
@@ -404,7 +531,7 @@ struct ShadowVerifier<T>::State {
                "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
         }
       } else {
-        const ExactTime own = q >= 0 ? exact_time(e.comps[static_cast<std::size_t>(q)], e.at) : ExactTime::never();
+        const ExactTime own = q >= 0 ? exact_time(comps[static_cast<std::size_t>(q)], e.at) : ExactTime::never();
         ++rep.kernel_solves;
         if (!own.finite()) {
           ++stats(kind_class(ev.kind)).spurious;

@@ -16,8 +16,7 @@ const Dyadic& zero_dy() {
   return z;
 }
 
-/// A component's semantics decided exactly at now.
-enum class Resolved { never, now, first_failure, after_turning_valid, contact_root, contact_double };
+}  // namespace
 
 Resolved resolve(const Component& c) {
   const DyPoly& p = c.poly;
@@ -47,7 +46,66 @@ Resolved resolve(const Component& c) {
   return Resolved::never;
 }
 
-/// No firing in [0, b] (b > 0) for the resolved semantics, proved by signs and Descartes.
+namespace {
+
+/// The number of roots of p in (a, b) when bisection with Descartes' rule settles it
+/// within a small budget (each piece with 0 or 1 sign variations: none, or exactly one
+/// simple root; no root at a cut point); -1 otherwise (the kernel decides).
+int roots_in(const DyPoly& p, const Dyadic& a, const Dyadic& b) {
+  struct Piece {
+    Dyadic a, b;
+    int depth;
+  };
+  std::vector<Piece> stack{{a, b, 0}};
+  int count = 0, used = 0;
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
+    if (++used > 48) return -1;
+    const int v = descartes_variations(p, piece.a, piece.b);
+    if (v <= 1) {
+      count += v;
+      continue;
+    }
+    if (piece.depth >= 12) return -1;
+    const Dyadic m = (piece.a + piece.b) * Dyadic(0.5);
+    if (sg(p(m)) == 0) return -1;
+    stack.push_back({m, piece.b, piece.depth + 1});
+    stack.push_back({piece.a, m, piece.depth + 1});
+  }
+  return count;
+}
+
+/// No root of p in (a, b): one Descartes test, then bisection.
+bool no_root_in(const DyPoly& p, const Dyadic& a, const Dyadic& b) {
+  return descartes_variations(p, a, b) == 0 || roots_in(p, a, b) == 0;
+}
+
+/// Exactly one root of p in (a, b).
+bool one_root_in(const DyPoly& p, const Dyadic& a, const Dyadic& b) {
+  return descartes_variations(p, a, b) == 1 || roots_in(p, a, b) == 1;
+}
+
+/// A power of two B with no root of p in (B, inf) (Descartes on p(B + x)), if one is found.
+std::optional<Dyadic> positive_root_bound(const DyPoly& p) {
+  const int n = p.degree();
+  if (n <= 0) return Dyadic(1.0);
+  const double lead = std::fabs(p[n].to_double());
+  if (!(lead > 0) || !std::isfinite(lead)) return std::nullopt;
+  double cauchy = 1;
+  for (int k = 0; k < n; ++k) cauchy = std::max(cauchy, 1 + std::fabs(p[k].to_double()) / lead);
+  if (!std::isfinite(cauchy)) return std::nullopt;
+  int e = 0;
+  (void)std::frexp(cauchy, &e);
+  for (int tries = 0; tries < 4; ++tries, e += 4) {
+    const Dyadic b = pow2(e);
+    if (descartes_variations_from(p, b) == 0) return b;
+  }
+  return std::nullopt;
+}
+
+/// No firing in [0, b] (b > 0) for the resolved semantics, proved by signs, closed forms
+/// for degree <= 2 and Descartes' rule (with bisection) above.
 bool quiet_until(const Component& c, Resolved r, const Dyadic& b) {
   const DyPoly& p = c.poly;
   switch (r) {
@@ -55,11 +113,19 @@ bool quiet_until(const Component& c, Resolved r, const Dyadic& b) {
     case Resolved::now: return false;
     case Resolved::first_failure:
       if (sg(p(b)) <= 0) return false;
-      return p.degree() <= 1 || descartes_variations(p, zero_dy(), b) == 0;
+      if (p.degree() <= 1) return true;
+      if (p.degree() == 2) {
+        // Positive at 0+ and at b: a concave quadratic stays positive between; a convex
+        // one dips only around its vertex -p1 / (2 p2), and only if its discriminant > 0.
+        if (sg(p[2]) < 0 || sg(p[1]) >= 0 || sg(Dyadic(2.0) * p[2] * b + p[1]) <= 0) return true;
+        return sg(p[1] * p[1] - Dyadic(4.0) * p[2] * p[0]) <= 0;
+      }
+      return no_root_in(p, zero_dy(), b);
     case Resolved::after_turning_valid:
-      // Exactly one root in (0, b) (where p turns positive) and p(b) > 0.
+      // Exactly one root in (0, b) (where p turns positive) and p(b) > 0; a quadratic
+      // negative at 0+ and positive at b has exactly one.
       if (sg(p(b)) <= 0) return false;
-      return descartes_variations(p, zero_dy(), b) == 1;
+      return p.degree() <= 2 || one_root_in(p, zero_dy(), b);
     case Resolved::contact_root:
     case Resolved::contact_double: {
       // Before the vertex of the parabola and still apart: the smaller root is later.
@@ -70,15 +136,23 @@ bool quiet_until(const Component& c, Resolved r, const Dyadic& b) {
   return false;
 }
 
-/// Never fires, proved by Descartes on (0, inf).
+/// Never fires: closed forms for degree <= 2, else no sign change up to a root bound.
 bool quiet_forever(const Component& c, Resolved r) {
   const DyPoly& p = c.poly;
-  switch (r) {
-    case Resolved::never: return true;
-    case Resolved::first_failure: return descartes_variations_from(p, zero_dy()) == 0;
-    case Resolved::after_turning_valid: return descartes_variations_from(p, zero_dy()) == 1;
-    default: return false;
+  if (r == Resolved::never) return true;
+  if (r != Resolved::first_failure && r != Resolved::after_turning_valid) return false;
+  const bool turning = r == Resolved::after_turning_valid;
+  if (p.degree() <= 2) {
+    const int s2 = sg(p[2]), s1 = sg(p[1]);
+    if (turning) return s2 > 0 || (s2 == 0 && s1 > 0);  // once positive, no second root
+    if (s2 < 0) return false;
+    if (s2 == 0) return s1 >= 0;
+    return s1 >= 0 || sg(p[1] * p[1] - Dyadic(4.0) * p[2] * p[0]) <= 0;  // a touch is no failure
   }
+  if (descartes_variations_from(p, zero_dy()) == (turning ? 1 : 0)) return true;
+  const std::optional<Dyadic> bound = positive_root_bound(p);
+  if (!bound || sg(p(*bound)) <= 0) return false;
+  return roots_in(p, zero_dy(), *bound) == (turning ? 1 : 0);
 }
 
 /// The reference time lies in (lo, hi] (0 <= lo < hi), proved by signs and Descartes.
@@ -92,11 +166,11 @@ bool fires_in(const Component& c, Resolved r, const Dyadic& lo, const Dyadic& hi
       if (lo.is_zero()) return true;  // positive just after 0, failing by hi
       if (sg(p(lo)) <= 0) return false;
       // Degree <= 2: a failure in (0, lo) and a sign change in (lo, hi] need 3 roots.
-      return p.degree() <= 2 || descartes_variations(p, zero_dy(), lo) == 0;
+      return p.degree() <= 2 || no_root_in(p, zero_dy(), lo);
     case Resolved::after_turning_valid:
       if (!negative_at_hi || lo.is_zero() || sg(p(lo)) <= 0) return false;
       // Degree <= 2: negative after 0, positive at lo, negative at hi: one root each side.
-      return p.degree() <= 2 || descartes_variations(p, zero_dy(), lo) == 1;
+      return p.degree() <= 2 || one_root_in(p, zero_dy(), lo);
     case Resolved::contact_root:
       // P(0) > 0 and P(vertex) < 0: the smaller root is the only one where P turns negative.
       return ph < 0 && (lo.is_zero() || sg(p(lo)) > 0);
@@ -262,6 +336,55 @@ int kind_class(EventKind k) {
   return 0;
 }
 
+bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim& claim, SlotVerdict& v) {
+  const Dyadic sq = claim.t - now;
+  Dyadic lo, hi;
+  bool proved = false;
+  for (const double k : {1.0, 8.0, 64.0, 512.0}) {
+    const Dyadic step = Dyadic(k) * claim.unit;
+    Dyadic a = sq - step;
+    const Dyadic b = sq + step;
+    if (sg(a) < 0) a = zero_dy();
+    if (!(a < b)) continue;
+    if (fires_in(c, r, a, b)) {
+      lo = a;
+      hi = b;
+      proved = true;
+      break;
+    }
+  }
+  if (!proved) return false;
+  // Narrow (lo, hi] around t_q by signs where it provably holds one root.
+  Dyadic a = lo, b = hi;
+  if (single_root(c, r, lo, hi)) {
+    if (a < sq && sq < b) {
+      const int s = sg(c.poly(sq));
+      if (s == 0) a = b = sq;
+      else if (s > 0) a = sq;
+      else b = sq;
+    }
+    for (int k = 0; k < 4 && a < b; ++k) {
+      const Dyadic m = (a + b) * Dyadic(0.5);
+      const int s = sg(c.poly(m));
+      if (s == 0) {
+        a = b = m;
+      } else if (s > 0) {
+        a = m;
+      } else {
+        b = m;
+      }
+    }
+  }
+  const Dyadic d1 = sq - a, d2 = b - sq;
+  const double err = std::max(std::fabs(to_d(d1)), std::fabs(to_d(d2)));
+  const double t_abs = std::fabs(to_d(claim.t));
+  v.root_checked = true;
+  v.rel_error = t_abs > 0 ? err / t_abs : err;
+  v.lo = now + a;
+  v.hi = now + b;
+  return true;
+}
+
 SlotVerdict check_slot(const std::vector<Component>& comps, const Dyadic& now, const Claim& claim) {
   SlotVerdict v;
   std::vector<Resolved> res(comps.size());
@@ -318,49 +441,10 @@ SlotVerdict check_slot(const std::vector<Component>& comps, const Dyadic& now, c
         }
       } else if (r == Resolved::first_failure || r == Resolved::after_turning_valid ||
                  r == Resolved::contact_root) {
-        proved = false;
-        for (const double k : {1.0, 8.0, 64.0, 512.0}) {
-          const Dyadic step = Dyadic(k) * claim.unit;
-          Dyadic a = sq - step;
-          const Dyadic b = sq + step;
-          if (sg(a) < 0) a = zero_dy();
-          if (!(a < b)) continue;
-          if (fires_in(c, r, a, b)) {
-            lo = a;
-            hi = b;
-            proved = true;
-            break;
-          }
-        }
+        proved = bracket_root(c, r, now, claim, v);
         if (proved) {
-          // Narrow (lo, hi] around t_q by signs where it provably holds one root.
-          Dyadic a = lo, b = hi;
-          if (single_root(c, r, lo, hi)) {
-            if (a < sq && sq < b) {
-              const int s = sg(c.poly(sq));
-              if (s == 0) a = b = sq;
-              else if (s > 0) a = sq;
-              else b = sq;
-            }
-            for (int k = 0; k < 4 && a < b; ++k) {
-              const Dyadic m = (a + b) * Dyadic(0.5);
-              const int s = sg(c.poly(m));
-              if (s == 0) {
-                a = b = m;
-              } else if (s > 0) {
-                a = m;
-              } else {
-                b = m;
-              }
-            }
-          }
-          const Dyadic d1 = sq - a, d2 = b - sq;
-          const double err = std::max(std::fabs(to_d(d1)), std::fabs(to_d(d2)));
-          const double t_abs = std::fabs(to_d(claim.t));
-          v.root_checked = true;
-          v.rel_error = t_abs > 0 ? err / t_abs : err;
-          lo = a;
-          hi = b;
+          lo = v.lo - now;
+          hi = v.hi - now;
         }
       } else {
         proved = false;  // never, or a grazing double root: the kernel decides

@@ -47,6 +47,10 @@ struct Component {
   bool check_predicate = true;
 };
 
+/// A component's semantics decided at now (exactly, or by the filter when it can).
+enum class Resolved { never, now, first_failure, after_turning_valid, contact_root, contact_double };
+Resolved resolve(const Component& c);
+
 /// An exact time: never (+infinity), a rational, or an algebraic number.
 class ExactTime {
  public:
@@ -112,6 +116,11 @@ struct SlotVerdict {
 
 /// Checks the claim against the components (exact state at `now`).
 SlotVerdict check_slot(const std::vector<Component>& components, const Dyadic& now, const Claim& claim);
+
+/// The queued component's root alone: proves by signs that its reference time (semantics
+/// r) lies within 512 ulps of claim.t, narrows the enclosure and sets root_checked,
+/// rel_error, lo and hi (absolute) in v; false when the signs cannot prove it.
+bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim& claim, SlotVerdict& v);
 
 /// Exact event of a slot from its components (algebraic kernel): index of the earliest
 /// component (ties to the first), or -1 if none fires.

@@ -225,3 +225,63 @@ TEST(ShadowVerifierFaults, SkippedFlipIsFound) {
 
 }  // namespace
 }  // namespace kinetri::verify
+
+namespace kinetri::verify {
+namespace {
+
+/// Every count of two reports (times and solver counts aside).
+void expect_same_counts(const VerifyReport& a, const VerifyReport& b) {
+  EXPECT_EQ(a.events_checked, b.events_checked);
+  EXPECT_EQ(a.rechecks_checked, b.rechecks_checked);
+  EXPECT_EQ(a.slots_checked, b.slots_checked);
+  EXPECT_EQ(a.predicates.checked, b.predicates.checked);
+  EXPECT_EQ(a.predicates.wrong_sign, b.predicates.wrong_sign);
+  for (auto [x, y] : {std::pair{&a.flip_roots, &b.flip_roots}, std::pair{&a.collision_times, &b.collision_times},
+                      std::pair{&a.wall_times, &b.wall_times}}) {
+    EXPECT_EQ(x->checked, y->checked);
+    EXPECT_EQ(x->computed, y->computed);
+    EXPECT_EQ(x->missed, y->missed);
+    EXPECT_EQ(x->spurious, y->spurious);
+    EXPECT_EQ(x->disagreements, y->disagreements);
+    EXPECT_EQ(x->max_rel_error, y->max_rel_error);
+    EXPECT_EQ(x->max_rel_error_computed, y->max_rel_error_computed);
+  }
+  EXPECT_EQ(a.order_inversions, b.order_inversions);
+  EXPECT_EQ(a.exact_ties, b.exact_ties);
+  EXPECT_EQ(a.unscheduled, b.unscheduled);
+  EXPECT_EQ(a.oracle_mismatches, b.oracle_mismatches);
+  EXPECT_EQ(a.contact_edge_violations, b.contact_edge_violations);
+  EXPECT_EQ(a.overlaps, b.overlaps);
+}
+
+TEST(ShadowVerifier, FilterChangesNoAnswer) {
+  // The double filter only decides what it can prove; the exact path alone must give the
+  // same report, on a clean gas under gravity and on one with a planted fault.
+  const EngineConfig c = kinetic::testing::lattice_gas(40, 1.0, 0.01, 0.04, 1.0, 23, -9.81);
+  for (const bool fault : {false, true}) {
+    struct Report {
+      VerifyReport r;
+    } pair[2];
+    for (const bool filter : {true, false}) {
+      Engine<double> engine(c);
+      VerifyOptions o = options();
+      o.filter = filter;
+      ShadowVerifier<double> v(engine, o);
+      if (fault)
+        v.set_fault_hook([](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+          if (phase == FaultPhase::after_step && event == 150) {
+            const auto ev = earliest_real(e);
+            if (ev) Insp::set_event_time(e, ev->slot, e.now() + (ev->time - e.now()) * (1 + 1e-3));
+          }
+        });
+      v.run(kForever, 1500);
+      pair[filter ? 0 : 1].r = v.report();
+    }
+    expect_same_counts(pair[0].r, pair[1].r);
+    EXPECT_GT(pair[0].r.filter_decided, pair[0].r.slots_checked / 2);
+    EXPECT_EQ(pair[1].r.filter_decided, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace kinetri::verify
