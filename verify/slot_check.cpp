@@ -340,7 +340,7 @@ bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim
   const Dyadic sq = claim.t - now;
   Dyadic lo, hi;
   bool proved = false;
-  for (const double k : {1.0, 8.0, 64.0, 512.0}) {
+  for (const double k : {1.0, 8.0, 64.0, 512.0, 4096.0, 32768.0, 262144.0, 2097152.0}) {
     const Dyadic step = Dyadic(k) * claim.unit;
     Dyadic a = sq - step;
     const Dyadic b = sq + step;
@@ -363,7 +363,13 @@ bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim
       else if (s > 0) a = sq;
       else b = sq;
     }
-    for (int k = 0; k < 4 && a < b; ++k) {
+    // Until the enclosure is small against t_q's distance to it (the error is then known
+    // to 25%), or is within 1/16 of its first width when t_q is inside it.
+    const Dyadic first = b - a;
+    for (int k = 0; k < 64 && a < b; ++k) {
+      const Dyadic width = b - a;
+      const Dyadic dist = sq < a ? Dyadic(a - sq) : b < sq ? Dyadic(sq - b) : Dyadic(0.0);
+      if (dist.is_zero() ? Dyadic(16.0) * width <= first : Dyadic(4.0) * width <= dist) break;
       const Dyadic m = (a + b) * Dyadic(0.5);
       const int s = sg(c.poly(m));
       if (s == 0) {

@@ -19,11 +19,11 @@
 // at t_q, none earlier), or a recheck at B (no component fires before B).
 //
 // Claims are first proved cheaply and exactly: signs of p at dyadic times around t_q
-// (k = 1, 8, 64, 512 units in the last place of T), Descartes' rule of signs for "no
-// root in (0, lo)" (degree <= 2 needs only the signs), closed forms for contacts. A
-// claim that cannot be proved this way (a root more than 512 ulps off, a touch, a tie, a
-// missed or spurious root) is decided by CGAL's algebraic kernel: exact roots in the
-// absolute time, compared exactly.
+// (k = 1, 8, 64, ... 2^21 units in the last place of T), then bisection by signs until
+// the error |t_q - t| is known to 25%; Descartes' rule of signs (with bisection) for "no
+// root in (0, lo)"; closed forms for degree <= 2. A claim that cannot be proved this way
+// (a root more than 2^21 ulps off, a touch, a tie, a missed or spurious root) is decided
+// by CGAL's algebraic kernel: exact roots in the absolute time, compared exactly.
 #pragma once
 
 #include <cstdint>
@@ -118,7 +118,7 @@ struct SlotVerdict {
 SlotVerdict check_slot(const std::vector<Component>& components, const Dyadic& now, const Claim& claim);
 
 /// The queued component's root alone: proves by signs that its reference time (semantics
-/// r) lies within 512 ulps of claim.t, narrows the enclosure and sets root_checked,
+/// r) lies within 2^21 ulps of claim.t, narrows the enclosure and sets root_checked,
 /// rel_error, lo and hi (absolute) in v; false when the signs cannot prove it.
 bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim& claim, SlotVerdict& v);
 
