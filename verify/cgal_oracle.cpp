@@ -5,6 +5,8 @@
 #include <CGAL/Regular_triangulation_2.h>
 #include <gmpxx.h>
 
+#include "kinetri/triangulation/spatial_sort.hpp"
+
 #include <algorithm>
 #include <unordered_map>
 
@@ -19,12 +21,28 @@ template <class K>
 using Rt = CGAL::Regular_triangulation_2<K>;
 
 /// Inserts the weighted points one by one (input order) and reads the edges back.
-OracleTriangulation triangulate(const std::vector<Epeck::Weighted_point_2>& points) {
+OracleTriangulation triangulate(const std::vector<Epeck::Weighted_point_2>& points, bool hilbert) {
   using K = Epeck;
   Rt<K> rt;
   std::unordered_map<Rt<K>::Vertex_handle, std::uint32_t> index;
   std::vector<Rt<K>::Vertex_handle> handles(points.size());
-  for (std::uint32_t i = 0; i < points.size(); ++i) handles[i] = rt.insert(points[i]);
+  // In input order, or in Hilbert order (each point located from the previous one): the
+  // triangulation of distinct weighted points does not depend on the order but for
+  // co-power-circular quadrilaterals, and 1e5 discs take a second, not a minute.
+  struct Approx {
+    const std::vector<Epeck::Weighted_point_2>& p;
+    std::size_t size() const { return p.size(); }
+    double x(std::uint32_t v) const { return CGAL::to_double(p[v].point().x()); }
+    double y(std::uint32_t v) const { return CGAL::to_double(p[v].point().y()); }
+  };
+  std::vector<std::uint32_t> order(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i) order[i] = i;
+  if (hilbert) order = triangulation::spatial_sort_hilbert(Approx{points});
+  Rt<K>::Face_handle hint;
+  for (const std::uint32_t i : order) {
+    handles[i] = rt.insert(points[i], hint);
+    if (handles[i] != Rt<K>::Vertex_handle()) hint = handles[i]->face();
+  }
   OracleTriangulation out;
   out.dimension = rt.dimension();
   // A hidden point's insert returns the vertex that hides it (or a null handle); map the
@@ -61,7 +79,7 @@ OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<do
     const Epeck::FT r(d.r);
     points.emplace_back(Epeck::Point_2(d.x, d.y), r * r);
   }
-  return triangulate(points);
+  return triangulate(points, false);
 }
 
 OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<number::Rational>> discs) {
@@ -73,7 +91,7 @@ OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<nu
     const Epeck::FT r = ft(d.r);
     points.emplace_back(Epeck::Point_2(ft(d.x), ft(d.y)), r * r);
   }
-  return triangulate(points);
+  return triangulate(points, true);
 }
 
 template <class K>

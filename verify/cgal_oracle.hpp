@@ -26,7 +26,8 @@ struct OracleTriangulation {
 /// input order, one by one, which fixes CGAL's choice among equal-weight duplicates.
 OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<double>> discs);
 /// The same for discs with rational coordinates and radii (the exact positions of the
-/// engine's trajectories at some time): Epeck built from the rationals exactly.
+/// engine's trajectories at some time): Epeck built from the rationals exactly, inserted
+/// in Hilbert order (the verifier compares up to co-power-circular quadrilaterals).
 OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<number::Rational>> discs);
 
 /// Construction time benchmarks: CGAL with the inexact-constructions kernel (Epick) and

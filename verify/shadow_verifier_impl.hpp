@@ -45,26 +45,34 @@ struct SlotInput {
   T now;
 };
 
-/// The shadow schedule's entry of one slot: its exact event (exists, kind, enclosure
-/// [lo, hi] of its time, or only lo for a recheck whose claim held), the slot's input
-/// (exact components are built from it when needed), and the claim that was checked.
+/// What is kept of a live slot beyond its enclosure: the input (exact components are
+/// built from it when the kernel needs them), the claim that was checked, and the exact
+/// event time once the kernel computed it.
+template <class T>
+struct Detail {
+  SlotInput<T> input;
+  Claim::Type claim_type = Claim::Type::none;
+  EventKind claim_kind = EventKind::flip;
+  std::uint32_t claim_data = 0;
+  T claim_t;
+  std::optional<ExactTime> exact;
+  std::vector<Component> comps;
+  bool comps_ready = false;
+};
+
+/// The shadow schedule's entry of one slot: its exact event (exists, kind, and doubles
+/// lo <= time <= hi; hi = inf when only a lower bound is known: a recheck whose claim
+/// held). Small, since there is one per slot; the rest lives in `d` for live slots.
 template <class T>
 struct Shadow {
   bool live = false, exists = false, bounded_below = false, passed = false, unverified = false;
-  bool in_order = false;
-  double key = 0;
+  bool in_order = false, has_error = false;
   EventKind kind = EventKind::flip;
   std::uint32_t data = 0;
-  Dyadic lo, hi;
-  std::optional<ExactTime> exact;
-  SlotInput<T> input;
-  bool comps_ready = false;
-  std::vector<Component> comps;
-  Dyadic at;
-  Claim claim;
-  bool has_error = false;  // the claim's root was checked: its error, for when it is popped
-  double error = 0;
+  double lo = 0, hi = 0;
+  double error = 0;  // the claim's root error (checked), for when it is popped
   int error_class = 0;
+  std::unique_ptr<Detail<T>> d;
 };
 
 inline const char* class_name(int c) { return c == 0 ? "flip/hull" : c == 1 ? "disc_disc" : "disc_wall"; }
@@ -76,6 +84,7 @@ struct ShadowVerifier<T>::State {
   using Insp = kinetic::EngineInspector<T>;
   using Traits = number::NumberTraits<T>;
   using Shadow = shadow_detail::Shadow<T>;
+  using DetailT = shadow_detail::Detail<T>;
   using Input = shadow_detail::SlotInput<T>;
   using ExactDisc = shadow_detail::ExactDisc;
 
@@ -310,19 +319,18 @@ struct ShadowVerifier<T>::State {
     return build<AeComponent, Ae>(in, [](const T& x) { return to_ae(x); });
   }
   const std::vector<Component>& comps_of(Shadow& e) {
-    if (!e.comps_ready) {
-      e.comps = exact_components(e.input);
-      e.comps_ready = true;
+    DetailT& d = *e.d;
+    if (!d.comps_ready) {
+      d.comps = exact_components(d.input);
+      d.comps_ready = true;
     }
-    return e.comps;
+    return d.comps;
   }
 
   void drop_shadow(std::uint32_t s) {
-    // Flags only: the entry's big members are overwritten when it is set again.
     Shadow& e = shadow[s];
-    if (e.in_order) order.erase({e.key, s});
-    e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.comps_ready = e.has_error = false;
-    e.exact.reset();
+    if (e.in_order) order.erase({e.lo, s});
+    e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.has_error = false;
   }
 
   void verify_slot(std::uint32_t s, bool just_flipped) {
@@ -433,11 +441,16 @@ struct ShadowVerifier<T>::State {
     drop_shadow(s);
     Shadow& e = shadow[s];
     e.live = true;
-    e.input = input;
-    e.comps = std::move(comps);
-    e.comps_ready = have_comps;
-    e.at = now_d;
-    e.claim = claim;
+    if (!e.d) e.d = std::make_unique<DetailT>();
+    DetailT& d = *e.d;
+    d.input = input;
+    d.comps = std::move(comps);
+    d.comps_ready = have_comps;
+    d.claim_type = claim.type;
+    d.claim_kind = claim.kind;
+    d.claim_data = claim.data;
+    if (queue.contains(s)) d.claim_t = queue.at(s).time;
+    d.exact = v.exact;
     e.has_error = v.root_checked && !moving_wall;
     e.error = v.rel_error;
     e.error_class = v.root_class;
@@ -450,42 +463,46 @@ struct ShadowVerifier<T>::State {
     e.bounded_below = v.bounded_below;
     e.kind = v.kind;
     e.data = v.data;
-    e.lo = v.lo;
-    e.hi = v.hi;
-    e.exact = v.exact;
-    e.key = enclose(v.lo).first;
-    order.insert({e.key, s});
+    e.lo = enclose(v.lo).first;
+    e.hi = v.bounded_below ? std::numeric_limits<double>::infinity() : enclose(v.hi).second;
+    order.insert({e.lo, s});
     e.in_order = true;
   }
 
   /// The exact event of a shadow entry by the algebraic kernel (cached).
   const ExactTime& ensure_exact(Shadow& e) {
-    if (!e.exact) {
+    DetailT& d = *e.d;
+    if (!d.exact) {
       ExactTime t;
-      const int x = exact_event(comps_of(e), e.at, t);
+      const int x = exact_event(comps_of(e), to_dyadic(d.input.now), t);
       ++rep.kernel_solves;
-      e.exact = t;
+      d.exact = t;
       if (x >= 0) {
-        e.kind = e.comps[static_cast<std::size_t>(x)].kind;
-        e.data = e.comps[static_cast<std::size_t>(x)].data;
+        e.kind = d.comps[static_cast<std::size_t>(x)].kind;
+        e.data = d.comps[static_cast<std::size_t>(x)].data;
       }
     }
-    return *e.exact;
+    return *d.exact;
   }
 
-  /// A reference time for the order check: [lo, hi], and an exact value when known.
+  /// The popped event's reference time for the order check: doubles lo <= t <= hi, and
+  /// the exact value (or the entry to compute it from).
   struct Ref {
-    Dyadic lo, hi;
+    double lo = 0, hi = 0;
     std::optional<ExactTime> exact;
+    Shadow* entry = nullptr;
   };
+  const ExactTime& exact_of(Ref& ref) {
+    if (!ref.exact) ref.exact = ensure_exact(*ref.entry);
+    return *ref.exact;
+  }
 
   /// Sign of (time of entry - reference), exactly.
   int compare_to(Shadow& e, Ref& ref) {
     if (!e.bounded_below && e.hi < ref.lo) return -1;
     if (ref.hi < e.lo) return 1;
     const ExactTime& te = ensure_exact(e);
-    if (!ref.exact) ref.exact = ExactTime::rational(to_rational(ref.lo));  // ref is a point here
-    return compare(te, *ref.exact);
+    return compare(te, exact_of(ref));
   }
 
   void check_pop(const kinetic::Event<T>& ev) {
@@ -493,10 +510,15 @@ struct ShadowVerifier<T>::State {
     Shadow& e = shadow[s];
     if (e.unverified) return;
     const Dyadic te = to_dyadic(ev.time);
-    const bool as_checked = e.live && e.claim.type == Claim::Type::event && e.claim.kind == ev.kind &&
-                            e.claim.data == ev.data && e.claim.t == te;
+    const bool as_checked = e.live && e.d->claim_type == Claim::Type::event && e.d->claim_kind == ev.kind &&
+                            e.d->claim_data == ev.data && e.d->claim_t == ev.time;
     Ref ref;
-    ref.lo = ref.hi = te;
+    {
+      const auto [lo, hi] = enclose(te);
+      ref.lo = lo;
+      ref.hi = hi;
+      ref.exact = ExactTime::rational(to_rational(te));
+    }
     if (as_checked && e.has_error) {
       // The time the run uses: its error as checked when it was scheduled.
       RootStats& st = stats(e.error_class);
@@ -511,18 +533,14 @@ struct ShadowVerifier<T>::State {
       ++stats(kind_class(ev.kind)).spurious;
       find(kinetic::to_string(ev.kind), {}, "popped an event of a slot that holds no certificate", 1, true);
     } else {
-      // The popped component's own exact time.
-      int q = -1;
-      const std::vector<Component>& comps = e.live ? comps_of(e) : e.comps;
-      for (std::size_t i = 0; i < comps.size(); ++i)
-        if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
-          q = static_cast<int>(i);
       const bool slot_event = e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
       if (slot_event && !e.bounded_below) {
         ref.lo = e.lo;
         ref.hi = e.hi;
-        ref.exact = e.exact;
-        if (!as_checked && (te < e.lo || e.hi < te)) {
+        ref.exact = e.d->exact;
+        ref.entry = &e;
+        if (!as_checked) {
+          // The queue's time changed after it was checked (a corrupted queue): measure it.
           const double err = relative_error(te, ensure_exact(e));
           RootStats& st = stats(kind_class(ev.kind));
           ++st.checked;
@@ -531,7 +549,14 @@ struct ShadowVerifier<T>::State {
                "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
         }
       } else {
-        const ExactTime own = q >= 0 ? exact_time(comps[static_cast<std::size_t>(q)], e.at) : ExactTime::never();
+        // The popped component's own exact time.
+        const std::vector<Component>& comps = comps_of(e);
+        int q = -1;
+        for (std::size_t i = 0; i < comps.size(); ++i)
+          if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
+            q = static_cast<int>(i);
+        const ExactTime own =
+            q >= 0 ? exact_time(comps[static_cast<std::size_t>(q)], to_dyadic(e.d->input.now)) : ExactTime::never();
         ++rep.kernel_solves;
         if (!own.finite()) {
           ++stats(kind_class(ev.kind)).spurious;
@@ -539,8 +564,8 @@ struct ShadowVerifier<T>::State {
                true);
         } else {
           const auto [blo, bhi] = own.bounds();
-          ref.lo = Dyadic(blo);
-          ref.hi = Dyadic(bhi);
+          ref.lo = blo;
+          ref.hi = bhi;
           ref.exact = own;
           if (!as_checked) {
             const double err = relative_error(te, own);
@@ -554,9 +579,8 @@ struct ShadowVerifier<T>::State {
       }
     }
     // Order: every other slot whose exact event is earlier than the popped one.
-    const double hi_key = enclose(ref.hi).second;
     std::vector<std::uint32_t> earlier;
-    for (auto it = order.begin(); it != order.end() && it->first <= hi_key; ++it) {
+    for (auto it = order.begin(); it != order.end() && it->first <= ref.hi; ++it) {
       const std::uint32_t o = it->second;
       if (o == s || shadow[o].passed) continue;
       const int c = compare_to(shadow[o], ref);

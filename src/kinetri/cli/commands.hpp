@@ -14,5 +14,7 @@ inline constexpr int kExitBadInput = 2;
 void add_triangulate(CLI::App& app, int& exit_code);
 void add_run(CLI::App& app, int& exit_code);
 void add_verify(CLI::App& app, int& exit_code);
+void add_trade(CLI::App& app, int& exit_code);
+void add_extremes(CLI::App& app, int& exit_code);
 
 }  // namespace kinetri::cli
