@@ -58,7 +58,10 @@ std::vector<std::string> split_list(const std::string& s) {
 std::string verify_command(const std::string& scene_file, const std::string& number,
                            const std::optional<std::uint64_t>& seed, double until, std::uint64_t oracle_every) {
   std::ostringstream cmd;
-  cmd << "kinetri verify " << scene_file << " --number " << number;
+  // Quoted for a shell when the path needs it.
+  const bool plain = scene_file.find_first_not_of(
+                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-+=") == std::string::npos;
+  cmd << "kinetri verify " << (plain ? scene_file : "'" + scene_file + "'") << " --number " << number;
   if (seed) cmd << " --seed " << *seed;
   if (std::isfinite(until)) cmd << " --until " << until;
   cmd << " --oracle-every " << oracle_every;
