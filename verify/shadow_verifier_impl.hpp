@@ -6,8 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include "kinetri/kinetic/engine_inspector.hpp"
