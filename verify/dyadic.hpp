@@ -92,6 +92,22 @@ inline Dyadic to_dyadic(const number::Mpfr& x) {
   return negative ? Dyadic(-mag) : mag;
 }
 
+/// Any other exact-binary number type (through its exact rational value): the path a new
+/// number type takes until it gets a faster overload.
+template <class T>
+Dyadic to_dyadic(const T& x) {
+  const number::Rational q = number::NumberTraits<T>::to_rational(x);
+  CGAL::Gmpz num, den;
+  mpz_set(num.mpz(), mpq_numref(q.backend().data()));
+  mpz_set(den.mpz(), mpq_denref(q.backend().data()));
+  const std::size_t k = mpz_scan1(den.mpz(), 0);
+  if (mpz_sizeinbase(den.mpz(), 2) != k + 1) throw std::invalid_argument("to_dyadic: not a binary fraction");
+  const bool negative = mpz_sgn(num.mpz()) < 0;
+  if (negative) mpz_neg(num.mpz(), num.mpz());
+  const Dyadic mag = Dyadic(num) * pow2(-static_cast<int>(k));
+  return negative ? Dyadic(-mag) : mag;
+}
+
 /// Exact conversion to a GMP rational.
 inline number::Rational to_rational(const Dyadic& x) {
   number::Rational r;
@@ -105,20 +121,22 @@ inline std::pair<double, double> enclose(const Dyadic& x) { return x.to_interval
 /// Binary precision of T's significand.
 template <class T>
 int precision_bits() {
-  if constexpr (std::is_same_v<T, number::Mpfr>) return static_cast<int>(number::mpfr_bits());
-  else return number::NumberTraits<T>::digits;
+  if constexpr (requires { number::NumberTraits<T>::digits(); })
+    return static_cast<int>(number::NumberTraits<T>::digits());
+  else
+    return number::NumberTraits<T>::digits;
 }
 
-/// An exact step of k units in the last place of the T value x (x != 0): k 2^(e - p)
-/// where |x| is in [2^(e-1), 2^e) and p is T's precision; for x = 0 the step is taken at
-/// `scale` instead. Not T's neighbour exactly at binade edges, but a dyadic that close.
+/// An exact step of about k units in the last place of the T value x: k 2^(e - p) where
+/// |x| is in [2^(e-1), 2^e) and p is T's precision; for x = 0 the step is taken at
+/// `scale` instead.
 template <class T>
 Dyadic ulps(const T& x, int k, double scale) {
-  using std::frexp;
-  using boost::multiprecision::frexp;
+  // The exponent of the nearest double: x's own, or one off at a binade edge (the step
+  // is then half or twice an ulp, a bracket step all the same).
+  const double d = number::NumberTraits<T>::to_double(x);
   int e = 0;
-  if (x == 0) (void)std::frexp(scale == 0 ? 1.0 : scale, &e);
-  else (void)frexp(x, &e);
+  (void)std::frexp(d == 0 || !std::isfinite(d) ? (scale == 0 ? 1.0 : scale) : d, &e);
   return Dyadic(static_cast<double>(k)) * pow2(e - precision_bits<T>());
 }
 

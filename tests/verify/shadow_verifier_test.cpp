@@ -285,3 +285,24 @@ TEST(ShadowVerifier, FilterChangesNoAnswer) {
 
 }  // namespace
 }  // namespace kinetri::verify
+
+namespace kinetri::verify {
+namespace {
+
+TEST(ShadowVerifier, MovingWallContactsAreCountedAsUncheckedNotPassed) {
+  // A shaken floor: its contact times are not algebraic; until certified enclosures exist
+  // they are reported as unchecked (with a note), while the static walls are checked.
+  EngineConfig c = kinetic::testing::lattice_gas(30, 1.0, 0.01, 0.03, 1.0, 29, -9.81);
+  c.walls[2].normal = {0.002, 20.0, 0.0};
+  c.restitution = 1;
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options());
+  v.run(kForever, 1500);
+  const VerifyReport r = v.report();
+  EXPECT_GT(r.wall_moving_unchecked, 0u);
+  EXPECT_NE(r.wall_note.find("not checked"), std::string::npos);
+  EXPECT_GT(r.wall_times.checked, 0u);
+}
+
+}  // namespace
+}  // namespace kinetri::verify
