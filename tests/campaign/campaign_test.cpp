@@ -128,7 +128,7 @@ TEST(CampaignSpec, ExpandsInTheDocumentedOrder) {
 
   const auto argv = campaign::case_argv(s.value(), cases[3], "/x/cases/id");
   const std::vector<std::string> expected = {"kinetri", "verify", (kScenes / "ring.json").string(), "--number",
-                                             "double",  "--out",  "/x/cases/id", "--quiet", "--seed", "7",
+                                             "double",  "--report",  "/x/cases/id/summary.json", "--quiet", "--seed", "7",
                                              "--max-events", "100"};
   EXPECT_EQ(argv, expected);
 }

@@ -29,7 +29,10 @@ struct RunnerOptions {
 /// "error" becomes the record's "message").
 inline constexpr const char* kSummaryFields[] = {
     "discs", "sim_time", "stop_reason", "events", "event_hash", "collisions_per_second", "events_per_second",
-    "energy", "max_overlap", "contact_edge_violations", "wall_seconds"};
+    "energy", "max_overlap", "contact_edge_violations", "wall_seconds",
+    // kinetri verify's report
+    "events_checked", "predicates", "flip_roots", "collision_times", "wall_times", "order_inversions",
+    "oracle_mismatches", "overlaps", "energy_balance_error"};
 
 /// Called as each case finishes with its record (case_fields + exit_code, signal, status,
 /// message, summary fields, exec {rank, host, seconds, finished_at}). A non-empty return

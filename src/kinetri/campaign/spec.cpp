@@ -403,8 +403,11 @@ std::vector<Case> expand(const Spec& spec) {
 }
 
 std::vector<std::string> case_argv(const Spec& spec, const Case& c, const std::filesystem::path& case_dir) {
-  std::vector<std::string> a = {"kinetri", mode_name(c.mode), spec.scenes[c.scene].file.string(),
-                                "--number", c.number, "--out", case_dir.string(), "--quiet"};
+  // run writes DIR/summary.json; verify writes its report where --report says: the
+  // case's summary.json, so the runner reads either the same way.
+  std::vector<std::string> a = {"kinetri", mode_name(c.mode), spec.scenes[c.scene].file.string(), "--number", c.number};
+  if (c.mode == Mode::verify) a.insert(a.end(), {"--report", (case_dir / "summary.json").string(), "--quiet"});
+  else a.insert(a.end(), {"--out", case_dir.string(), "--quiet"});
   if (c.seed) a.insert(a.end(), {"--seed", std::to_string(*c.seed)});
   if (spec.args.max_events) a.insert(a.end(), {"--max-events", std::to_string(*spec.args.max_events)});
   if (spec.args.until) a.insert(a.end(), {"--until", shortest(*spec.args.until)});

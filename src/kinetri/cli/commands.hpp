@@ -15,5 +15,8 @@ void add_triangulate(CLI::App& app, int& exit_code);
 void add_run(CLI::App& app, int& exit_code);
 void add_streams(CLI::App& app, int& exit_code);
 void add_campaign(CLI::App& app, int& exit_code);
+void add_verify(CLI::App& app, int& exit_code);
+void add_trade(CLI::App& app, int& exit_code);
+void add_extremes(CLI::App& app, int& exit_code);
 
 }  // namespace kinetri::cli
