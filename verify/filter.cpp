@@ -113,7 +113,8 @@ bool quiet_forever_ae(const AeComponent& c, Resolved r) {
 
 }  // namespace
 
-FilterOutcome filter_slot(const std::vector<AeComponent>& comps, int type, int q, const Ae& s_q, bool s_q_zero) {
+FilterOutcome filter_slot(const std::vector<AeComponent>& comps, int type, int q, const Ae& s_q,
+                          bool s_q_zero) {
   FilterOutcome out;
   std::vector<Resolved> res(comps.size());
   for (std::size_t i = 0; i < comps.size(); ++i)
@@ -138,7 +139,8 @@ FilterOutcome filter_slot(const std::vector<AeComponent>& comps, int type, int q
   } else {
     for (std::size_t i = 0; i < comps.size(); ++i) {
       if (static_cast<int>(i) == q) continue;
-      if (s_q_zero ? (static_cast<int>(i) < q && res[i] == Resolved::now) : !quiet_until_ae(comps[i], res[i], s_q))
+      if (s_q_zero ? (static_cast<int>(i) < q && res[i] == Resolved::now)
+                   : !quiet_until_ae(comps[i], res[i], s_q))
         return out;
     }
     const Resolved r = res[static_cast<std::size_t>(q)];

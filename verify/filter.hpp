@@ -109,7 +109,7 @@ struct AeComponent {
 struct FilterOutcome {
   bool decided = false;  // all below is proved; else the exact path decides everything
   int predicates = 0, wrong_signs = 0;
-  int queued = -1;       // the queued component (an event claim)
+  int queued = -1;                             // the queued component (an event claim)
   Resolved queued_resolved = Resolved::never;  // its semantics, for the exact bracket
 };
 

@@ -33,10 +33,10 @@ struct Finding {
   double time = 0;          // the engine's clock
   std::string kind;         // flip, hull, disc_disc, disc_wall, oracle, ...
   std::vector<std::uint32_t> discs;
-  std::string what;         // which check, in words
-  double value = 0;         // the error, or the count
-  bool violation = false;   // an invariant broke (else: a root error, for the ranking)
-  std::string command;      // reproduces the run up to this event
+  std::string what;        // which check, in words
+  double value = 0;        // the error, or the count
+  bool violation = false;  // an invariant broke (else: a root error, for the ranking)
+  std::string command;     // reproduces the run up to this event
 };
 
 struct VerifyReport {
@@ -54,8 +54,8 @@ struct VerifyReport {
   std::uint64_t unscheduled = 0;       // certificates whose discs changed, not rescheduled
   std::uint64_t oracle_checks = 0, oracle_mismatches = 0;
   std::uint64_t contact_edge_violations = 0, overlaps = 0;
-  double energy_balance_error = 0;  // max over the checks, exact ledger
-  std::uint64_t kernel_solves = 0;  // slots the algebraic kernel decided (cheap proofs failed)
+  double energy_balance_error = 0;   // max over the checks, exact ledger
+  std::uint64_t kernel_solves = 0;   // slots the algebraic kernel decided (cheap proofs failed)
   std::uint64_t filter_decided = 0;  // slots the double filter settled (plus an exact bracket)
   double seconds = 0, baseline_seconds = -1, baseline_events = 0;
   double sim_time = 0;

@@ -99,9 +99,9 @@ struct ShadowVerifier<T>::State {
   std::uint64_t stamp = 1;
   T now_t;
   Dyadic now_d;
-  Dyadic gx_half, gy_half, width_d, height_d;
+  Dyadic gx_half, gy_half;
   bool static_wall[4] = {true, true, true, true};
-  Dyadic e0, d0, w0;  // the exact ledger at the start
+  Dyadic e0, d0, w0;              // the exact ledger at the start
   std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
   std::uint64_t last_hooked = 0;
   bool oracle_due = false;
@@ -115,14 +115,13 @@ struct ShadowVerifier<T>::State {
     shadow.resize(Insp::queue(e).slots());
     gx_half = to_dyadic(Insp::gravity(e).x) * Dyadic(0.5);
     gy_half = to_dyadic(Insp::gravity(e).y) * Dyadic(0.5);
-    width_d = to_dyadic(Insp::width(e));
-    height_d = to_dyadic(Insp::height(e));
-    for (std::uint32_t k = 0; k < 4; ++k) static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
+    for (std::uint32_t k = 0; k < 4; ++k)
+      static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
       rep.wall_note =
-          "moving walls: contact times are not algebraic and are not checked (certified interval enclosures "
-          "are the walls branch's verify/wall_roots_certified, not yet available); overlaps with moving walls "
-          "are not checked either";
+          "moving walls: contact times are not algebraic and are not checked (certified interval "
+          "enclosures are the walls branch's verify/wall_roots_certified, not yet available); overlaps "
+          "with moving walls are not checked either";
     rep.discs = n;
     rep.number = Traits::name();
     refresh_now();
@@ -182,7 +181,9 @@ struct ShadowVerifier<T>::State {
     f.command = command(event_index);
     worst.add(std::move(f));
   }
-  RootStats& stats(int cls) { return cls == 0 ? rep.flip_roots : cls == 1 ? rep.collision_times : rep.wall_times; }
+  RootStats& stats(int cls) {
+    return cls == 0 ? rep.flip_roots : cls == 1 ? rep.collision_times : rep.wall_times;
+  }
 
   // --- slots ---
   bool edge_slot_live(std::uint32_t s) const {
@@ -289,29 +290,37 @@ struct ShadowVerifier<T>::State {
         int index = 0;
         for (std::uint32_t k = 0; k < 4; ++k) {
           if (!static_wall[k]) continue;
-          if (want(index)) add(EventKind::disc_wall, k, Mode::wall, Poly{gaps[k][0], gaps[k][1], gaps[k][2]}, true);
+          if (want(index))
+            add(EventKind::disc_wall, k, Mode::wall, Poly{gaps[k][0], gaps[k][1], gaps[k][2]}, true);
           ++index;
         }
         return out;
       }
       case Input::Type::spoke:
-        if (want(0)) add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]), !in.just_flipped);
+        if (want(0))
+          add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]),
+              !in.just_flipped);
         return out;
       case Input::Type::hull_edge:
-        if (want(0)) add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]), !in.just_flipped);
+        if (want(0))
+          add(EventKind::hull, 0, cert_mode, polynomial::orient_polynomial(d[0], d[1], d[2]),
+              !in.just_flipped);
         break;
       case Input::Type::power:
         if (want(0))
-          add(EventKind::flip, 0, cert_mode, -polynomial::power_polynomial(d[0], d[1], d[2], d[3]), !in.just_flipped);
+          add(EventKind::flip, 0, cert_mode, -polynomial::power_polynomial(d[0], d[1], d[2], d[3]),
+              !in.just_flipped);
         break;
       case Input::Type::pair: break;
     }
     const int contact_index = in.type == Input::Type::pair ? 0 : 1;
-    if (want(contact_index)) add(EventKind::disc_disc, 0, Mode::contact, polynomial::contact_polynomial(d[0], d[1]), true);
+    if (want(contact_index))
+      add(EventKind::disc_disc, 0, Mode::contact, polynomial::contact_polynomial(d[0], d[1]), true);
     return out;
   }
   std::vector<Component> exact_components(const Input& in, int only = -1) const {
-    return build<Component, Dyadic>(in, [](const T& x) { return to_dyadic(x); }, only);
+    return build<Component, Dyadic>(
+        in, [](const T& x) { return to_dyadic(x); }, only);
   }
   std::vector<AeComponent> filter_components(const Input& in) const {
     return build<AeComponent, Ae>(in, [](const T& x) { return to_ae(x); });
@@ -340,7 +349,8 @@ struct ShadowVerifier<T>::State {
       if (queue.contains(s)) {
         const int cls = kind_class(queue.at(s).kind);
         ++stats(cls).spurious;
-        find(kinetic::to_string(queue.at(s).kind), {}, "event queued in a slot that holds no certificate", 1, true);
+        find(kinetic::to_string(queue.at(s).kind), {}, "event queued in a slot that holds no certificate", 1,
+             true);
       }
       drop_shadow(s);
       return;
@@ -417,7 +427,8 @@ struct ShadowVerifier<T>::State {
     if (v.wrong_signs > 0) {
       rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
       find(claim.type == Claim::Type::none ? "none" : kinetic::to_string(claim.kind), slot_discs(s),
-           "wrong predicate sign (the queue's 'fails now' decision against the exact sign)", v.wrong_signs, true);
+           "wrong predicate sign (the queue's 'fails now' decision against the exact sign)", v.wrong_signs,
+           true);
     }
     if (v.used_kernel) ++rep.kernel_solves;
     if (v.root_checked && !moving_wall) {
@@ -432,7 +443,8 @@ struct ShadowVerifier<T>::State {
     }
     if (v.spurious_class >= 0) {
       ++stats(v.spurious_class).spurious;
-      find(kinetic::to_string(claim.kind), slot_discs(s), "spurious: an event kind this slot cannot have", 1, true);
+      find(kinetic::to_string(claim.kind), slot_discs(s), "spurious: an event kind this slot cannot have", 1,
+           true);
     }
     if (v.disagreement_class >= 0) ++stats(v.disagreement_class).disagreements;
     // The shadow schedule's entry.
@@ -531,7 +543,8 @@ struct ShadowVerifier<T>::State {
       ++stats(kind_class(ev.kind)).spurious;
       find(kinetic::to_string(ev.kind), {}, "popped an event of a slot that holds no certificate", 1, true);
     } else {
-      const bool slot_event = e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
+      const bool slot_event =
+          e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
       if (slot_event && !e.bounded_below) {
         ref.lo = e.lo;
         ref.hi = e.hi;
@@ -544,7 +557,8 @@ struct ShadowVerifier<T>::State {
           ++st.checked;
           st.max_rel_error = std::max(st.max_rel_error, err);
           find(kinetic::to_string(ev.kind), slot_discs(s),
-               "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
+               "popped at a time other than the one checked when it was scheduled (relative error)", err,
+               false);
         }
       } else {
         // The popped component's own exact time.
@@ -553,13 +567,14 @@ struct ShadowVerifier<T>::State {
         for (std::size_t i = 0; i < comps.size(); ++i)
           if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
             q = static_cast<int>(i);
-        const ExactTime own =
-            q >= 0 ? exact_time(comps[static_cast<std::size_t>(q)], to_dyadic(e.d->input.now)) : ExactTime::never();
+        const ExactTime own = q >= 0
+                                  ? exact_time(comps[static_cast<std::size_t>(q)], to_dyadic(e.d->input.now))
+                                  : ExactTime::never();
         ++rep.kernel_solves;
         if (!own.finite()) {
           ++stats(kind_class(ev.kind)).spurious;
-          find(kinetic::to_string(ev.kind), slot_discs(s), "spurious: popped an event that exactly never happens", 1,
-               true);
+          find(kinetic::to_string(ev.kind), slot_discs(s),
+               "spurious: popped an event that exactly never happens", 1, true);
         } else {
           const auto [blo, bhi] = own.bounds();
           ref.lo = blo;
@@ -571,7 +586,8 @@ struct ShadowVerifier<T>::State {
             ++st.checked;
             st.max_rel_error = std::max(st.max_rel_error, err);
             find(kinetic::to_string(ev.kind), slot_discs(s),
-                 "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
+                 "popped at a time other than the one checked when it was scheduled (relative error)", err,
+                 false);
           }
         }
       }
@@ -582,8 +598,10 @@ struct ShadowVerifier<T>::State {
       const std::uint32_t o = it->second;
       if (o == s || shadow[o].passed) continue;
       const int c = compare_to(shadow[o], ref);
-      if (c < 0) earlier.push_back(o);
-      else if (c == 0) ++rep.exact_ties;
+      if (c < 0)
+        earlier.push_back(o);
+      else if (c == 0)
+        ++rep.exact_ties;
     }
     for (std::uint32_t o : earlier) {
       Shadow& x = shadow[o];
@@ -674,7 +692,8 @@ struct ShadowVerifier<T>::State {
     if (Insp::triangulated(engine)) {
       if (!engine.triangulation_is_valid(nullptr, tc)) {
         ++rep.oracle_mismatches;
-        find("oracle", {}, "the triangulation is not valid and regular halfway to the next event (exact)", 1, true);
+        find("oracle", {}, "the triangulation is not valid and regular halfway to the next event (exact)", 1,
+             true);
       }
       const OracleComparison cmp = compare_with_cgal(engine.tds(), dq);
       rep.oracle_mismatches += cmp.mismatched.size() + cmp.hidden.size();
@@ -686,16 +705,18 @@ struct ShadowVerifier<T>::State {
       const auto cv = engine.contact_edge_violations(opt.contact_tolerance, tc);
       rep.contact_edge_violations += cv.size();
       for (std::size_t k = 0; k < cv.size() && k < 3; ++k)
-        find("contact_edge", {cv[k].first, cv[k].second}, "discs within the contact tolerance are not an edge", 1,
-             true);
+        find("contact_edge", {cv[k].first, cv[k].second},
+             "discs within the contact tolerance are not an edge", 1, true);
     }
     const auto ov = exact_overlaps(dq, config_width(), config_height(), static_wall);
     rep.overlaps += ov.size();
     for (std::size_t k = 0; k < ov.size() && k < 3; ++k)
-      find("overlap", {ov[k].first, ov[k].second}, "exact overlap (second index >= 0xFFFFFFF0: a wall)", 1, true);
+      find("overlap", {ov[k].first, ov[k].second}, "exact overlap (second index >= 0xFFFFFFF0: a wall)", 1,
+           true);
     // Energy balance, exact from the state (at now; free flight conserves it).
     const Dyadic e1 = exact_energy();
-    const Dyadic gap = e0 - e1 - (to_dyadic(Insp::dissipated(engine)) - d0) + (to_dyadic(Insp::wall_work(engine)) - w0);
+    const Dyadic gap =
+        e0 - e1 - (to_dyadic(Insp::dissipated(engine)) - d0) + (to_dyadic(Insp::wall_work(engine)) - w0);
     const double scale = std::max(std::fabs(e0.to_double()), std::fabs(e1.to_double()));
     const double err = scale > 0 ? std::fabs(gap.to_double()) / scale : std::fabs(gap.to_double());
     rep.energy_balance_error = std::max(rep.energy_balance_error, err);

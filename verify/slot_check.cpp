@@ -27,7 +27,7 @@ Resolved resolve(const Component& c) {
     case Mode::after_turning_valid:
       if (p.is_zero()) return Resolved::never;
       return sign_after_at(p, zero_dy()) == Sign::positive ? Resolved::first_failure
-                                                             : Resolved::after_turning_valid;
+                                                           : Resolved::after_turning_valid;
     case Mode::contact: {
       // P = a s^2 + b2 s + c, b2 = 2 d.dv: approaching iff b2 < 0.
       if (!(sg(p[1]) < 0)) return Resolved::never;
@@ -272,8 +272,9 @@ double relative_error(const Dyadic& t, const ExactTime& x) {
   const Rational tq = to_rational(t);
   const Rational e1 = boost::multiprecision::abs(tq - lo), e2 = boost::multiprecision::abs(tq - hi);
   const Rational err = e1 > e2 ? e1 : e2;
-  const Rational scale = boost::multiprecision::abs(lo) > boost::multiprecision::abs(hi) ? boost::multiprecision::abs(lo)
-                                                                                     : boost::multiprecision::abs(hi);
+  const Rational scale = boost::multiprecision::abs(lo) > boost::multiprecision::abs(hi)
+                             ? boost::multiprecision::abs(lo)
+                             : boost::multiprecision::abs(hi);
   if (scale == 0) return err.convert_to<double>();
   return Rational(err / scale).convert_to<double>();
 }
@@ -306,8 +307,10 @@ ExactTime exact_time(const Component& c, const Dyadic& now) {
   for (const auto& [root, m] : exact_real_roots(abs_p)) {
     if (verify::compare(root, now_q) <= 0 || m % 2 == 0) continue;
     sign = -sign;
-    if (sign > 0) valid = true;
-    else if (valid) return ExactTime::algebraic(root);
+    if (sign > 0)
+      valid = true;
+    else if (valid)
+      return ExactTime::algebraic(root);
   }
   return ExactTime::never();
 }
@@ -359,9 +362,12 @@ bool bracket_root(const Component& c, Resolved r, const Dyadic& now, const Claim
   if (single_root(c, r, lo, hi)) {
     if (a < sq && sq < b) {
       const int s = sg(c.poly(sq));
-      if (s == 0) a = b = sq;
-      else if (s > 0) a = sq;
-      else b = sq;
+      if (s == 0)
+        a = b = sq;
+      else if (s > 0)
+        a = sq;
+      else
+        b = sq;
     }
     // Until the enclosure is small against t_q's distance to it (the error is then known
     // to 25%), or is within 1/16 of its first width when t_q is inside it.

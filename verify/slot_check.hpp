@@ -43,7 +43,7 @@ struct Component {
   kinetic::EventKind kind = kinetic::EventKind::flip;
   std::uint32_t data = 0;  // the wall index of a wall component
   Mode mode = Mode::first_failure;
-  DyPoly poly;             // in s = t - now; valid (apart) while positive
+  DyPoly poly;  // in s = t - now; valid (apart) while positive
   bool check_predicate = true;
 };
 

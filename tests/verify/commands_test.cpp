@@ -27,13 +27,14 @@ nlohmann::json read_json(const fs::path& p) {
 
 TEST(VerifyCommand, CleanSceneExitsZeroWithEveryField) {
   const fs::path report = temp("default.json");
-  const auto r = testing::run_kinetri("verify '" + (kData / "scenes" / "default.json").string() +
-                                      "' --max-events 400 --oracle-every 100 --report '" + report.string() + "'");
+  const auto r =
+      testing::run_kinetri("verify '" + (kData / "scenes" / "default.json").string() +
+                           "' --max-events 400 --oracle-every 100 --report '" + report.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   const nlohmann::json j = read_json(report);
-  for (const char* key : {"events_checked", "predicates", "flip_roots", "collision_times", "wall_times",
-                          "order_inversions", "oracle_mismatches", "contact_edge_violations", "overlaps",
-                          "energy_balance_error", "worst"})
+  for (const char* key :
+       {"events_checked", "predicates", "flip_roots", "collision_times", "wall_times", "order_inversions",
+        "oracle_mismatches", "contact_edge_violations", "overlaps", "energy_balance_error", "worst"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"checked", "wrong_sign"}) EXPECT_TRUE(j["predicates"].contains(key)) << key;
   for (const char* key : {"checked", "max_rel_error", "missed", "spurious"})
@@ -53,8 +54,8 @@ TEST(VerifyCommand, BrokenInvariantExitsOneAndItsCommandReproducesIt) {
   // The exactly co-circular grid: double's signs of zero are noise (a finding).
   const fs::path scene = kData / "extremes" / "cocircular-grid.json";
   const fs::path report = temp("grid.json");
-  const auto r = testing::run_kinetri("verify '" + scene.string() + "' --max-events 400 --no-baseline --report '" +
-                                      report.string() + "'");
+  const auto r = testing::run_kinetri("verify '" + scene.string() +
+                                      "' --max-events 400 --no-baseline --report '" + report.string() + "'");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   const nlohmann::json j = read_json(report);
   ASSERT_FALSE(j["broken"].empty());
@@ -71,7 +72,8 @@ TEST(VerifyCommand, BrokenInvariantExitsOneAndItsCommandReproducesIt) {
   const nlohmann::json j2 = read_json(again);
   bool same = false;
   for (const auto& f : j2["worst"])
-    same = same || (f["event"] == first["event"] && f["what"] == first["what"] && f["discs"] == first["discs"]);
+    same =
+        same || (f["event"] == first["event"] && f["what"] == first["what"] && f["discs"] == first["discs"]);
   EXPECT_TRUE(same) << first.dump() << "\n" << j2["worst"].dump();
   fs::remove(report);
   fs::remove(again);
@@ -79,10 +81,12 @@ TEST(VerifyCommand, BrokenInvariantExitsOneAndItsCommandReproducesIt) {
 
 TEST(VerifyCommand, CertifiedIsNotAvailableYetAndUnknownNamesAreBadInput) {
   const std::string scene = "'" + (kData / "scenes" / "ring.json").string() + "'";
-  const auto c = testing::run_kinetri("verify " + scene + " --max-events 10 --number certified --report /dev/null");
+  const auto c =
+      testing::run_kinetri("verify " + scene + " --max-events 10 --number certified --report /dev/null");
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("certified: not available yet"), std::string::npos) << c.err;
-  const auto u = testing::run_kinetri("verify " + scene + " --max-events 10 --number float64 --report /dev/null");
+  const auto u =
+      testing::run_kinetri("verify " + scene + " --max-events 10 --number float64 --report /dev/null");
   EXPECT_EQ(u.exit_code, 2);
   EXPECT_NE(u.err.find("unknown number type 'float64'"), std::string::npos) << u.err;
   const auto b = testing::run_kinetri("verify '" + (kData / "bad" / "negative_radius.json").string() + "'");
@@ -92,9 +96,10 @@ TEST(VerifyCommand, CertifiedIsNotAvailableYetAndUnknownNamesAreBadInput) {
 
 TEST(TradeCommand, TableJsonAndPlot) {
   const fs::path report = temp("trade.json"), svg = temp("trade.svg");
-  const auto r = testing::run_kinetri("trade '" + (kData / "scenes" / "ring.json").string() +
-                                      "' --numbers double,certified,long-double,mpfr-100 --max-events 300 --report '" +
-                                      report.string() + "' --svg '" + svg.string() + "'");
+  const auto r =
+      testing::run_kinetri("trade '" + (kData / "scenes" / "ring.json").string() +
+                           "' --numbers double,certified,long-double,mpfr-100 --max-events 300 --report '" +
+                           report.string() + "' --svg '" + svg.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("events/s"), std::string::npos) << r.out;
   const nlohmann::json j = read_json(report);
@@ -120,9 +125,11 @@ TEST(TradeCommand, TableJsonAndPlot) {
 
 TEST(ExtremesCommand, CasesByTypePassedOrBroken) {
   const fs::path report = temp("extremes.json");
-  const auto r = testing::run_kinetri("extremes --dir '" + (kData / "extremes").string() +
-                                      "' --cases 'newtons|grazing' --numbers double,certified --max-events 300 "
-                                      "--report '" + report.string() + "'");
+  const auto r =
+      testing::run_kinetri("extremes --dir '" + (kData / "extremes").string() +
+                           "' --cases 'newtons|grazing' --numbers double,certified --max-events 300 "
+                           "--report '" +
+                           report.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   const nlohmann::json j = read_json(report);
   ASSERT_EQ(j["cases"].size(), 2u);

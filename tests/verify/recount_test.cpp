@@ -105,7 +105,8 @@ struct Naive {
     else if (b == kInfinite)
       out.push_back({EventKind::hull, 0, cs, polynomial::orient_polynomial(disc(u), disc(w), disc(a))});
     else
-      out.push_back({EventKind::flip, 0, cs, -polynomial::power_polynomial(disc(u), disc(w), disc(a), disc(b))});
+      out.push_back(
+          {EventKind::flip, 0, cs, -polynomial::power_polynomial(disc(u), disc(w), disc(a), disc(b))});
     out.push_back({EventKind::disc_disc, 0, Sem::contact, polynomial::contact_polynomial(disc(u), disc(w))});
     return out;
   }
@@ -116,7 +117,8 @@ struct Naive {
       case Sem::first_failure: return !c.p.is_zero() && polynomial::sign_after(c.p, zero) == Sign::negative;
       case Sem::contact: return c.p[1] < 0 && c.p[0] <= 0;
       case Sem::wall:
-        return !c.p.is_zero() && !(c.p[0] > 0) && polynomial::sign_after(c.p.derivative(), zero) == Sign::negative;
+        return !c.p.is_zero() && !(c.p[0] > 0) &&
+               polynomial::sign_after(c.p.derivative(), zero) == Sign::negative;
       case Sem::turning: return false;
     }
     return false;
@@ -126,9 +128,12 @@ struct Naive {
     Sem sem = c.sem;
     if (c.p.is_zero()) return std::nullopt;
     if (sem == Sem::wall) {
-      if (c.p[0] > 0) sem = Sem::first_failure;
-      else if (polynomial::sign_after(c.p.derivative(), zero) == Sign::negative) return R(now);
-      else sem = Sem::turning;
+      if (c.p[0] > 0)
+        sem = Sem::first_failure;
+      else if (polynomial::sign_after(c.p.derivative(), zero) == Sign::negative)
+        return R(now);
+      else
+        sem = Sem::turning;
     }
     if (sem == Sem::turning && polynomial::sign_after(c.p, zero) == Sign::positive) sem = Sem::first_failure;
     const RPoly abs = shift(c.p, now);
@@ -153,8 +158,10 @@ struct Naive {
     for (const auto& [root, m] : exact_real_roots(abs)) {
       if (compare(root, now) <= 0 || m % 2 == 0) continue;
       sign = -sign;
-      if (sign > 0) valid = true;
-      else if (valid) return root.lower() == root.upper() ? Time(root.lower()) : Time(root);
+      if (sign > 0)
+        valid = true;
+      else if (valid)
+        return root.lower() == root.upper() ? Time(root.lower()) : Time(root);
     }
     return std::nullopt;
   }
@@ -285,7 +292,8 @@ Counts recount(const kinetic::EngineConfig& config, std::uint64_t events) {
 class Recount : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Recount, VerifierCountsMatchANaiveRecount) {
-  const std::filesystem::path file = std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "extremes" / GetParam();
+  const std::filesystem::path file =
+      std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "extremes" / GetParam();
   auto scene = scene::read_scene(file);
   ASSERT_TRUE(scene.ok());
   const kinetic::EngineConfig config = kinetic::engine_config(scene.value());
@@ -303,9 +311,10 @@ TEST_P(Recount, VerifierCountsMatchANaiveRecount) {
   EXPECT_EQ(r.flip_roots.spurious + r.collision_times.spurious + r.wall_times.spurious, naive.spurious);
   // These cases do break invariants in double: the counts are not trivially zero.
   EXPECT_GT(naive.wrong_signs + naive.passed + naive.false_rechecks + naive.spurious, 0u);
-  std::printf("%s: %llu wrong signs, %llu passed, %llu false rechecks, %llu spurious\n", GetParam(),
-              static_cast<unsigned long long>(naive.wrong_signs), static_cast<unsigned long long>(naive.passed),
-              static_cast<unsigned long long>(naive.false_rechecks), static_cast<unsigned long long>(naive.spurious));
+  std::printf(
+      "%s: %llu wrong signs, %llu passed, %llu false rechecks, %llu spurious\n", GetParam(),
+      static_cast<unsigned long long>(naive.wrong_signs), static_cast<unsigned long long>(naive.passed),
+      static_cast<unsigned long long>(naive.false_rechecks), static_cast<unsigned long long>(naive.spurious));
 }
 
 INSTANTIATE_TEST_SUITE_P(Extremes, Recount,

@@ -47,7 +47,8 @@ std::string broken_list(const VerifyReport& r) {
 }
 
 /// The earliest queued event that is not a recheck, of one of the kinds (any if empty).
-std::optional<Event<double>> earliest_real(const Engine<double>& e, std::initializer_list<EventKind> kinds = {}) {
+std::optional<Event<double>> earliest_real(const Engine<double>& e,
+                                           std::initializer_list<EventKind> kinds = {}) {
   const auto& q = Insp::queue(e);
   std::optional<Event<double>> best;
   for (std::uint32_t s = 0; s < q.slots(); ++s) {
@@ -143,8 +144,8 @@ TEST(ShadowVerifierFaults, PerturbedRootIsMeasuredAndNamed) {
     ASSERT_TRUE(Insp::set_event_time(e, ev->slot, e.now() + (ev->time - e.now()) * (1 + 1e-4)));
   };
   const VerifyReport r = verify(c, 1000, hook);
-  const double worst_error = std::max({r.flip_roots.max_rel_error, r.collision_times.max_rel_error,
-                                       r.wall_times.max_rel_error});
+  const double worst_error =
+      std::max({r.flip_roots.max_rel_error, r.collision_times.max_rel_error, r.wall_times.max_rel_error});
   EXPECT_GT(worst_error, 1e-9);
   // Named at the event that uses it, the next one.
   const Finding* f = finding_at(r, k + 1, false);
@@ -199,7 +200,8 @@ TEST(ShadowVerifierFaults, SwappedEventsAreAnOrderInversion) {
   ASSERT_TRUE(planted);
   EXPECT_GE(r.order_inversions, 1u) << broken_list(r);
   bool named = false;
-  for (const Finding& f : r.worst) named = named || (f.violation && f.what.find("order inversion") != std::string::npos);
+  for (const Finding& f : r.worst)
+    named = named || (f.violation && f.what.find("order inversion") != std::string::npos);
   EXPECT_TRUE(named);
 }
 
@@ -219,7 +221,8 @@ TEST(ShadowVerifierFaults, SkippedFlipIsFound) {
   EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
   EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
   bool named = false;
-  for (const Finding& f : r.worst) named = named || (f.violation && f.what.find("missed") != std::string::npos);
+  for (const Finding& f : r.worst)
+    named = named || (f.violation && f.what.find("missed") != std::string::npos);
   EXPECT_TRUE(named);
 }
 
@@ -236,8 +239,9 @@ void expect_same_counts(const VerifyReport& a, const VerifyReport& b) {
   EXPECT_EQ(a.slots_checked, b.slots_checked);
   EXPECT_EQ(a.predicates.checked, b.predicates.checked);
   EXPECT_EQ(a.predicates.wrong_sign, b.predicates.wrong_sign);
-  for (auto [x, y] : {std::pair{&a.flip_roots, &b.flip_roots}, std::pair{&a.collision_times, &b.collision_times},
-                      std::pair{&a.wall_times, &b.wall_times}}) {
+  for (auto [x, y] :
+       {std::pair{&a.flip_roots, &b.flip_roots}, std::pair{&a.collision_times, &b.collision_times},
+        std::pair{&a.wall_times, &b.wall_times}}) {
     EXPECT_EQ(x->checked, y->checked);
     EXPECT_EQ(x->computed, y->computed);
     EXPECT_EQ(x->missed, y->missed);

@@ -36,7 +36,8 @@ struct ExtremesOptions {
 
 void add_extremes(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<ExtremesOptions>();
-  auto* cmd = app.add_subcommand("extremes", "Verify every extreme case (data/extremes/*.json) on each number type");
+  auto* cmd =
+      app.add_subcommand("extremes", "Verify every extreme case (data/extremes/*.json) on each number type");
   cmd->add_option("--numbers", opt->numbers, "Comma-separated number types");
   cmd->add_option("--dir", opt->dir, "Directory of cases (default data/extremes)");
   cmd->add_option("--cases", opt->cases, "Only the cases whose file name matches this regex");
@@ -63,7 +64,8 @@ void add_extremes(CLI::App& app, int& exit_code) {
     }
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(opt->dir, ec))
-      if (entry.path().extension() == ".json" && (!only || std::regex_search(entry.path().filename().string(), *only)))
+      if (entry.path().extension() == ".json" &&
+          (!only || std::regex_search(entry.path().filename().string(), *only)))
         files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     if (files.empty()) {
@@ -79,7 +81,8 @@ void add_extremes(CLI::App& app, int& exit_code) {
     j["cases"] = nlohmann::json::array();
     bool any_broken = false;
     if (!opt->quiet)
-      std::printf("%-24s %-12s %7s %8s  %s\n", "case", "number", "discs", "events", "passed / invariants broken");
+      std::printf("%-24s %-12s %7s %8s  %s\n", "case", "number", "discs", "events",
+                  "passed / invariants broken");
     for (const fs::path& file : files) {
       auto scene = scene::read_scene(file);
       if (!scene) {
@@ -112,7 +115,8 @@ void add_extremes(CLI::App& app, int& exit_code) {
         if (res.status != CaseResult::Status::ok) {
           run["status"] = res.status == CaseResult::Status::unavailable ? "unavailable" : "unsupported";
           run["message"] = res.message;
-          line = res.status == CaseResult::Status::unavailable ? "not available yet" : "unsupported: " + res.message;
+          line = res.status == CaseResult::Status::unavailable ? "not available yet"
+                                                               : "unsupported: " + res.message;
         } else {
           const verify::VerifyReport& r = res.report;
           const auto broken = r.broken();
@@ -126,10 +130,11 @@ void add_extremes(CLI::App& app, int& exit_code) {
           run["events"] = r.events_checked;
         }
         if (!opt->quiet)
-          std::printf("%-24s %-12s %7zu %8s  %s\n", file.stem().string().c_str(), name.c_str(),
-                      scene.value().discs.size(),
-                      res.status == CaseResult::Status::ok ? std::to_string(res.report.events_checked).c_str() : "-",
-                      line.c_str());
+          std::printf(
+              "%-24s %-12s %7zu %8s  %s\n", file.stem().string().c_str(), name.c_str(),
+              scene.value().discs.size(),
+              res.status == CaseResult::Status::ok ? std::to_string(res.report.events_checked).c_str() : "-",
+              line.c_str());
         std::fflush(stdout);
         jc["runs"].push_back(run);
       }

@@ -98,19 +98,21 @@ std::string plot(const std::vector<Row>& rows, const std::string& title) {
   const auto X = [&](double e) { return left + (std::log10(e) - x0) / (x1 - x0) * (W - left - right); };
   const auto Y = [&](double s) { return H - bottom - (std::log10(s) - y0) / (y1 - y0) * (H - top - bottom); };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << title << "</text>\n";
+    << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << title
+    << "</text>\n";
   // Axes with decade ticks.
-  o << "<line x1=\"" << left << "\" y1=\"" << H - bottom << "\" x2=\"" << W - right << "\" y2=\"" << H - bottom
-    << "\" stroke=\"black\"/>\n<line x1=\"" << left << "\" y1=\"" << top << "\" x2=\"" << left << "\" y2=\"" << H - bottom
-    << "\" stroke=\"black\"/>\n";
+  o << "<line x1=\"" << left << "\" y1=\"" << H - bottom << "\" x2=\"" << W - right << "\" y2=\""
+    << H - bottom << "\" stroke=\"black\"/>\n<line x1=\"" << left << "\" y1=\"" << top << "\" x2=\"" << left
+    << "\" y2=\"" << H - bottom << "\" stroke=\"black\"/>\n";
   const int xstep = std::max(1, static_cast<int>((x1 - x0) / 10));
   for (int d = static_cast<int>(x0); d <= static_cast<int>(x1); d += xstep) {
     const double x = X(std::pow(10.0, d));
     o << "<line x1=\"" << x << "\" y1=\"" << H - bottom << "\" x2=\"" << x << "\" y2=\"" << H - bottom + 5
-      << "\" stroke=\"black\"/><text x=\"" << x << "\" y=\"" << H - bottom + 18 << "\" text-anchor=\"middle\">1e"
-      << d << "</text>\n";
+      << "\" stroke=\"black\"/><text x=\"" << x << "\" y=\"" << H - bottom + 18
+      << "\" text-anchor=\"middle\">1e" << d << "</text>\n";
   }
   for (int d = 0; d <= static_cast<int>(y1); ++d) {
     const double y = Y(std::pow(10.0, d));
@@ -120,8 +122,9 @@ std::string plot(const std::vector<Row>& rows, const std::string& title) {
   }
   o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 18
     << "\" text-anchor=\"middle\">largest relative error of an event time (exact check)</text>\n"
-    << "<text x=\"16\" y=\"" << (top + H - bottom) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 "
-    << (top + H - bottom) / 2 << ")\">time per event / double's</text>\n";
+    << "<text x=\"16\" y=\"" << (top + H - bottom) / 2
+    << "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " << (top + H - bottom) / 2
+    << ")\">time per event / double's</text>\n";
   std::string missing;
   for (const Row& r : rows) {
     if (!r.ok()) {
@@ -146,7 +149,8 @@ std::string plot(const std::vector<Row>& rows, const std::string& title) {
 
 void add_trade(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<TradeOptions>();
-  auto* cmd = app.add_subcommand("trade", "Speed against accuracy of the number types on one scene (table, JSON, SVG)");
+  auto* cmd = app.add_subcommand(
+      "trade", "Speed against accuracy of the number types on one scene (table, JSON, SVG)");
   cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
   cmd->add_option("--numbers", opt->numbers, "Comma-separated number types (double is always included)");
   cmd->add_option("--max-events", opt->max_events, "Events per run (default 5000)");
@@ -196,7 +200,8 @@ void add_trade(CLI::App& app, int& exit_code) {
       if (r.number == "double") base = &r;
     }
     for (Row& r : rows)
-      if (r.ok() && base && r.events_per_second > 0) r.slowdown = base->events_per_second / r.events_per_second;
+      if (r.ok() && base && r.events_per_second > 0)
+        r.slowdown = base->events_per_second / r.events_per_second;
     nlohmann::json j;
     j["scene"] = opt->scene;
     j["max_events"] = opt->max_events;
@@ -220,8 +225,9 @@ void add_trade(CLI::App& app, int& exit_code) {
     if (!opt->quiet) {
       std::printf("kinetri trade %s (%llu events per run)\n", opt->scene.c_str(),
                   static_cast<unsigned long long>(opt->max_events));
-      std::printf("%-12s %11s %9s %11s %10s %10s %11s %11s %11s  %s\n", "number", "events/s", "slowdown", "wrong sign",
-                  "inversions", "missed", "root error", "energy err", "max overlap", "invariants");
+      std::printf("%-12s %11s %9s %11s %10s %10s %11s %11s %11s  %s\n", "number", "events/s", "slowdown",
+                  "wrong sign", "inversions", "missed", "root error", "energy err", "max overlap",
+                  "invariants");
       for (const Row& r : rows) {
         if (!r.ok()) {
           std::printf("%-12s %s\n", r.number.c_str(), r.result.message.c_str());
@@ -235,7 +241,8 @@ void add_trade(CLI::App& app, int& exit_code) {
                     fmt(r.events_per_second, "%.4g").c_str(), (fmt(r.slowdown, "%.2f") + "x").c_str(),
                     static_cast<unsigned long long>(v.predicates.wrong_sign),
                     static_cast<unsigned long long>(v.order_inversions),
-                    static_cast<unsigned long long>(v.flip_roots.missed + v.collision_times.missed + v.wall_times.missed),
+                    static_cast<unsigned long long>(v.flip_roots.missed + v.collision_times.missed +
+                                                    v.wall_times.missed),
                     fmt(r.root_error, "%.2g").c_str(), fmt(v.energy_balance_error, "%.2g").c_str(),
                     fmt(v.max_overlap_engine, "%.2g").c_str(), b.c_str());
       }

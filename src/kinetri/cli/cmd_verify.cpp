@@ -40,8 +40,8 @@ void print_report(const verify::VerifyReport& r, const std::string& scene) {
   };
   std::cout << "kinetri verify " << scene << " (" << r.number << ", " << r.discs << " discs)\n"
             << "  events          " << r.events_checked << " (and " << r.rechecks_checked << " rechecks), "
-            << r.slots_checked << " certificate slots checked, simulated " << r.sim_time << " s, stop: "
-            << r.stop_reason << "\n"
+            << r.slots_checked << " certificate slots checked, simulated " << r.sim_time
+            << " s, stop: " << r.stop_reason << "\n"
             << "  predicates      " << r.predicates.checked << " checked, " << r.predicates.wrong_sign
             << " wrong signs\n";
   roots("flip/hull roots ", r.flip_roots);
@@ -49,12 +49,15 @@ void print_report(const verify::VerifyReport& r, const std::string& scene) {
   roots("contact times   ", r.collision_times);
   std::cout << "\n";
   roots("wall times      ", r.wall_times);
-  std::cout << (r.wall_moving_unchecked ? ", moving walls unchecked " + std::to_string(r.wall_moving_unchecked) : "")
+  std::cout << (r.wall_moving_unchecked
+                    ? ", moving walls unchecked " + std::to_string(r.wall_moving_unchecked)
+                    : "")
             << "\n"
-            << "  order           " << r.order_inversions << " inversions, " << r.exact_ties << " exact ties, "
-            << r.unscheduled << " unscheduled certificates\n"
+            << "  order           " << r.order_inversions << " inversions, " << r.exact_ties
+            << " exact ties, " << r.unscheduled << " unscheduled certificates\n"
             << "  state checks    " << r.oracle_checks << ": oracle mismatches " << r.oracle_mismatches
-            << ", contact-edge violations " << r.contact_edge_violations << ", overlaps " << r.overlaps << "\n"
+            << ", contact-edge violations " << r.contact_edge_violations << ", overlaps " << r.overlaps
+            << "\n"
             << "  energy balance  " << short_number(r.energy_balance_error) << " (exact ledger)\n"
             << "  kernel solves   " << r.kernel_solves << "\n"
             << "  time            verify " << r.seconds << " s";
@@ -85,16 +88,20 @@ void print_report(const verify::VerifyReport& r, const std::string& scene) {
 
 void add_verify(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<VerifyCommandOptions>();
-  auto* cmd = app.add_subcommand("verify", "Run a scene under the shadow verifier: every decision checked exactly");
+  auto* cmd =
+      app.add_subcommand("verify", "Run a scene under the shadow verifier: every decision checked exactly");
   cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
-  cmd->add_option("--max-events", opt->max_events, "Stop after this many events (default 10000 without --until)");
+  cmd->add_option("--max-events", opt->max_events,
+                  "Stop after this many events (default 10000 without --until)");
   cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds");
-  cmd->add_option("--oracle-every", opt->oracle_every,
-                  "Compare with CGAL, check contacts, overlaps and energy every K events (0: only at the end)");
+  cmd->add_option(
+      "--oracle-every", opt->oracle_every,
+      "Compare with CGAL, check contacts, overlaps and energy every K events (0: only at the end)");
   cmd->add_option("--report", opt->report, "Report file (JSON, default out/verify.json)");
   cmd->add_option("--number", opt->number, std::string("Number type: ") + kNumberNames);
   cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)");
-  cmd->add_option("--worst", opt->worst, "Violations and largest root errors kept in the report (default 10)");
+  cmd->add_option("--worst", opt->worst,
+                  "Violations and largest root errors kept in the report (default 10)");
   cmd->add_flag("--no-baseline", opt->no_baseline, "Skip the plain run that measures the slowdown");
   cmd->add_flag("--quiet", opt->quiet, "Nothing on stdout");
   cmd->callback([opt, &exit_code] {
@@ -121,8 +128,10 @@ void add_verify(CLI::App& app, int& exit_code) {
     c.command = verify_command(opt->scene, opt->number, opt->seed, opt->until, opt->oracle_every);
     const CaseResult res = run_verify_case(scene.value(), c);
     if (res.status != CaseResult::Status::ok) {
-      std::cerr << (res.status == CaseResult::Status::unsupported ? opt->scene : std::string("kinetri verify"))
-                << ": " << (res.status == CaseResult::Status::unsupported ? "" : "--number: ") << res.message << "\n";
+      std::cerr << (res.status == CaseResult::Status::unsupported ? opt->scene
+                                                                  : std::string("kinetri verify"))
+                << ": " << (res.status == CaseResult::Status::unsupported ? "" : "--number: ") << res.message
+                << "\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -133,8 +142,9 @@ void add_verify(CLI::App& app, int& exit_code) {
     const std::filesystem::path file(opt->report);
     std::error_code ec;
     if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-    const std::string err = ec ? "cannot create directory " + file.parent_path().string() + ": " + ec.message()
-                               : io::atomic_write(file, j.dump(2) + "\n");
+    const std::string err =
+        ec ? "cannot create directory " + file.parent_path().string() + ": " + ec.message()
+           : io::atomic_write(file, j.dump(2) + "\n");
     if (!err.empty()) {
       std::cerr << "kinetri verify: " << err << "\n";
       exit_code = kExitBadInput;

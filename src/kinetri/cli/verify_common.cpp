@@ -31,7 +31,8 @@ CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
             "number dispatch knows it)";
       } else {
         out.status = CaseResult::Status::unknown_number;
-        out.message = "unknown number type '" + c.number + "' (known: " + kNumberNames + "; certified: not yet)";
+        out.message =
+            "unknown number type '" + c.number + "' (known: " + kNumberNames + "; certified: not yet)";
       }
       return out;
     }
@@ -56,11 +57,13 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 
 std::string verify_command(const std::string& scene_file, const std::string& number,
-                           const std::optional<std::uint64_t>& seed, double until, std::uint64_t oracle_every) {
+                           const std::optional<std::uint64_t>& seed, double until,
+                           std::uint64_t oracle_every) {
   std::ostringstream cmd;
   // Quoted for a shell when the path needs it.
-  const bool plain = scene_file.find_first_not_of(
-                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-+=") == std::string::npos;
+  const bool plain =
+      scene_file.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-+=") ==
+      std::string::npos;
   cmd << "kinetri verify " << (plain ? scene_file : "'" + scene_file + "'") << " --number " << number;
   if (seed) cmd << " --seed " << *seed;
   if (std::isfinite(until)) cmd << " --until " << until;

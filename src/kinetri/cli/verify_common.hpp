@@ -38,7 +38,8 @@ std::vector<std::string> split_list(const std::string& s);
 
 /// The reproduction command prefix for a scene file, number, seed and options.
 std::string verify_command(const std::string& scene_file, const std::string& number,
-                           const std::optional<std::uint64_t>& seed, double until, std::uint64_t oracle_every);
+                           const std::optional<std::uint64_t>& seed, double until,
+                           std::uint64_t oracle_every);
 
 /// "1.2e-16" style, or "-" for a negative value (not measured).
 std::string short_number(double x);

@@ -66,8 +66,10 @@ struct EngineInspector {
     e.now_ = r.time;
     ++e.stamp_;
     ++e.rechecks_;
-    if (r.kind == EventKind::flip) e.schedule_edge(r.slot, false, r.data - 1);
-    else e.schedule_wall(r.slot - e.wall_slot0_);
+    if (r.kind == EventKind::flip)
+      e.schedule_edge(r.slot, false, r.data - 1);
+    else
+      e.schedule_wall(r.slot - e.wall_slot0_);
   }
   /// The queue's change log (EventQueue::set_log); nullptr stops logging.
   static void set_log(E& e, std::vector<std::uint32_t>* log) { e.queue_.set_log(log); }
