@@ -8,6 +8,7 @@
 #include "kinetri/triangulation/spatial_sort.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <unordered_map>
 
 namespace kinetri::verify {
@@ -83,8 +84,13 @@ OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<do
 }
 
 OracleTriangulation cgal_regular_triangulation(std::span<const geometry::Disc<number::Rational>> discs) {
-  // Epeck's exact number type is GMP's (mpq_class here): built from the mpq exactly.
-  const auto ft = [](const number::Rational& q) { return Epeck::FT(mpq_class(q.backend().data())); };
+  // Epeck's exact number type is GMP's mpq_class with gcc here, Boost's gmp_rational with
+  // clang (CGAL's choice by configuration): either is built from the mpq exactly.
+  const auto ft = [](const auto& q) {  // generic, so that if constexpr discards a branch
+    using ET = Epeck::FT::ET;
+    if constexpr (std::is_constructible_v<ET, decltype(q)>) return Epeck::FT(ET(q));
+    else return Epeck::FT(ET(q.backend().data()));
+  };
   std::vector<Epeck::Weighted_point_2> points;
   points.reserve(discs.size());
   for (const auto& d : discs) {
