@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "kinetri/scene/json_text.hpp"
 #include "kinetri/scene/reader.hpp"
 
 namespace kinetri::campaign {
@@ -18,50 +19,14 @@ namespace {
 using nlohmann::json;
 using scene::SceneError;
 
-const char* type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    default: return "a value";
-  }
-}
-
-std::string show(const json& j) {
-  std::string s = j.is_number_float() ? shortest(j.get<double>()) : j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
+using scene::json_text::edit_distance;
+using scene::json_text::line_col;
+using scene::json_text::show;
+using scene::json_text::type_name;
 
 struct DuplicateKey {
   std::string key;
 };
-
-std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') ++line, col = 1;
-    else ++col;
-  }
-  return {line, col};
-}
 
 std::string index_path(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
 
@@ -326,14 +291,7 @@ std::string fnv1a_hex(std::string_view bytes) {
   return buf;
 }
 
-std::string shortest(double v) {
-  char buf[40];
-  for (int p = 1; p <= 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", p, v);
-    if (std::strtod(buf, nullptr) == v) return buf;
-  }
-  return buf;
-}
+std::string shortest(double v) { return scene::json_text::shortest(v); }
 
 scene::Result<Spec> parse_spec(std::string_view text, const std::string& file, const std::filesystem::path& base_dir,
                                const NumberCheck& known_number, const std::string& number_names) {

@@ -16,6 +16,7 @@
 #include "kinetri/number/types.hpp"
 #include "kinetri/scene/exact_checks.hpp"
 #include "kinetri/scene/generators.hpp"
+#include "kinetri/scene/json_text.hpp"
 #include "kinetri/scene/portable_random.hpp"
 
 namespace kinetri::scene {
@@ -35,81 +36,16 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  // Shortest form that reads back the same, for readable messages.
-  for (int p = 1; p <= 17; ++p) {
-    char t[40];
-    std::snprintf(t, sizeof t, "%.*g", p, v);
-    if (std::strtod(t, nullptr) == v) return t;
-  }
-  return buf;
-}
+using json_text::edit_distance;
+using json_text::line_col;
+using json_text::printable;
+using json_text::show;
+using json_text::type_name;
 
-// Text from the file, safe inside a one-line message: control characters and bytes that
-// are not UTF-8 become \xNN, and anything longer than `max` bytes is cut (at a character
-// boundary) with "...". Keys, names and parser excerpts all go through here.
-std::string printable(std::string_view t, std::size_t max = 40) {
-  std::string out;
-  auto cont = [&](std::size_t i) { return i < t.size() && (static_cast<unsigned char>(t[i]) & 0xc0) == 0x80; };
-  for (std::size_t i = 0; i < t.size();) {
-    if (out.size() >= max) return out + "...";
-    const auto c = static_cast<unsigned char>(t[i]);
-    // Length of a well-formed UTF-8 sequence starting here (overlongs and surrogates
-    // are not excluded: nlohmann has already refused them in strings and keys).
-    const std::size_t n = c < 0x80 ? 1 : (c >= 0xc2 && c < 0xe0) ? 2 : (c >= 0xe0 && c < 0xf0) ? 3
-                        : (c >= 0xf0 && c < 0xf5) ? 4 : 0;
-    bool ok = n > 0 && i + n <= t.size();
-    for (std::size_t k = 1; ok && k < n; ++k) ok = cont(i + k);
-    if (ok && !(n == 1 && (c < 0x20 || c == 0x7f))) {
-      out.append(t.substr(i, n));
-      i += n;
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-      ++i;
-    }
-  }
-  return out;
-}
-
-std::string show(const json& j) {
-  return printable(j.is_number_float() ? num(j.get<double>()) : j.dump(), 40);
-}
+std::string num(double v) { return json_text::shortest(v); }
 
 std::string plural(std::size_t n, const char* what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
-}
-
-const char* type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    default: return "a value";
-  }
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  // Exact when at most 3 (callers suggest names within 2), else some value > 3: the
-  // distance is at least the difference in length, so a 16 MB key costs nothing.
-  if (std::max(a.size(), b.size()) - std::min(a.size(), b.size()) > 3) return 4;
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
 }
 
 struct Named {
@@ -957,14 +893,6 @@ class DuplicateCheckingSax {
   std::vector<std::size_t> starts_;  // where each open object's keys begin
 };
 
-std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') ++line, col = 1;
-    else ++col;
-  }
-  return {line, col};
-}
 
 }  // namespace
 
