@@ -355,27 +355,7 @@ std::string render_streams_svg(const VelocityField& v, const Frame* last, const 
   // The fastest cell's arrow spans 0.9 of a cell, so neighbouring arrows never touch.
   const double scale = v.max_speed > 0 ? 0.9 * cmin / v.max_speed : 0;  // metres of arrow per m/s
   std::string s;
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
-  num(s, std::round(800 * vw / vl));
-  s += "\" height=\"";
-  num(s, std::round(800 * vh / vl));
-  s += "\" viewBox=\"";
-  num(s, -margin);
-  s += " ";
-  num(s, -margin - top);
-  s += " ";
-  num(s, vw);
-  s += " ";
-  num(s, vh);
-  s += "\">\n<title>" + svg_escape(title) + "</title>\n<rect x=\"";
-  num(s, -margin);
-  s += "\" y=\"";
-  num(s, -margin - top);
-  s += "\" width=\"";
-  num(s, vw);
-  s += "\" height=\"";
-  num(s, vh);
-  s += "\" fill=\"white\"/>\n";
+  s += svg_open(std::round(800 * vw / vl), std::round(800 * vh / vl), -margin, -margin - top, vw, vh, title);
   s += svg_text(0, -margin - 0.3 * top, 0.6 * top, title, "id=\"title\"");
   // Scene coordinates, y up, as in the snapshots.
   s += "<g transform=\"matrix(1 0 0 -1 0 ";
@@ -383,15 +363,7 @@ std::string render_streams_svg(const VelocityField& v, const Frame* last, const 
   s += ")\">\n";
   if (last) {
     s += "<g id=\"discs\" stroke=\"none\" opacity=\"0.22\">\n";
-    for (const FrameDisc& d : last->discs) {
-      s += "<circle cx=\"";
-      num(s, d.x);
-      s += "\" cy=\"";
-      num(s, d.y);
-      s += "\" r=\"";
-      num(s, d.r);
-      s += "\" fill=\"" + scene::colour_hex(d.colour) + "\"/>\n";
-    }
+    for (const FrameDisc& d : last->discs) s += svg_circle(d.x, d.y, d.r, d.colour);
     s += "</g>\n";
   }
   s += "<g id=\"grid\" stroke=\"#c8c8c8\" stroke-width=\"";

@@ -32,6 +32,40 @@ std::string svg_escape(const std::string& in) {
   return out;
 }
 
+std::string svg_open(double px_w, double px_h, double x, double y, double w, double h, const std::string& title) {
+  std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
+  put(s, px_w);
+  s += "\" height=\"";
+  put(s, px_h);
+  s += "\" viewBox=\"";
+  for (double v : {x, y, w}) {
+    put(s, v);
+    s += " ";
+  }
+  put(s, h);
+  s += "\">\n<title>" + svg_escape(title) + "</title>\n<rect x=\"";
+  put(s, x);
+  s += "\" y=\"";
+  put(s, y);
+  s += "\" width=\"";
+  put(s, w);
+  s += "\" height=\"";
+  put(s, h);
+  s += "\" fill=\"white\"/>\n";
+  return s;
+}
+
+std::string svg_circle(double cx, double cy, double r, std::uint32_t rgb) {
+  std::string s = "<circle cx=\"";
+  put(s, cx);
+  s += "\" cy=\"";
+  put(s, cy);
+  s += "\" r=\"";
+  put(s, r);
+  s += "\" fill=\"" + scene::colour_hex(rgb) + "\"/>\n";
+  return s;
+}
+
 std::string svg_text(double x, double y, double size, const std::string& text, const std::string& attributes) {
   std::string s = "<text transform=\"translate(";
   put(s, x);
@@ -80,29 +114,8 @@ std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
 
   std::string s;
   s.reserve(400 + 90 * sc.discs.size() + 70 * (opt.edges.size() + opt.hull.size()));
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
-  put(s, std::round(px_w));
-  s += "\" height=\"";
-  put(s, std::round(px_h));
-  s += "\" viewBox=\"";
-  put(s, -margin);
-  s += " ";
-  put(s, -margin - band);
-  s += " ";
-  put(s, vw);
-  s += " ";
-  put(s, vh);
-  s += "\">\n<title>" + svg_escape(opt.title.empty() ? sc.name : opt.title) + "</title>\n";
-  s += "<rect x=\"";
-  put(s, -margin);
-  s += "\" y=\"";
-  put(s, -margin - band);
-  s += "\" width=\"";
-  put(s, vw);
-  s += "\" height=\"";
-  put(s, vh);
-  s += "\" fill=\"white\"/>\n";
+  s += svg_open(std::round(px_w), std::round(px_h), -margin, -margin - band, vw, vh,
+                opt.title.empty() ? sc.name : opt.title);
   if (!opt.caption.empty()) {
     // Outside the flipped group, so the text reads upright; SVG y grows downwards here.
     s += svg_text(0, -margin - 0.25 * band, 0.6 * band, opt.caption, "id=\"caption\" fill=\"black\"");
@@ -111,15 +124,7 @@ std::string render_svg(const scene::Scene& sc, const SvgOptions& opt) {
   s += "<g transform=\"matrix(1 0 0 -1 0 ";
   put(s, H);
   s += ")\">\n<g id=\"discs\" stroke=\"none\">\n";
-  for (const auto& d : sc.discs) {
-    s += "<circle cx=\"";
-    put(s, d.x);
-    s += "\" cy=\"";
-    put(s, d.y);
-    s += "\" r=\"";
-    put(s, d.r);
-    s += "\" fill=\"" + scene::colour_hex(d.colour) + "\"/>\n";
-  }
+  for (const auto& d : sc.discs) s += svg_circle(d.x, d.y, d.r, d.colour);
   s += "</g>\n";
   if (!opt.edges.empty()) {
     s += "<g id=\"edges\" stroke=\"#202020\" stroke-opacity=\"0.6\" stroke-linecap=\"round\" stroke-width=\"";

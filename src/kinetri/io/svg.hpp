@@ -44,6 +44,13 @@ std::string svg_escape(const std::string& text);
 /// Pango) garble a font 0.03 units high, which is what a caption in a metre box is.
 std::string svg_text(double x, double y, double size, const std::string& text, const std::string& attributes = "");
 
+/// The XML prolog, an <svg> element px_w x px_h pixels over the viewBox (x, y, w, h), its
+/// <title>, and a white rectangle over the whole viewBox: how every picture kinetri draws begins.
+std::string svg_open(double px_w, double px_h, double x, double y, double w, double h, const std::string& title);
+
+/// A filled <circle> without stroke.
+std::string svg_circle(double cx, double cy, double r, std::uint32_t rgb);
+
 /// render_svg written with atomic_write. Returns an error message or empty.
 [[nodiscard]] std::string write_svg(const std::string& file, const scene::Scene& scene,
                                     const SvgOptions& options = {});
