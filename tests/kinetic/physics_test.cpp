@@ -158,6 +158,27 @@ TEST_P(EnergyBalance, ShakenFrictionalInelastic) {
 INSTANTIATE_TEST_SUITE_P(Physics, EnergyBalance, ::testing::Values(-9.81, 0.0),
                          [](const auto& info) { return info.param == 0 ? std::string("NoGravity") : std::string("Gravity"); });
 
+// Runs up to `events` events and checks after each (at the check time, on exact
+// trajectories) that the triangulation is valid and regular, that touching pairs are
+// edges, and how far anything overlaps (walls at their displaced positions included).
+struct CheckedRun {
+  StopReason stop;
+  int checked = 0;
+  double worst_overlap = 0;
+};
+
+CheckedRun run_checking_invariants(Engine<double>& engine, std::uint64_t events) {
+  CheckedRun r;
+  r.stop = engine.run(1e9, events, [&](const Engine<double>& en, const Event<double>&) {
+    const double t = en.check_time();
+    ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
+    ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
+    r.worst_overlap = std::max(r.worst_overlap, en.current_max_overlap(t));
+    ++r.checked;
+  });
+  return r;
+}
+
 // The kinetic invariants hold with shaking and sliding walls: after every event (at the
 // check time, on exact trajectories) the triangulation is valid and regular, touching
 // pairs are edges, and nothing overlaps (walls at their displaced positions included).
@@ -165,18 +186,10 @@ TEST(Physics, InvariantsWithShakingWalls) {
   for (bool shear : {false, true}) {
     Engine<double> engine(shaken_box(60, 3.5, shear, 11));
     ASSERT_TRUE(engine.has_triangulation());
-    int checked = 0;
-    double worst_overlap = 0;
-    const StopReason stop = engine.run(1e9, 4000, [&](const Engine<double>& en, const Event<double>&) {
-      const double t = en.check_time();
-      ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
-      ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
-      worst_overlap = std::max(worst_overlap, en.current_max_overlap(t));
-      ++checked;
-    });
-    EXPECT_EQ(stop, StopReason::max_events) << engine.error();
-    EXPECT_EQ(checked, 4000);
-    EXPECT_LE(worst_overlap, 1e-12) << "shear " << shear;
+    const CheckedRun r = run_checking_invariants(engine, 4000);
+    EXPECT_EQ(r.stop, StopReason::max_events) << engine.error();
+    EXPECT_EQ(r.checked, 4000);
+    EXPECT_LE(r.worst_overlap, 1e-12) << "shear " << shear;
     EXPECT_LE(engine.max_overlap(), 1e-12) << "shear " << shear;
   }
 }
@@ -250,18 +263,10 @@ TEST_P(SeedSceneInvariants, HoldAfterEveryEventOnTheShakingFloor) {
   ASSERT_TRUE(s) << s.error().format();
   Engine<double> engine(engine_config(s.value()));
   ASSERT_EQ(engine.run(0.6, 5'000'000), StopReason::until_reached) << engine.error();  // landed, shaking
-  int checked = 0;
-  double worst_overlap = 0;
-  const StopReason stop = engine.run(1e9, 300, [&](const Engine<double>& en, const Event<double>&) {
-    const double t = en.check_time();
-    ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
-    ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
-    worst_overlap = std::max(worst_overlap, en.current_max_overlap(t));
-    ++checked;
-  });
-  EXPECT_EQ(stop, StopReason::max_events) << engine.error();
-  EXPECT_EQ(checked, 300);
-  EXPECT_LE(worst_overlap, 1e-12);
+  const CheckedRun r = run_checking_invariants(engine, 300);
+  EXPECT_EQ(r.stop, StopReason::max_events) << engine.error();
+  EXPECT_EQ(r.checked, 300);
+  EXPECT_LE(r.worst_overlap, 1e-12);
   EXPECT_LE(engine.max_overlap(), 1e-12);
   EXPECT_GT(engine.counts().disc_wall, 0u);
 }
