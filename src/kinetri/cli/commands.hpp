@@ -18,5 +18,6 @@ void add_campaign(CLI::App& app, int& exit_code);
 void add_verify(CLI::App& app, int& exit_code);
 void add_trade(CLI::App& app, int& exit_code);
 void add_extremes(CLI::App& app, int& exit_code);
+void add_horizon(CLI::App& app, int& exit_code);
 
 }  // namespace kinetri::cli

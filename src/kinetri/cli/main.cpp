@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   kinetri::cli::add_verify(app, exit_code);
   kinetri::cli::add_trade(app, exit_code);
   kinetri::cli::add_extremes(app, exit_code);
+  kinetri::cli::add_horizon(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
