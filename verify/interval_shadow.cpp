@@ -42,6 +42,7 @@ std::optional<std::string> friction_undecided(const I& g_t, const I& m_t, const 
 
 IntervalShadow::IntervalShadow(const kinetic::Engine<double>& e, unsigned bits) {
   if (bits < 53) throw std::invalid_argument("interval precision must be >= 53 bits (got " + std::to_string(bits) + ")");
+  report_.bits_requested = bits;
   report_.bits = number::set_mpfr_bits(bits);
   using In = kinetic::EngineInspector<double>;
   config_ = In::config(e);
@@ -362,6 +363,7 @@ HorizonReport horizon_run(const kinetic::EngineConfig& config, const HorizonRunS
 
 nlohmann::json HorizonReport::to_json() const {
   nlohmann::json j;
+  j["bits_requested"] = bits_requested;
   j["bits"] = bits;
   j["discs"] = discs;
   j["events"] = events;

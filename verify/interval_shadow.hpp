@@ -42,7 +42,8 @@ struct WidthSample {
 };
 
 struct HorizonReport {
-  unsigned bits = 0;
+  unsigned bits_requested = 0;
+  unsigned bits = 0;  // obtained: Boost sets MPFR precision in decimal digits (53 requested: 55)
   std::size_t discs = 0;
   std::uint64_t events = 0;    // events of the double run observed
   std::uint64_t impacts = 0;   // disc-disc and disc-wall impacts recomputed in intervals
