@@ -29,6 +29,26 @@ class Engine;
 template <class T>
 using EventObserver = std::function<void(const Engine<T>&, const Event<T>&)>;
 
+/// One impact as the impact law applied it, for measurements (the collision virial,
+/// wall momentum flux, collision rates: src/kinetri/measure/). Receding pairs that the
+/// law leaves alone are not reported.
+template <class T>
+struct ImpactRecord {
+  T time;
+  std::uint32_t disc;     // i
+  std::uint32_t partner;  // disc j, or wall k (0 left, 1 right, 2 bottom, 3 top) when `wall`
+  bool wall;
+  /// Disc-disc: c_i - c_j at contact, the very vector the impact law was given (with
+  /// periodic boundaries the nearest image, not the raw positions). Wall: c_i minus the
+  /// contact point on the wall.
+  Vec2<T> r;
+  Vec2<T> centre;  // c_i at contact, as the engine stores it
+  Vec2<T> dp;      // momentum the impact gave disc i, m_i (v_i' - v_i); disc j got -dp
+};
+/// Called inside every applied impact; like EventObserver it must not change the engine.
+template <class T>
+using ImpactObserver = std::function<void(const ImpactRecord<T>&)>;
+
 /// What the engine models for a scene: only what the scene requires (no rotation state
 /// without friction, no sinusoid search without moving walls, no TC bookkeeping for
 /// elastic frictionless impacts).
@@ -65,6 +85,9 @@ class Engine {
 
   /// Processes the next event if its time is <= until. Returns false if there was none.
   bool step(const T& until, const EventObserver<T>& observer = {});
+
+  /// Reports every applied impact from now on (an empty function stops the reports).
+  void set_impact_observer(ImpactObserver<T> observer) { impact_observer_ = std::move(observer); }
 
   const T& now() const { return now_; }
   std::size_t size() const { return motion_.size(); }
@@ -198,6 +221,7 @@ class Engine {
   mutable std::vector<std::uint64_t> cache_stamp_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
+  ImpactObserver<T> impact_observer_;
   bool wall_search_stuck_ = false;  // a moving-wall search could not advance the clock (error_ says where)
 };
 

@@ -464,6 +464,9 @@ void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
   const physics::Body<T> b2{{b.vx, b.vy}, model_.friction ? w_[j] : zero, m_[j], r_[j]};
   const physics::Impact<T> out = physics::disc_disc_impact(b1, b2, d, physics::Law<T>{l.e, l.mu, l.beta0});
   if (!out.applied) return;  // receding by round-off: nothing to exchange
+  if (impact_observer_)
+    impact_observer_({now_, i, j, false, d, {a.x, a.y},
+                      {m_[i] * (out.v1.x - a.vx), m_[i] * (out.v1.y - a.vy)}});
   a.vx = out.v1.x;
   a.vy = out.v1.y;
   b.vx = out.v2.x;
@@ -494,6 +497,9 @@ void Engine<T>::apply_wall(std::uint32_t i, std::uint32_t wall) {
       physics::disc_wall_impact(b, n, wall_velocity(wall, now_), physics::Law<T>{l.e, l.mu, l.beta0});
   (void)one;
   if (!out.applied) return;
+  if (impact_observer_)
+    impact_observer_({now_, i, wall, true, {r_[i] * n.x, r_[i] * n.y}, {d.x, d.y},
+                      {m_[i] * (out.v.x - d.vx), m_[i] * (out.v.y - d.vy)}});
   d.vx = out.v.x;
   d.vy = out.v.y;
   if (model_.friction) w_[i] = out.w;
