@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,7 @@
 #include "kinetri/io/svg.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/measure/pressure.hpp"
 #include "kinetri/scene/reader.hpp"
 
 namespace kinetri::cli {
@@ -35,7 +37,59 @@ struct RunOptions {
   std::uint32_t snapshots = 0;  // --snapshots K (0: none)
   bool snapshot_triangulation = false;
   double fps = 25;
+  double equilibrate = 0;  // --equilibrate T: the pressure is measured over [T, until]
 };
+
+// Blocks of the pressure measurement (docs/pressure.md): 20 block means give the
+// standard error to about 16%.
+constexpr std::uint32_t kPressureBlocks = 20;
+
+// Why the pressure block of summary.json is not measured for this run, or "" if it is.
+// Z = P A / (N kT) is an equilibrium property of elastic hard discs in a static box:
+// gravity makes the pressure depend on height, dissipation and moving walls keep the gas
+// out of equilibrium (and kT drifts).
+std::string pressure_not_applicable(const kinetic::Model& m, const RunOptions& opt, std::size_t discs) {
+  if (discs == 0) return "no discs";
+  if (m.gravity) return "gravity: the pressure varies with height";
+  if (m.inelastic) return "dissipative impacts (restitution < 1 or friction): no equilibrium";
+  if (m.moving_walls || m.sliding_walls) return "moving walls: no equilibrium";
+  if (!std::isfinite(opt.until)) return "needs --until (the blocks divide [equilibrate, until])";
+  if (!(opt.until > opt.equilibrate)) return "--until is 0: nothing to measure";
+  return "";
+}
+
+template <class T>
+nlohmann::json pressure_summary(const measure::PressureMeter<T>* meter, const kinetic::Engine<T>& engine,
+                                const kinetic::EngineConfig& config, const RunOptions& opt,
+                                const std::string& not_applicable) {
+  using Traits = number::NumberTraits<T>;
+  // Missing estimates (no complete block, one block: no error) are NaN, written as null.
+  if (!meter) return {{"not_applicable", not_applicable}, {"equilibrate", opt.equilibrate}};
+  double covered = 0;
+  for (const kinetic::DiscInit& d : config.discs) covered += std::numbers::pi * d.r * d.r;
+  const double eta = covered / (config.width * config.height);
+  const measure::PressureResult r =
+      meter->result(Traits::to_double(engine.now()), Traits::to_double(measure::translational_kT(engine)));
+  return {{"method", "collision_virial"},
+          {"boundary", "walls"},
+          {"Z", r.z.mean},
+          {"Z_error", r.z.error},
+          {"Z_wall", r.z_wall.mean},
+          {"Z_wall_error", r.z_wall.error},
+          {"kT", r.kT},
+          {"collision_rate_per_disc", r.collision_rate.mean},
+          {"collision_rate_error", r.collision_rate.error},
+          {"mean_free_time", r.mean_free_time},
+          {"mean_free_time_error", r.mean_free_time_error},
+          {"blocks", r.blocks},
+          {"block_time", r.block_time},
+          {"equilibrate", opt.equilibrate},
+          {"measured_time", r.measured_time},
+          {"collisions", r.collisions},
+          {"wall_impacts", r.wall_impacts},
+          {"packing_fraction", eta},
+          {"henderson_Z", measure::henderson_z(eta)}};
+}
 
 const char* stop_name(kinetic::StopReason r) {
   switch (r) {
@@ -189,6 +243,13 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const kinetic::EngineConfig config = kinetic::engine_config(s);
   kinetic::Engine<T> engine(config);
+  const std::string pressure_na = pressure_not_applicable(engine.model(), opt, engine.size());
+  std::optional<measure::PressureMeter<T>> meter;
+  if (pressure_na.empty()) {
+    meter.emplace(opt.equilibrate, opt.until, kPressureBlocks, static_cast<std::uint32_t>(engine.size()), config.width,
+                  config.height);
+    engine.set_impact_observer([&meter](const kinetic::ImpactRecord<T>& r) { meter->record(r); });
+  }
   const kinetic::Ledger<T> ledger0 = engine.ledger();
   const double e0 = Traits::to_double(ledger0.total());
   EnergyLog energy_log(opt.out, std::isfinite(opt.until) ? opt.until / 1000 : 0);
@@ -251,6 +312,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   const geometry::FilterStats& fs = geometry::filter_stats();
   j["filter"] = {{"power_calls", fs.power_calls}, {"power_exact", fs.power_exact},
                  {"orient_calls", fs.orient_calls}, {"orient_exact", fs.orient_exact}};
+  j["pressure"] = pressure_summary(meter ? &*meter : nullptr, engine, config, opt, pressure_na);
   if (!engine.error().empty()) j["error"] = engine.error();
   if (!opt.quiet) {
     std::cout << "kinetri run " << opt.scene << " (" << Traits::name() << ", " << engine.size() << " discs)\n"
@@ -264,6 +326,16 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
               << ", wall work " << j["energy"]["wall_work"].get<double>() << ", balance error " << balance << ")\n"
               << "  max overlap " << engine.max_overlap()
               << ", contact-edge violations " << violations.size() << ", event hash " << hash << "\n";
+    const nlohmann::json& p = j["pressure"];
+    auto num = [](const nlohmann::json& v) { return v.is_number() ? std::to_string(v.get<double>()) : "n/a"; };
+    if (p.contains("not_applicable"))
+      std::cout << "  pressure not measured: " << p["not_applicable"].get<std::string>() << "\n";
+    else
+      std::cout << "  pressure over " << p["measured_time"].get<double>() << " s after " << opt.equilibrate
+                << " s: Z " << num(p["Z"]) << " +- " << num(p["Z_error"]) << " (virial), " << num(p["Z_wall"])
+                << " +- " << num(p["Z_wall_error"]) << " (walls); Henderson " << num(p["henderson_Z"])
+                << " at packing fraction " << num(p["packing_fraction"]) << "; mean free time "
+                << num(p["mean_free_time"]) << " +- " << num(p["mean_free_time_error"]) << " s\n";
     if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";
   }
   Outcome out{j, engine.error().empty() ? kExitOk : kExitInvariant, {}, {}};
@@ -295,7 +367,9 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--snapshot-triangulation", opt->snapshot_triangulation,
                 "Draw the triangulation's edges in the snapshots")->needs(snaps);
   cmd->add_option("--fps", opt->fps, "Frames per second of DIR/animation.mp4 (default 25)")->needs(snaps);
-  cmd->callback([opt, until, &exit_code] {
+  auto* equilibrate = cmd->add_option("--equilibrate", opt->equilibrate,
+                                      "Measure the pressure (summary.json: pressure) over [T, until] only (default 0)");
+  cmd->callback([opt, until, equilibrate, &exit_code] {
     if (until->count() > 0 && !(std::isfinite(opt->until) && opt->until >= 0)) {
       std::cerr << "kinetri run: --until must be a finite time >= 0 in seconds (got " << opt->until << ")\n";
       exit_code = kExitBadInput;
@@ -308,6 +382,18 @@ void add_run(CLI::App& app, int& exit_code) {
     }
     if (!(opt->until >= 0)) {
       std::cerr << "kinetri run: --until must be >= 0 (got " << opt->until << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (equilibrate->count() > 0 && !std::isfinite(opt->until)) {
+      std::cerr << "kinetri run: --equilibrate needs --until (the pressure is measured over [equilibrate, until])\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (equilibrate->count() > 0 &&
+        !(std::isfinite(opt->equilibrate) && opt->equilibrate >= 0 && opt->equilibrate < opt->until)) {
+      std::cerr << "kinetri run: --equilibrate must be a finite time >= 0 in seconds and less than --until (got "
+                << opt->equilibrate << ", until " << opt->until << ")\n";
       exit_code = kExitBadInput;
       return;
     }
