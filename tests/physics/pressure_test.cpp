@@ -306,22 +306,39 @@ BlockEstimate difference(const std::vector<double>& a, const std::vector<double>
   return measure::block_mean(d);
 }
 
-class PressureGas : public ::testing::Test {
- protected:
-  // 200 discs at eta = 0.3 in the unit box, 100 s after 2 s (~1e6 collisions).
-  static const GasRun& run() {
-    static const GasRun r = measure_gas(200, 0.3, 3, 2.0, 102.0);
-    return r;
-  }
-};
+// The checks on one run of 200 discs at eta = 0.3 in the unit box, 100 s after 2 s (4e5
+// collisions); one test, because ctest runs every test in its own process.
+void virial_agrees_with_the_momentum_flux_across_fixed_lines(const GasRun& g);
+void wall_pressure_is_the_momentum_flux_across_a_line(const GasRun& g);
+void kT_is_the_kinetic_energy_per_disc(const GasRun& g);
+void collision_rate_mean_free_time_and_the_enskog_relation(const GasRun& g);
 
-TEST_F(PressureGas, VirialAgreesWithTheMomentumFluxAcrossFixedLines) {
+TEST(Pressure, GasAtPackingFraction03) {
+  const GasRun g = measure_gas(200, 0.3, 3, 2.0, 102.0);
+  {
+    SCOPED_TRACE("virial against the line fluxes");
+    virial_agrees_with_the_momentum_flux_across_fixed_lines(g);
+  }
+  {
+    SCOPED_TRACE("walls against the line fluxes");
+    wall_pressure_is_the_momentum_flux_across_a_line(g);
+  }
+  {
+    SCOPED_TRACE("kT");
+    kT_is_the_kinetic_energy_per_disc(g);
+  }
+  {
+    SCOPED_TRACE("collision rate");
+    collision_rate_mean_free_time_and_the_enskog_relation(g);
+  }
+}
+
+void virial_agrees_with_the_momentum_flux_across_fixed_lines(const GasRun& g) {
   // The virial theorem in the walled box: N kT + sum r.dp / (2 t) = (wall virial) / 2 =
   // [F_x (W - 2r) + F_y (H - 2r)] / 2, F_x the mean force on a side wall, since the walls
   // stop centres at r from the wall line (equal discs). Momentum balance of the gas
   // between a side wall and the line x = 1/2 gives F_x = P_xx H. So the collision virial
   // is predicted from the line fluxes alone; compared block by block.
-  const GasRun& g = run();
   const measure::PressureResult& m = g.result;
   ASSERT_EQ(m.blocks, 20u);
   const double nkt = 200 * g.kT, r = g.radius;
@@ -343,10 +360,9 @@ TEST_F(PressureGas, VirialAgreesWithTheMomentumFluxAcrossFixedLines) {
   EXPECT_LT(std::fabs(xy.mean), 3 * xy.error);
 }
 
-TEST_F(PressureGas, WallPressureIsTheMomentumFluxAcrossALine) {
+void wall_pressure_is_the_momentum_flux_across_a_line(const GasRun& g) {
   // The walls' momentum flux per length against the fluxes through x = 1/2 and y = 1/2:
   // P_wall = (2 P_xx H + 2 P_yy W) / perimeter, by momentum balance of each half.
-  const GasRun& g = run();
   const measure::PressureResult& m = g.result;
   const double nkt = 200 * g.kT;
   std::vector<double> wall, line;
@@ -360,8 +376,7 @@ TEST_F(PressureGas, WallPressureIsTheMomentumFluxAcrossALine) {
   EXPECT_LT(std::fabs(d.mean), 3 * d.error);
 }
 
-TEST_F(PressureGas, KTIsTheKineticEnergyPerDisc) {
-  const GasRun& g = run();
+void kT_is_the_kinetic_energy_per_disc(const GasRun& g) {
   EXPECT_EQ(g.result.kT, g.kT);
   // The gas generator scales to rms speed 1 m/s: KE / N = m <v^2> / 2 = m / 2 at any time
   // (elastic, no gravity), to rounding.
@@ -378,8 +393,7 @@ TEST_F(PressureGas, KTIsTheKineticEnergyPerDisc) {
   EXPECT_EQ(engine.ledger().kinetic / 50, ke / 50);
 }
 
-TEST_F(PressureGas, CollisionRateMeanFreeTimeAndTheEnskogRelation) {
-  const GasRun& g = run();
+void collision_rate_mean_free_time_and_the_enskog_relation(const GasRun& g) {
   const measure::PressureResult& m = g.result;
   // Definitions: rate = 2 C / (N t), mean free time = 1 / rate, its error by the delta method.
   EXPECT_NEAR(m.collision_rate.mean * m.mean_free_time, 1.0, 1e-12);
