@@ -22,9 +22,9 @@ namespace kinetri::measure {
 /// in the fluid up to eta ~ 0.65.
 inline double henderson_z(double eta) { return (1 + eta * eta / 8) / ((1 - eta) * (1 - eta)); }
 
-/// kT per translational degree of freedom pair: the translational kinetic energy per
-/// disc, KE / N with KE = sum m v^2 / 2. In 2-D equipartition gives each disc kT/2 per
-/// degree of freedom, two of them, so <m v^2 / 2> = kT (k = 1: kT in joules). Rotation is
+/// kT as equipartition defines it: the translational kinetic energy per disc, KE / N with
+/// KE = sum m v^2 / 2, since each of a disc's two translational degrees of freedom carries
+/// kT / 2 on average (k = 1: kT in joules). Rotation is
 /// left out: without friction it never exchanges energy with translation. The centre of
 /// mass motion is not subtracted (the generated gases have zero total momentum).
 template <class T>
