@@ -3,20 +3,25 @@
 // virial identity in four number types; the collision virial agrees with the momentum
 // flux measured across fixed lines (and with the walls' momentum flux) within the
 // block-averaged error; kT is KE / N; collision rate, mean free time and the Enskog
-// contact relation agree; Z tends to the ideal gas at low density; and gas-1024's Z
-// next to Henderson's equation of state (printed, not asserted).
+// contact relation agree; Z tends to the ideal gas at low density; gas-1024's Z next to
+// Henderson's equation of state (printed, not asserted); and kinetri run's summary block.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
-#include <array>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "cli/run_command.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/measure/block_average.hpp"
@@ -485,6 +490,46 @@ TEST(Pressure, Gas1024NextToHenderson) {
               m.mean_free_time_error, eta_mid, rho.error * std::numbers::pi * r * r, z_mid, z_mid_err,
               measure::henderson_z(eta_mid));
   EXPECT_GT(m.z.mean, 1.0);
+}
+
+// --- summary.json ----------------------------------------------------------------------
+
+TEST(Pressure, RunWritesThePressureBlock) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("kinetri-pressure-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string src = std::string("'") + KINETRI_SOURCE_DIR;
+  auto r = testing::run_kinetri("run " + src + "/data/scenes/gas-1024.json' --until 0.3 --equilibrate 0.1 " +
+                                "--quiet --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(testing::read_all(out / "summary.json"));
+  ASSERT_TRUE(j.contains("pressure")) << j.dump(2);
+  const auto& p = j["pressure"];
+  for (const char* f : {"Z", "Z_error", "Z_wall", "Z_wall_error", "kT", "collision_rate_per_disc",
+                        "collision_rate_error", "mean_free_time", "mean_free_time_error", "measured_time",
+                        "henderson_Z", "packing_fraction"})
+    EXPECT_TRUE(p.contains(f) && p[f].is_number()) << f << " in " << p.dump(2);
+  EXPECT_EQ(p["blocks"], 20);
+  EXPECT_EQ(p["equilibrate"], 0.1);
+  EXPECT_NEAR(p["measured_time"].get<double>(), 0.2, 1e-12);
+  EXPECT_EQ(p["method"], "collision_virial");
+  EXPECT_NEAR(p["packing_fraction"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(p["mean_free_time"].get<double>() * p["collision_rate_per_disc"].get<double>(), 1.0, 1e-12);
+  // rms speed 1 m/s: kT = m / 2 = KE / N, and KE is energy.kinetic.
+  EXPECT_NEAR(p["kT"].get<double>() * 1024 / j["energy"]["kinetic"].get<double>(), 1.0, 1e-12);
+  EXPECT_GT(p["Z"].get<double>(), 3.5);
+  EXPECT_LT(p["Z"].get<double>(), 5.0);
+
+  // Under gravity Z means nothing: the block says why and holds no estimate.
+  fs::remove_all(out);
+  r = testing::run_kinetri("run " + src + "/data/scenes/default.json' --until 0.01 --quiet --out '" +
+                           out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g = nlohmann::json::parse(testing::read_all(out / "summary.json"));
+  EXPECT_NE(g["pressure"]["not_applicable"].get<std::string>().find("gravity"), std::string::npos)
+      << g["pressure"];
+  EXPECT_FALSE(g["pressure"].contains("Z"));
+  fs::remove_all(out);
 }
 
 }  // namespace
