@@ -171,6 +171,25 @@ TYPED_TEST(VirialIdentity, ImpactReportsAccountForTheChangeOfSumMvDotC) {
   EXPECT_LT(residual, 1e4 * Traits::to_double(eps));
 }
 
+TEST(ImpactObserver, ChangesNothing) {
+  // The same run with and without a (counting) observer: the same events, bit for bit.
+  Engine<double> plain(gas(60, 0.4, 9)), observed(gas(60, 0.4, 9));
+  std::uint64_t reports = 0;
+  observed.set_impact_observer([&](const ImpactRecord<double>&) { ++reports; });
+  plain.run(5.0, 20000);
+  observed.run(5.0, 20000);
+  EXPECT_EQ(plain.event_hash(), observed.event_hash());
+  EXPECT_EQ(plain.now(), observed.now());
+  const auto& c = observed.counts();
+  EXPECT_GT(reports, 0u);
+  EXPECT_LE(reports, c.disc_disc + c.disc_wall);  // receding contacts are not reported
+  EXPECT_GE(reports, (c.disc_disc + c.disc_wall) * 99 / 100);
+  for (std::uint32_t i = 0; i < 60; ++i) {
+    EXPECT_EQ(plain.position(i).x, observed.position(i).x);
+    EXPECT_EQ(plain.velocity(i).y, observed.velocity(i).y);
+  }
+}
+
 // --- virial against the momentum flux across fixed lines -------------------------------
 
 // The momentum flux through the line x = c (or y = c) in time blocks: the kinetic part,
