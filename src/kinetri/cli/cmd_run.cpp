@@ -1,7 +1,17 @@
 // kinetri run: simulate a scene with the kinetic engine on a chosen number type and
-// write DIR/summary.json.
+// write DIR/summary.json. With --checkpoint-every (and on SIGINT / SIGTERM) it writes
+// DIR/checkpoint, from which `kinetri run --resume DIR` continues bit for bit
+// (docs/checkpoints.md).
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +26,7 @@
 #include "kinetri/io/atomic_file.hpp"
 #include "kinetri/io/snapshot.hpp"
 #include "kinetri/io/svg.hpp"
+#include "kinetri/kinetic/checkpoint.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
@@ -35,6 +46,160 @@ struct RunOptions {
   std::uint32_t snapshots = 0;  // --snapshots K (0: none)
   bool snapshot_triangulation = false;
   double fps = 25;
+  std::optional<double> checkpoint_every;  // --checkpoint-every SECONDS of wall time
+  std::string resume;                      // --resume DIR
+};
+
+/// Exit code of a run stopped by SIGINT or SIGTERM after it wrote its checkpoint.
+constexpr int kExitInterrupted = 3;
+
+// --- checkpoints: the run's own state next to the engine's ---
+
+std::string hex_double(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+std::string hex64(std::uint64_t x) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(x));
+  return buf;
+}
+
+std::optional<std::string> read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return std::nullopt;
+  return s;
+}
+
+/// What a checkpoint records besides the engine: the settings `--resume` takes instead of
+/// flags, and the counters of the run and of its energy log. Doubles as C99 hex floats.
+struct RunState {
+  std::string scene;       // as given (summary.json's "scene")
+  std::string scene_file;  // absolute path
+  std::string scene_hash;  // FNV-1a-64 of the scene file's bytes
+  std::optional<std::uint64_t> seed;
+  double until = 0;
+  std::uint64_t max_events = 0;
+  std::string number;
+  double checkpoint_every = -1;  // < 0: only on SIGINT / SIGTERM
+  double wall_seconds = 0, setup_seconds = 0;
+  double energy_dt = 0, energy_next_t = 0;
+  std::uint64_t energy_next_events = 0, energy_bytes = 0;
+  std::uint64_t checkpoints = 0, resumes = 0;
+  bool complete = false;
+
+  nlohmann::json to_json() const {
+    nlohmann::json j;
+    j["kind"] = "kinetri run";
+    j["scene"] = scene;
+    j["scene_file"] = scene_file;
+    j["scene_hash"] = scene_hash;
+    if (seed) j["seed"] = *seed;
+    j["until"] = hex_double(until);
+    j["max_events"] = max_events;
+    j["number"] = number;
+    j["checkpoint_every"] = hex_double(checkpoint_every);
+    j["wall_seconds"] = hex_double(wall_seconds);
+    j["setup_seconds"] = hex_double(setup_seconds);
+    j["energy"] = {{"dt", hex_double(energy_dt)},
+                   {"next_t", hex_double(energy_next_t)},
+                   {"next_events", energy_next_events},
+                   {"bytes", energy_bytes}};
+    j["checkpoints"] = checkpoints;
+    j["resumes"] = resumes;
+    j["complete"] = complete;
+    return j;
+  }
+
+  /// Throws CheckpointError naming the JSON path of what is missing or malformed.
+  static RunState from_json(const std::string& text) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw kinetic::CheckpointError(std::string("header: not JSON: ") + e.what());
+    }
+    auto field = [&](const nlohmann::json& obj, const std::string& path, const char* key) -> const nlohmann::json& {
+      if (!obj.is_object() || !obj.contains(key)) throw kinetic::CheckpointError("header: " + path + key + ": missing");
+      return obj[key];
+    };
+    auto str = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
+      const nlohmann::json& v = field(obj, path, key);
+      if (!v.is_string()) throw kinetic::CheckpointError("header: " + path + key + ": not a string");
+      return v.get<std::string>();
+    };
+    auto u64 = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
+      const nlohmann::json& v = field(obj, path, key);
+      if (!v.is_number_unsigned()) throw kinetic::CheckpointError("header: " + path + key + ": not an unsigned integer");
+      return v.get<std::uint64_t>();
+    };
+    auto dbl = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
+      const std::string s = str(obj, path, key);
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0') throw kinetic::CheckpointError("header: " + path + key + ": not a number");
+      return d;
+    };
+    if (str(j, "", "kind") != "kinetri run") throw kinetic::CheckpointError("header: kind: not a kinetri run checkpoint");
+    RunState r;
+    r.scene = str(j, "", "scene");
+    r.scene_file = str(j, "", "scene_file");
+    r.scene_hash = str(j, "", "scene_hash");
+    if (j.contains("seed")) r.seed = u64(j, "", "seed");
+    r.until = dbl(j, "", "until");
+    r.max_events = u64(j, "", "max_events");
+    r.number = str(j, "", "number");
+    r.checkpoint_every = dbl(j, "", "checkpoint_every");
+    r.wall_seconds = dbl(j, "", "wall_seconds");
+    r.setup_seconds = dbl(j, "", "setup_seconds");
+    const nlohmann::json& e = field(j, "", "energy");
+    r.energy_dt = dbl(e, "energy.", "dt");
+    r.energy_next_t = dbl(e, "energy.", "next_t");
+    r.energy_next_events = u64(e, "energy.", "next_events");
+    r.energy_bytes = u64(e, "energy.", "bytes");
+    r.checkpoints = u64(j, "", "checkpoints");
+    r.resumes = u64(j, "", "resumes");
+    const nlohmann::json& c = field(j, "", "complete");
+    if (!c.is_boolean()) throw kinetic::CheckpointError("header: complete: not a boolean");
+    r.complete = c.get<bool>();
+    return r;
+  }
+};
+
+/// A run to continue: the checkpoint's settings and the engine state.
+struct Resume {
+  RunState run;
+  std::string state;
+};
+
+// SIGINT and SIGTERM only raise a flag; the run loop checks it between events, writes
+// the checkpoint and the summary, and returns kExitInterrupted.
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
 };
 
 const char* stop_name(kinetic::StopReason r) {
@@ -53,6 +218,9 @@ struct Outcome {
   scene::Scene final_state;  // the scene with the discs where the run left them
   io::SvgOptions picture;    // and the triangulation's edges
   std::vector<std::string> notes = {};  // lines from the snapshot writer, printed at the end
+  // A checkpointed run that finished: DIR/energy.csv.partial is renamed and this written
+  // after summary.json and final.svg, so a kill before leaves a run that resumes.
+  std::optional<kinetic::CheckpointContent> complete_checkpoint = {};
 };
 
 // The triangulation's finite edges as disc index pairs, hull edges apart.
@@ -106,6 +274,47 @@ class EnergyLog {
     out_ << "time,events,kinetic,rotational,potential,total,dissipated,wall_work,balance_error\n";
     out_.precision(17);
   }
+  /// Continues the log of a checkpointed run: the rows written after the checkpoint (a
+  /// killed run may have written some) are cut, the rest is appended to. Call
+  /// resume_error first.
+  EnergyLog(const std::string& dir, const RunState& r)
+      : dt_(r.energy_dt), next_t_(r.energy_next_t), next_events_(r.energy_next_events) {
+    path_ = std::filesystem::path(dir) / "energy.csv";
+    std::error_code ec;
+    if (!std::filesystem::exists(partial(), ec)) std::filesystem::rename(path_, partial(), ec);
+    std::filesystem::resize_file(partial(), r.energy_bytes, ec);
+    out_.open(partial(), std::ios::app);
+    out_.precision(17);
+  }
+  /// Why the log of a checkpointed run cannot be continued ("" if it can).
+  static std::string resume_error(const std::string& dir, const RunState& r) {
+    const std::filesystem::path p = std::filesystem::path(dir) / "energy.csv.partial";
+    std::error_code ec;
+    // A finished run killed between renaming its log and marking its checkpoint complete.
+    const std::filesystem::path done = std::filesystem::path(dir) / "energy.csv";
+    if (!std::filesystem::exists(p, ec) && std::filesystem::file_size(done, ec) >= r.energy_bytes && !ec)
+      return "";
+    const std::uintmax_t size = std::filesystem::file_size(p, ec);
+    if (ec) return p.string() + ": cannot continue the energy log: " + ec.message();
+    if (size < r.energy_bytes)
+      return p.string() + ": cannot continue the energy log: " + std::to_string(size) + " bytes, the checkpoint " +
+             "records " + std::to_string(r.energy_bytes);
+    return "";
+  }
+  /// Flushes the rows to disk (fsync) and records the log's state in r.
+  void sync(RunState& r) {
+    out_.flush();
+    if (const int fd = ::open(partial().c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
+    }
+    std::error_code ec;
+    r.energy_bytes = std::filesystem::file_size(partial(), ec);
+    r.energy_dt = dt_;
+    r.energy_next_t = next_t_;
+    r.energy_next_events = next_events_;
+  }
+  void flush() { out_.flush(); }
   bool due(double t, std::uint64_t events) const {
     return dt_ > 0 ? t >= next_t_ : events >= next_events_;
   }
@@ -124,8 +333,9 @@ class EnergyLog {
   void close() {
     out_.close();
     std::error_code ec;
-    std::filesystem::rename(path_.string() + ".partial", path_, ec);
+    std::filesystem::rename(partial(), path_, ec);
   }
+  std::string partial() const { return path_.string() + ".partial"; }
 
  private:
   double dt_, next_t_ = 0;
@@ -183,30 +393,109 @@ kinetic::StopReason run_with_snapshots(kinetic::Engine<T>& engine, const RunOpti
   return stop;
 }
 
+/// Writes DIR/checkpoint atomically (DIR/checkpoint.tmp, fsync, rename, fsync of DIR):
+/// a kill at any moment leaves the previous checkpoint or this one. "" on success.
 template <class T>
-Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
+std::string write_checkpoint(const std::string& dir, const kinetic::Engine<T>& engine, RunState& run,
+                             EnergyLog& energy_log) {
+  energy_log.sync(run);  // first: the checkpoint must never record rows that are not on disk
+  ++run.checkpoints;
+  kinetic::CheckpointContent c{number::NumberTraits<T>::name(), run.to_json().dump(1), {}};
+  try {
+    c.state = kinetic::save_engine_state(engine);
+  } catch (const kinetic::CheckpointError& e) {
+    return (std::filesystem::path(dir) / "checkpoint").string() + ": " + e.what();
+  }
+  return io::atomic_write(std::filesystem::path(dir) / "checkpoint", kinetic::encode_checkpoint(c));
+}
+
+template <class T>
+Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, const Resume* resume) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
   const kinetic::EngineConfig config = kinetic::engine_config(s);
   kinetic::Engine<T> engine(config);
-  const kinetic::Ledger<T> ledger0 = engine.ledger();
+  const kinetic::Ledger<T> ledger0 = engine.ledger();  // the initial state, also for a resumed run
   const double e0 = Traits::to_double(ledger0.total());
-  EnergyLog energy_log(opt.out, std::isfinite(opt.until) ? opt.until / 1000 : 0);
-  energy_log.row(engine, ledger0);
+  std::optional<EnergyLog> energy_log_storage;
+  if (resume) {
+    // Everything that can refuse the checkpoint comes before the first write.
+    kinetic::restore_engine_state(engine, resume->state);
+    if (const std::string e = EnergyLog::resume_error(opt.out, run); !e.empty()) throw kinetic::CheckpointError(e);
+    energy_log_storage.emplace(opt.out, run);
+    ++run.resumes;
+  } else {
+    energy_log_storage.emplace(opt.out, std::isfinite(opt.until) ? opt.until / 1000 : 0);
+  }
+  EnergyLog& energy_log = *energy_log_storage;
+  if (!resume) energy_log.row(engine, ledger0);
   Progress progress(std::isfinite(opt.until) ? opt.until : 0, !opt.quiet);
   const auto t_start = std::chrono::steady_clock::now();
+  const double wall_before = run.wall_seconds;
+  if (!resume) run.setup_seconds = std::chrono::duration<double>(t_start - t0).count();
   const kinetic::EventObserver<T> observer = [&](const kinetic::Engine<T>& e, const kinetic::Event<T>&) {
     if ((e.counts().total & 1023) == 0) progress.update(Traits::to_double(e.now()), e.counts().total);
     if (energy_log.due(Traits::to_double(e.now()), e.counts().total)) energy_log.row(e, ledger0);
   };
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
   std::vector<std::string> snapshot_notes;
-  const kinetic::StopReason stop = opt.snapshots ? run_with_snapshots(engine, opt, s, config, observer, snapshot_notes)
-                                                 : engine.run(opt.until, opt.max_events, observer);
-  energy_log.row(engine, ledger0);
-  energy_log.close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::string checkpoint_error;
+  std::optional<kinetic::CheckpointContent> complete_checkpoint;
+  int interrupted = 0;
+  kinetic::StopReason stop = kinetic::StopReason::until_reached;
+  if (opt.snapshots) {
+    stop = run_with_snapshots(engine, opt, s, config, observer, snapshot_notes);
+  } else {
+    // engine.run in chunks of events, checking for signals and checkpoints in between:
+    // the same steps in the same order as one engine.run(until, max_events) (run only
+    // ends early when step finds nothing to do, and then it ends here too).
+    StopSignals signals;
+    const bool periodic = run.checkpoint_every >= 0;
+    if (periodic && !resume) checkpoint_error = write_checkpoint(opt.out, engine, run, energy_log);
+    double last_checkpoint = 0;
+    std::uint64_t left = opt.max_events - std::min(opt.max_events, engine.counts().total);
+    stop = kinetic::StopReason::max_events;
+    while (left > 0 && checkpoint_error.empty()) {
+      const std::uint64_t before = engine.counts().total;
+      stop = engine.run(opt.until, std::min<std::uint64_t>(left, 256), observer);
+      left -= engine.counts().total - before;
+      if (stop != kinetic::StopReason::max_events) break;
+      if (g_signal != 0) {
+        interrupted = g_signal;
+        break;
+      }
+      if (periodic && elapsed() - last_checkpoint >= run.checkpoint_every) {
+        run.wall_seconds = wall_before + elapsed();
+        checkpoint_error = write_checkpoint(opt.out, engine, run, energy_log);
+        last_checkpoint = elapsed();
+      }
+    }
+    run.wall_seconds = wall_before + elapsed();
+    // The last checkpoint before the end, without the final energy row (a run resumed
+    // from it writes that row itself): where an interrupted run continues, and where a
+    // run killed while it writes its outputs redoes them.
+    if (checkpoint_error.empty() && (interrupted || periodic))
+      checkpoint_error = write_checkpoint(opt.out, engine, run, energy_log);
+    if (!interrupted) energy_log.row(engine, ledger0);
+    if (!interrupted && (periodic || resume) && checkpoint_error.empty()) {
+      // The finished run's checkpoint, marked complete so that --resume refuses to run it
+      // again; the command writes it after summary.json and final.svg.
+      energy_log.sync(run);
+      run.complete = true;
+      ++run.checkpoints;
+      complete_checkpoint = kinetic::CheckpointContent{Traits::name(), run.to_json().dump(1),
+                                                       kinetic::save_engine_state(engine)};
+    }
+  }
+  if (opt.snapshots) energy_log.row(engine, ledger0);
+  if (interrupted || complete_checkpoint) {
+    energy_log.flush();  // stays energy.csv.partial: the resumed run continues it
+  } else {
+    energy_log.close();
+  }
+  const double wall = wall_before + elapsed();
   progress.finish();
-  const double setup = std::chrono::duration<double>(t_start - t0).count();
+  const double setup = run.setup_seconds;
   const kinetic::Ledger<T> ledger1 = engine.ledger();
   const double e1 = Traits::to_double(ledger1.total());
   const double balance = balance_error(ledger0, ledger1);
@@ -223,7 +512,9 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   j["sim_time"] = Traits::to_double(engine.now());
   j["wall_seconds"] = wall;
   j["setup_seconds"] = setup;
-  j["stop_reason"] = stop_name(stop);
+  j["stop_reason"] = interrupted ? "interrupted" : stop_name(stop);
+  j["complete"] = !interrupted;
+  if (interrupted) j["interrupted_by"] = interrupted == SIGINT ? "SIGINT" : "SIGTERM";
   j["events"] = {{"total", c.total}, {"flip", c.flip}, {"hull", c.hull}, {"disc_disc", c.disc_disc}, {"disc_wall", c.disc_wall}};
   j["collisions_per_second"] = wall > 0 ? c.disc_disc / wall : 0.0;
   j["events_per_second"] = wall > 0 ? c.total / wall : 0.0;
@@ -248,6 +539,16 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   j["contact_edge_violations"] = violations.size();
   j["event_hash"] = hash;
   j["triangulated"] = engine.has_triangulation();
+  // Every bit of the engine's final state (the checkpoint's engine state): equal for a
+  // resumed run and the uninterrupted one.
+  try {
+    j["state_hash"] = hex64(kinetic::fnv1a64(kinetic::save_engine_state(engine)));
+  } catch (const kinetic::CheckpointError&) {
+  }
+  if (run.checkpoints > 0 || resume)
+    j["checkpoint"] = {{"file", (std::filesystem::path(opt.out) / "checkpoint").string()},
+                       {"written", run.checkpoints},
+                       {"resumes", run.resumes}};
   const geometry::FilterStats& fs = geometry::filter_stats();
   j["filter"] = {{"power_calls", fs.power_calls}, {"power_exact", fs.power_exact},
                  {"orient_calls", fs.orient_calls}, {"orient_exact", fs.orient_exact}};
@@ -266,9 +567,19 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
               << ", contact-edge violations " << violations.size() << ", event hash " << hash << "\n";
     if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";
   }
-  Outcome out{j, engine.error().empty() ? kExitOk : kExitInvariant, {}, {}};
+  if (interrupted && checkpoint_error.empty())
+    std::cerr << "kinetri run: stopped by " << j["interrupted_by"].get<std::string>() << " after " << c.total
+              << " events; continue with: kinetri run --resume " << opt.out << "\n";
+  Outcome out{j, !checkpoint_error.empty() ? kExitBadInput
+                 : !engine.error().empty() ? kExitInvariant
+                 : interrupted ? kExitInterrupted : kExitOk, {}, {}};
+  if (!checkpoint_error.empty()) {
+    std::cerr << "kinetri run: checkpoint: " << checkpoint_error << "\n";
+    out.summary["checkpoint_error"] = checkpoint_error;
+  }
   final_picture(engine, s, out);
   out.notes = std::move(snapshot_notes);
+  out.complete_checkpoint = std::move(complete_checkpoint);
   return out;
 }
 
@@ -277,17 +588,19 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
 void add_run(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Simulate a scene; write DIR/summary.json and DIR/final.svg");
-  cmd->add_option("scene", opt->scene, "Scene file (JSON)")->required();
+  auto* scene_arg = cmd->add_option("scene", opt->scene, "Scene file (JSON); not with --resume");
   // Unsigned options: CLI11 would wrap "-5" to 2^64 - 5; refuse a sign instead.
   const CLI::Validator unsigned_integer(
       [](std::string& s) { return s.find_first_not_of("0123456789") == std::string::npos && !s.empty()
                                       ? std::string() : "must be a non-negative integer (got '" + s + "')"; },
       "UINT");
   auto* until = cmd->add_option("--until", opt->until, "Simulated time to stop at, in seconds (default: no limit)");
-  cmd->add_option("--max-events", opt->max_events, "Stop after this many events")->check(unsigned_integer);
-  cmd->add_option("--number", opt->number, std::string("Number type: ") + kNumberNames);
-  cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)")->check(unsigned_integer);
-  cmd->add_option("--out", opt->out, "Output directory (default: out)");
+  auto* max_events = cmd->add_option("--max-events", opt->max_events, "Stop after this many events")
+                         ->check(unsigned_integer);
+  auto* number = cmd->add_option("--number", opt->number, std::string("Number type: ") + kNumberNames);
+  auto* seed = cmd->add_option("--seed", opt->seed, "Seed for the scene's generators (overrides the scene's)")
+                   ->check(unsigned_integer);
+  auto* out = cmd->add_option("--out", opt->out, "Output directory (default: out)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar and no summary on stdout");
   auto* snaps = cmd->add_option("--snapshots", opt->snapshots,
                                 "Write K >= 2 snapshots evenly spaced over [0, until]: DIR/snapshots/frame-NNNNN.svg, "
@@ -295,7 +608,70 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--snapshot-triangulation", opt->snapshot_triangulation,
                 "Draw the triangulation's edges in the snapshots")->needs(snaps);
   cmd->add_option("--fps", opt->fps, "Frames per second of DIR/animation.mp4 (default 25)")->needs(snaps);
-  cmd->callback([opt, until, &exit_code] {
+  cmd->add_option("--checkpoint-every", opt->checkpoint_every,
+                  "Write DIR/checkpoint every SECONDS of wall time (and at the start and the end); SIGINT and "
+                  "SIGTERM always write one");
+  auto* resume = cmd->add_option("--resume", opt->resume,
+                                 "Continue the run whose checkpoint is DIR/checkpoint (its scene and settings; "
+                                 "--number, --checkpoint-every and --quiet may be given)");
+  cmd->callback([opt, until, scene_arg, max_events, number, seed, out, snaps, resume, &exit_code] {
+    if (opt->checkpoint_every && !(std::isfinite(*opt->checkpoint_every) && *opt->checkpoint_every >= 0)) {
+      std::cerr << "kinetri run: --checkpoint-every must be a finite number of seconds >= 0 (got "
+                << *opt->checkpoint_every << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (opt->checkpoint_every && opt->snapshots) {
+      std::cerr << "kinetri run: --checkpoint-every cannot be combined with --snapshots yet (the snapshot series "
+                   "and its animation cannot be resumed)\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    std::optional<Resume> resumed;
+    if (resume->count() > 0) {
+      for (CLI::Option* o : {scene_arg, until, max_events, seed, out, snaps})
+        if (o->count() > 0) {
+          std::cerr << "kinetri run: --resume DIR takes the scene and the settings from DIR/checkpoint; "
+                    << (o == scene_arg ? std::string("SCENE") : o->get_name()) << " cannot be given with it\n";
+          exit_code = kExitBadInput;
+          return;
+        }
+      const std::filesystem::path file = std::filesystem::path(opt->resume) / "checkpoint";
+      auto refuse = [&](const std::string& why) {
+        std::cerr << "kinetri run: " << file.string() << ": " << why << "\n";
+        exit_code = kExitBadInput;
+      };
+      const std::optional<std::string> bytes = read_file(file);
+      if (!bytes) return refuse(std::string("cannot read the checkpoint: ") + std::strerror(errno));
+      try {
+        const kinetic::CheckpointContent c = kinetic::decode_checkpoint(*bytes);
+        resumed = Resume{RunState::from_json(c.header), c.state};
+        if (resumed->run.number != c.number)
+          return refuse("header says number type " + resumed->run.number + ", the state is " + c.number);
+      } catch (const kinetic::CheckpointError& e) {
+        return refuse(e.what());
+      }
+      const RunState& r = resumed->run;
+      if (number->count() > 0 && opt->number != r.number)
+        return refuse("a checkpoint of a " + r.number + " run; --number " + opt->number + " cannot resume it");
+      if (r.complete) return refuse("the run is complete (summary.json has its result); nothing to resume");
+      const std::optional<std::string> scene_bytes = read_file(r.scene_file);
+      if (!scene_bytes) return refuse("its scene file " + r.scene_file + " cannot be read");
+      if (hex64(kinetic::fnv1a64(*scene_bytes)) != r.scene_hash)
+        return refuse("its scene file " + r.scene_file + " has changed since the run started (FNV-1a " +
+                      hex64(kinetic::fnv1a64(*scene_bytes)) + ", the checkpoint records " + r.scene_hash + ")");
+      opt->scene = r.scene;
+      opt->until = r.until;
+      opt->max_events = r.max_events;
+      opt->number = r.number;
+      opt->seed = r.seed;
+      opt->out = opt->resume;
+      if (opt->checkpoint_every) resumed->run.checkpoint_every = *opt->checkpoint_every;
+    } else if (scene_arg->count() == 0) {
+      std::cerr << "kinetri run: give a SCENE file to run, or --resume DIR to continue a checkpointed run\n";
+      exit_code = kExitBadInput;
+      return;
+    }
     if (until->count() > 0 && !(std::isfinite(opt->until) && opt->until >= 0)) {
       std::cerr << "kinetri run: --until must be a finite time >= 0 in seconds (got " << opt->until << ")\n";
       exit_code = kExitBadInput;
@@ -317,7 +693,7 @@ void add_run(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
-    auto scene = scene::read_scene(opt->scene, opt->seed);
+    auto scene = scene::read_scene(resumed ? resumed->run.scene_file : opt->scene, opt->seed);
     if (!scene) {
       std::cerr << scene.error().format() << "\n";
       exit_code = kExitBadInput;
@@ -339,9 +715,31 @@ void add_run(CLI::App& app, int& exit_code) {
         return;
       }
     }
+    RunState run;
+    if (resumed) {
+      run = resumed->run;
+    } else {
+      const std::optional<std::string> scene_bytes = read_file(opt->scene);
+      std::error_code ec;
+      run.scene = opt->scene;
+      run.scene_file = std::filesystem::absolute(opt->scene, ec).string();
+      run.scene_hash = hex64(kinetic::fnv1a64(scene_bytes.value_or("")));
+      run.seed = opt->seed;
+      run.until = opt->until;
+      run.max_events = opt->max_events;
+      run.checkpoint_every = opt->checkpoint_every.value_or(-1);
+    }
     std::optional<Outcome> outcome;
     try {
-      outcome = with_number_type(opt->number, [&]<class T>() { return simulate<T>(*opt, scene.value()); });
+      outcome = with_number_type(opt->number, [&]<class T>() {
+        run.number = number::NumberTraits<T>::name();
+        return simulate<T>(*opt, scene.value(), run, resumed ? &*resumed : nullptr);
+      });
+    } catch (const kinetic::CheckpointError& e) {
+      std::cerr << "kinetri run: " << (std::filesystem::path(opt->out) / "checkpoint").string() << ": " << e.what()
+                << "\n";
+      exit_code = kExitBadInput;
+      return;
     } catch (const kinetic::UnsupportedScene& e) {
       std::cerr << opt->scene << ": " << e.what() << "\n";
       exit_code = kExitBadInput;
@@ -371,6 +769,17 @@ void add_run(CLI::App& app, int& exit_code) {
       std::cerr << "kinetri run: " << e << "\n";
       exit_code = kExitBadInput;
       return;
+    }
+    if (outcome->complete_checkpoint) {
+      const std::filesystem::path dir(opt->out);
+      std::filesystem::rename(dir / "energy.csv.partial", dir / "energy.csv", ec);
+      if (const std::string e =
+              io::atomic_write(dir / "checkpoint", kinetic::encode_checkpoint(*outcome->complete_checkpoint));
+          !e.empty()) {
+        std::cerr << "kinetri run: checkpoint: " << e << "\n";
+        exit_code = kExitBadInput;
+        return;
+      }
     }
     if (!opt->quiet) std::cout << "  wrote " << file.string() << " and " << svg << "\n";
     if (!opt->quiet)

@@ -132,6 +132,9 @@ class Engine {
   /// outside the engine so the engine stays free of checking code.
   template <class U>
   friend struct EngineInspector;
+  /// Saves and restores the state for checkpoints (checkpoint.cpp).
+  template <class U>
+  friend struct CheckpointAccess;
   using Moving = MovingDisc<T>;
   Moving moving(triangulation::VertexId v) const;
   std::uint32_t wall_slot(std::uint32_t disc) const { return wall_slot0_ + disc; }
