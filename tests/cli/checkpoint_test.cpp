@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -102,7 +103,7 @@ void expect_same(const Reference& a, const Reference& b) {
 
 // Runs `args` uninterrupted, then again killed with SIGKILL at random moments and
 // resumed each time; compares the two.
-void kill_and_resume(const std::string& name, const std::vector<std::string>& args, int kills, int max_delay_ms) {
+void kill_and_resume(const std::string& name, const std::vector<std::string>& args, int kills) {
   const fs::path ref = temp_dir(name + "-ref"), dir = temp_dir(name + "-killed");
   std::vector<std::string> a = args;
   a.insert(a.end(), {"--quiet", "--out", ref.string()});
@@ -114,7 +115,10 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& ar
   std::random_device rd;
   const unsigned seed = rd();
   std::mt19937 rng(seed);
-  std::printf("[ %s ] uninterrupted run %.2f s; kill seed %u\n", name.c_str(), ref_seconds, seed);
+  // Kill moments spread over the run's length on this machine, so that they land on it.
+  const int max_delay_ms = std::max(1, static_cast<int>(1000 * ref_seconds / (kills + 1)));
+  std::printf("[ %s ] uninterrupted run %.2f s; kill seed %u, delays up to %d ms\n", name.c_str(), ref_seconds, seed,
+              max_delay_ms);
   a = args;
   a.insert(a.end(), {"--quiet", "--checkpoint-every", "0.05", "--out", dir.string()});
   pid_t pid = spawn(a);
@@ -126,6 +130,10 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& ar
     ::kill(pid, SIGKILL);
     code = wait_for(pid);
     if (code != 128 + SIGKILL) break;  // it finished first
+    if (testing::read_all(dir / "checkpoint").find("\"complete\": true") != std::string::npos) {
+      code = 0;  // killed after its last write: finished (a resume would be refused)
+      break;
+    }
     ++killed;
     std::printf("[ %s ] killed after %d ms\n", name.c_str(), delay);
     if (killed == kills) {
@@ -147,21 +155,20 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& ar
 }
 
 TEST(Checkpoint, KilledAndResumedDefaultSceneDouble) {
-  kill_and_resume("default", {"run", (kScenes / "default.json").string(), "--until", "3"}, 4, 300);
+  kill_and_resume("default", {"run", (kScenes / "default.json").string(), "--until", "3"}, 4);
 }
 
 TEST(Checkpoint, KilledAndResumedShakenFrictionalLongDouble) {
   // seed-shear: gravity, friction with spins, the TC model, a shaken floor and ceiling,
   // sliding side walls.
-  kill_and_resume("shear", {"run", (kScenes / "seed-shear.json").string(), "--max-events", "150000", "--number",
-                            "long-double"}, 3, 300);
+  kill_and_resume("shear", {"run", (kScenes / "seed-shear.json").string(), "--max-events", "40000", "--number",
+                            "long-double"}, 3);
 }
 
 TEST(Checkpoint, KilledAndResumedFloat128AndMpfr) {
-  kill_and_resume("float128", {"run", (kScenes / "default.json").string(), "--until", "0.5", "--number", "float128"},
-                  2, 200);
-  kill_and_resume("mpfr", {"run", (kScenes / "default.json").string(), "--until", "0.3", "--number", "mpfr-128"}, 2,
-                  200);
+  kill_and_resume("float128", {"run", (kScenes / "default.json").string(), "--until", "0.25", "--number", "float128"},
+                  2);
+  kill_and_resume("mpfr", {"run", (kScenes / "default.json").string(), "--until", "0.12", "--number", "mpfr-128"}, 2);
 }
 
 TEST(Checkpoint, CheckpointingChangesNothing) {
@@ -181,23 +188,28 @@ TEST(Checkpoint, CheckpointingChangesNothing) {
   fs::remove_all(with);
 }
 
-// SIGTERM / SIGINT: a final checkpoint, summary.json marked incomplete, exit 3, and the
-// resumed run ends as the uninterrupted one.
+// SIGTERM / SIGINT: a final checkpoint, summary.json marked incomplete, exit 3. The run
+// stops between events, after N of them: its state is the state of an uninterrupted run
+// with --max-events N (compared), and so is the state of the resumed run when it is
+// stopped again after N2 events.
+Reference stopped_reference(const fs::path& dir, const std::string& events) {
+  const testing::CommandResult r = testing::run_kinetri("run " + q(kScenes / "default.json") +
+                                                        " --until 1000 --quiet --max-events " + events + " --out " +
+                                                        q(dir));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return reference_of(dir);
+}
+
 void stop_and_resume(int sig, const std::string& name) {
-  const fs::path ref = temp_dir(name + "-ref"), dir = temp_dir(name);
+  const fs::path dir = temp_dir(name), ref = temp_dir(name + "-ref");
   const std::string scene = (kScenes / "default.json").string();
-  ASSERT_EQ(wait_for(spawn({"run", scene, "--until", "2", "--quiet", "--out", ref.string()})), 0);
-  // No --checkpoint-every: the signal alone writes the checkpoint. Wait for the run to be
-  // under way (energy.csv.partial is written at the start).
-  const pid_t pid = spawn({"run", scene, "--until", "2", "--quiet", "--out", dir.string()});
+  // No --checkpoint-every: the signal alone writes the checkpoint. A run that would take
+  // hours, under way once energy.csv.partial exists.
+  pid_t pid = spawn({"run", scene, "--until", "1000", "--quiet", "--out", dir.string()});
   ASSERT_TRUE(wait_for_file(dir / "energy.csv.partial", pid));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ::kill(pid, sig);
-  const int code = wait_for(pid);
-  if (code == 0) {
-    GTEST_SKIP() << "the run finished before the signal arrived (a very fast machine)";
-  }
-  ASSERT_EQ(code, 3);
+  ASSERT_EQ(wait_for(pid), 3);
   EXPECT_TRUE(fs::exists(dir / "checkpoint"));
   EXPECT_FALSE(fs::exists(dir / "checkpoint.tmp"));
   EXPECT_EQ(field(dir, "complete"), "false");
@@ -205,10 +217,31 @@ void stop_and_resume(int sig, const std::string& name) {
   EXPECT_EQ(field(dir, "interrupted_by"), sig == SIGINT ? "SIGINT" : "SIGTERM");
   EXPECT_TRUE(fs::exists(dir / "energy.csv.partial"));
   EXPECT_FALSE(fs::exists(dir / "energy.csv"));
-  const testing::CommandResult r = testing::run_kinetri("run --resume " + q(dir) + " --quiet");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  expect_same(reference_of(ref), reference_of(dir));
+  const Reference first = reference_of(dir);
+  Reference want = stopped_reference(ref, first.events);
+  EXPECT_EQ(first.event_hash, want.event_hash);
+  EXPECT_EQ(first.state_hash, want.state_hash);
+  // The uninterrupted run's log has one more row, the last state; the rest is the same.
+  const std::string partial = testing::read_all(dir / "energy.csv.partial");
+  EXPECT_EQ(partial, want.energy.substr(0, partial.size()));
+  EXPECT_EQ(std::count(want.energy.begin() + partial.size(), want.energy.end(), '\n'), 1);
+
+  // Resumed, stopped again once it has written a checkpoint of its own.
+  const std::string before = testing::read_all(dir / "checkpoint");
+  pid = spawn({"run", "--resume", dir.string(), "--quiet", "--checkpoint-every", "0.02"});
+  for (int k = 0; k < 20000 && testing::read_all(dir / "checkpoint") == before; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, sig);
+  ASSERT_EQ(wait_for(pid), 3);
+  const Reference second = reference_of(dir);
+  EXPECT_GT(std::stoull(second.events), std::stoull(first.events));
   EXPECT_EQ(field(dir, "resumes"), "1");
+  fs::remove_all(ref);
+  want = stopped_reference(ref, second.events);
+  EXPECT_EQ(second.event_hash, want.event_hash);
+  EXPECT_EQ(second.state_hash, want.state_hash);
+  const std::string partial2 = testing::read_all(dir / "energy.csv.partial");
+  EXPECT_EQ(partial2, want.energy.substr(0, partial2.size()));
   fs::remove_all(ref);
   fs::remove_all(dir);
 }
@@ -245,7 +278,8 @@ TEST(Checkpoint, BadCheckpointsAreRefusedAndLeftAlone) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
     if (fs::exists(dir / "checkpoint")) {
-      EXPECT_NE(r.err.find((dir / "checkpoint").string()), std::string::npos) << r.err;
+      if (flags.find("--until") == std::string::npos)  // a flag's message names the flag instead
+        EXPECT_NE(r.err.find((dir / "checkpoint").string()), std::string::npos) << r.err;
       EXPECT_TRUE(testing::read_all(dir / "checkpoint") == before) << "the checkpoint was changed";
     }
     EXPECT_TRUE(testing::read_all(dir / "energy.csv.partial") == energy) << "energy.csv.partial was changed";

@@ -449,7 +449,6 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
     // engine.run in chunks of events, checking for signals and checkpoints in between:
     // the same steps in the same order as one engine.run(until, max_events) (run only
     // ends early when step finds nothing to do, and then it ends here too).
-    StopSignals signals;
     const bool periodic = run.checkpoint_every >= 0;
     if (periodic && !resume) checkpoint_error = write_checkpoint(opt.out, engine, run, energy_log);
     double last_checkpoint = 0;
@@ -627,6 +626,10 @@ void add_run(CLI::App& app, int& exit_code) {
       exit_code = kExitBadInput;
       return;
     }
+    // From here on SIGINT / SIGTERM only raise the flag (a snapshot run dies of them as
+    // before): a signal during setup stops the run at its first check, with a checkpoint.
+    std::optional<StopSignals> signals;
+    if (!opt->snapshots) signals.emplace();
     std::optional<Resume> resumed;
     if (resume->count() > 0) {
       for (CLI::Option* o : {scene_arg, until, max_events, seed, out, snaps})
