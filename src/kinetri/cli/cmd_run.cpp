@@ -487,8 +487,10 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
     }
   }
   if (opt.snapshots) energy_log.row(engine, ledger0);
-  if (interrupted || complete_checkpoint) {
-    energy_log.flush();  // stays energy.csv.partial: the resumed run continues it
+  if (interrupted || complete_checkpoint || !checkpoint_error.empty()) {
+    // Stays energy.csv.partial: a resumed run continues it, or the command renames it
+    // once the complete checkpoint is written.
+    energy_log.flush();
   } else {
     energy_log.close();
   }
@@ -511,8 +513,9 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   j["sim_time"] = Traits::to_double(engine.now());
   j["wall_seconds"] = wall;
   j["setup_seconds"] = setup;
-  j["stop_reason"] = interrupted ? "interrupted" : stop_name(stop);
-  j["complete"] = !interrupted;
+  // A checkpoint that cannot be written stops the run (the user asked for them).
+  j["stop_reason"] = interrupted ? "interrupted" : !checkpoint_error.empty() ? "checkpoint_failed" : stop_name(stop);
+  j["complete"] = !interrupted && checkpoint_error.empty();
   if (interrupted) j["interrupted_by"] = interrupted == SIGINT ? "SIGINT" : "SIGTERM";
   j["events"] = {{"total", c.total}, {"flip", c.flip}, {"hull", c.hull}, {"disc_disc", c.disc_disc}, {"disc_wall", c.disc_wall}};
   j["collisions_per_second"] = wall > 0 ? c.disc_disc / wall : 0.0;
@@ -671,7 +674,8 @@ void add_run(CLI::App& app, int& exit_code) {
       opt->out = opt->resume;
       if (opt->checkpoint_every) resumed->run.checkpoint_every = *opt->checkpoint_every;
     } else if (scene_arg->count() == 0) {
-      std::cerr << "kinetri run: give a SCENE file to run, or --resume DIR to continue a checkpointed run\n";
+      std::cerr << "kinetri run: a scene is required: give a SCENE file to run, or --resume DIR to continue a "
+                   "checkpointed run\n";
       exit_code = kExitBadInput;
       return;
     }
