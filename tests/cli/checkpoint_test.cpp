@@ -5,9 +5,8 @@
 // checkpoints are refused with exit 2 and a message naming the file, and nothing is
 // changed. The kill moments are random (the seed is printed): the property holds at
 // every moment, so no moment may make it fail.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,7 +29,8 @@ namespace fs = std::filesystem;
 const fs::path kScenes = fs::path(KINETRI_SOURCE_DIR) / "data" / "scenes";
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("kinetri-checkpoint-" + std::to_string(::getpid()) + "-" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("kinetri-checkpoint-" + std::to_string(::getpid()) + "-" + name);
   fs::remove_all(d);
   return d;
 }
@@ -117,8 +117,8 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& ar
   std::mt19937 rng(seed);
   // Kill moments spread over the run's length on this machine, so that they land on it.
   const int max_delay_ms = std::max(1, static_cast<int>(1000 * ref_seconds / (kills + 1)));
-  std::printf("[ %s ] uninterrupted run %.2f s; kill seed %u, delays up to %d ms\n", name.c_str(), ref_seconds, seed,
-              max_delay_ms);
+  std::printf("[ %s ] uninterrupted run %.2f s; kill seed %u, delays up to %d ms\n", name.c_str(),
+              ref_seconds, seed, max_delay_ms);
   a = args;
   a.insert(a.end(), {"--quiet", "--checkpoint-every", "0.05", "--out", dir.string()});
   pid_t pid = spawn(a);
@@ -161,22 +161,26 @@ TEST(Checkpoint, KilledAndResumedDefaultSceneDouble) {
 TEST(Checkpoint, KilledAndResumedShakenFrictionalLongDouble) {
   // seed-shear: gravity, friction with spins, the TC model, a shaken floor and ceiling,
   // sliding side walls.
-  kill_and_resume("shear", {"run", (kScenes / "seed-shear.json").string(), "--max-events", "40000", "--number",
-                            "long-double"}, 3);
+  kill_and_resume(
+      "shear",
+      {"run", (kScenes / "seed-shear.json").string(), "--max-events", "40000", "--number", "long-double"}, 3);
 }
 
 TEST(Checkpoint, KilledAndResumedFloat128AndMpfr) {
-  kill_and_resume("float128", {"run", (kScenes / "default.json").string(), "--until", "0.25", "--number", "float128"},
-                  2);
-  kill_and_resume("mpfr", {"run", (kScenes / "default.json").string(), "--until", "0.12", "--number", "mpfr-128"}, 2);
+  kill_and_resume("float128",
+                  {"run", (kScenes / "default.json").string(), "--until", "0.25", "--number", "float128"}, 2);
+  kill_and_resume("mpfr",
+                  {"run", (kScenes / "default.json").string(), "--until", "0.12", "--number", "mpfr-128"}, 2);
 }
 
 TEST(Checkpoint, CheckpointingChangesNothing) {
   const fs::path plain = temp_dir("plain"), with = temp_dir("with");
   const std::string scene = q(kScenes / "default.json");
   ASSERT_EQ(testing::run_kinetri("run " + scene + " --until 0.5 --quiet --out " + q(plain)).exit_code, 0);
-  ASSERT_EQ(testing::run_kinetri("run " + scene + " --until 0.5 --quiet --checkpoint-every 0 --out " + q(with))
-                .exit_code, 0);
+  ASSERT_EQ(
+      testing::run_kinetri("run " + scene + " --until 0.5 --quiet --checkpoint-every 0 --out " + q(with))
+          .exit_code,
+      0);
   expect_same(reference_of(plain), reference_of(with));
   EXPECT_EQ(field(plain, "complete"), "true");
   // A finished run's checkpoint is marked complete: resuming it is refused.
@@ -193,9 +197,9 @@ TEST(Checkpoint, CheckpointingChangesNothing) {
 // with --max-events N (compared), and so is the state of the resumed run when it is
 // stopped again after N2 events.
 Reference stopped_reference(const fs::path& dir, const std::string& events) {
-  const testing::CommandResult r = testing::run_kinetri("run " + q(kScenes / "default.json") +
-                                                        " --until 1000 --quiet --max-events " + events + " --out " +
-                                                        q(dir));
+  const testing::CommandResult r =
+      testing::run_kinetri("run " + q(kScenes / "default.json") + " --until 1000 --quiet --max-events " +
+                           events + " --out " + q(dir));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return reference_of(dir);
 }
@@ -288,30 +292,42 @@ TEST(Checkpoint, BadCheckpointsAreRefusedAndLeftAlone) {
   auto write = [](const fs::path& file, const std::string& content) {
     std::ofstream(file, std::ios::binary | std::ios::trunc) << content;
   };
-  refused("a flipped byte", [&](const fs::path& d) {
-    std::string b = bytes;
-    b[b.size() / 2] = static_cast<char>(b[b.size() / 2] ^ 1);
-    write(d / "checkpoint", b);
-  }, "", "checksum mismatch");
-  refused("truncated", [&](const fs::path& d) { write(d / "checkpoint", bytes.substr(0, bytes.size() - 100)); }, "",
-          "truncated");
-  refused("bad magic", [&](const fs::path& d) { write(d / "checkpoint", "{\"not\": \"a checkpoint\"}\n"); }, "",
-          "bad magic");
-  refused("another format version", [&](const fs::path& d) {
-    std::string b = bytes;
-    b[8] = 7;
-    write(d / "checkpoint", b);
-  }, "", "format version 7");
-  refused("another number type", [](const fs::path&) {}, "--number long-double",
-          "a checkpoint of a double run; --number long-double cannot resume it");
-  refused("missing", [](const fs::path& d) { fs::remove(d / "checkpoint"); }, "", "cannot read the checkpoint");
-  refused("energy log cut short", [](const fs::path& d) { fs::resize_file(d / "energy.csv.partial", 10); }, "",
-          "energy.csv.partial: cannot continue the energy log");
-  refused("flags that the checkpoint sets", [](const fs::path&) {}, "--until 5", "--until cannot be given");
+  refused(
+      "a flipped byte",
+      [&](const fs::path& d) {
+        std::string b = bytes;
+        b[b.size() / 2] = static_cast<char>(b[b.size() / 2] ^ 1);
+        write(d / "checkpoint", b);
+      },
+      "", "checksum mismatch");
+  refused(
+      "truncated", [&](const fs::path& d) { write(d / "checkpoint", bytes.substr(0, bytes.size() - 100)); },
+      "", "truncated");
+  refused(
+      "bad magic", [&](const fs::path& d) { write(d / "checkpoint", "{\"not\": \"a checkpoint\"}\n"); }, "",
+      "bad magic");
+  refused(
+      "another format version",
+      [&](const fs::path& d) {
+        std::string b = bytes;
+        b[8] = 7;
+        write(d / "checkpoint", b);
+      },
+      "", "format version 7");
+  refused(
+      "another number type", [](const fs::path&) {}, "--number long-double",
+      "a checkpoint of a double run; --number long-double cannot resume it");
+  refused(
+      "missing", [](const fs::path& d) { fs::remove(d / "checkpoint"); }, "", "cannot read the checkpoint");
+  refused(
+      "energy log cut short", [](const fs::path& d) { fs::resize_file(d / "energy.csv.partial", 10); }, "",
+      "energy.csv.partial: cannot continue the energy log");
+  refused(
+      "flags that the checkpoint sets", [](const fs::path&) {}, "--until 5", "--until cannot be given");
   // The scene file changed after the run started (last: it spoils the shared scene).
-  refused("another scene", [&](const fs::path&) {
-    std::ofstream(scene, std::ios::app) << "\n";
-  }, "", "has changed since the run started");
+  refused(
+      "another scene", [&](const fs::path&) { std::ofstream(scene, std::ios::app) << "\n"; }, "",
+      "has changed since the run started");
   fs::remove_all(base);
 }
 

@@ -3,13 +3,14 @@
 // the same complete state bytes at the end), for every number type and for the physics
 // that carries extra state (spins, TC last impacts, moving and sliding walls, rechecks),
 // all-pairs mode included; and the state and the file refuse what does not fit.
+#include "kinetri/kinetic/checkpoint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "kinetic/engine_scenes.hpp"
-#include "kinetri/kinetic/checkpoint.hpp"
 #include "kinetri/number/types.hpp"
 
 namespace kinetri::kinetic {

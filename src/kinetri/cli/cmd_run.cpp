@@ -5,9 +5,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -123,8 +123,10 @@ struct RunState {
     } catch (const nlohmann::json::exception& e) {
       throw kinetic::CheckpointError(std::string("header: not JSON: ") + e.what());
     }
-    auto field = [&](const nlohmann::json& obj, const std::string& path, const char* key) -> const nlohmann::json& {
-      if (!obj.is_object() || !obj.contains(key)) throw kinetic::CheckpointError("header: " + path + key + ": missing");
+    auto field = [&](const nlohmann::json& obj, const std::string& path,
+                     const char* key) -> const nlohmann::json& {
+      if (!obj.is_object() || !obj.contains(key))
+        throw kinetic::CheckpointError("header: " + path + key + ": missing");
       return obj[key];
     };
     auto str = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
@@ -134,17 +136,20 @@ struct RunState {
     };
     auto u64 = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
       const nlohmann::json& v = field(obj, path, key);
-      if (!v.is_number_unsigned()) throw kinetic::CheckpointError("header: " + path + key + ": not an unsigned integer");
+      if (!v.is_number_unsigned())
+        throw kinetic::CheckpointError("header: " + path + key + ": not an unsigned integer");
       return v.get<std::uint64_t>();
     };
     auto dbl = [&](const nlohmann::json& obj, const std::string& path, const char* key) {
       const std::string s = str(obj, path, key);
       char* end = nullptr;
       const double d = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0') throw kinetic::CheckpointError("header: " + path + key + ": not a number");
+      if (s.empty() || *end != '\0')
+        throw kinetic::CheckpointError("header: " + path + key + ": not a number");
       return d;
     };
-    if (str(j, "", "kind") != "kinetri run") throw kinetic::CheckpointError("header: kind: not a kinetri run checkpoint");
+    if (str(j, "", "kind") != "kinetri run")
+      throw kinetic::CheckpointError("header: kind: not a kinetri run checkpoint");
     RunState r;
     r.scene = str(j, "", "scene");
     r.scene_file = str(j, "", "scene_file");
@@ -199,7 +204,8 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ = {};
+  struct sigaction old_term_ = {};
 };
 
 const char* stop_name(kinetic::StopReason r) {
@@ -297,8 +303,8 @@ class EnergyLog {
     const std::uintmax_t size = std::filesystem::file_size(p, ec);
     if (ec) return p.string() + ": cannot continue the energy log: " + ec.message();
     if (size < r.energy_bytes)
-      return p.string() + ": cannot continue the energy log: " + std::to_string(size) + " bytes, the checkpoint " +
-             "records " + std::to_string(r.energy_bytes);
+      return p.string() + ": cannot continue the energy log: " + std::to_string(size) +
+              " bytes, the checkpoint records " + std::to_string(r.energy_bytes);
     return "";
   }
   /// Flushes the rows to disk (fsync) and records the log's state in r.
@@ -421,7 +427,8 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   if (resume) {
     // Everything that can refuse the checkpoint comes before the first write.
     kinetic::restore_engine_state(engine, resume->state);
-    if (const std::string e = EnergyLog::resume_error(opt.out, run); !e.empty()) throw kinetic::CheckpointError(e);
+    if (const std::string e = EnergyLog::resume_error(opt.out, run); !e.empty())
+      throw kinetic::CheckpointError(e);
     energy_log_storage.emplace(opt.out, run);
     ++run.resumes;
   } else {
@@ -437,7 +444,9 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
     if ((e.counts().total & 1023) == 0) progress.update(Traits::to_double(e.now()), e.counts().total);
     if (energy_log.due(Traits::to_double(e.now()), e.counts().total)) energy_log.row(e, ledger0);
   };
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
   std::vector<std::string> snapshot_notes;
   std::string checkpoint_error;
   std::optional<kinetic::CheckpointContent> complete_checkpoint;
@@ -514,7 +523,9 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   j["wall_seconds"] = wall;
   j["setup_seconds"] = setup;
   // A checkpoint that cannot be written stops the run (the user asked for them).
-  j["stop_reason"] = interrupted ? "interrupted" : !checkpoint_error.empty() ? "checkpoint_failed" : stop_name(stop);
+  j["stop_reason"] = interrupted                 ? "interrupted"
+                     : !checkpoint_error.empty() ? "checkpoint_failed"
+                                                 : stop_name(stop);
   j["complete"] = !interrupted && checkpoint_error.empty();
   if (interrupted) j["interrupted_by"] = interrupted == SIGINT ? "SIGINT" : "SIGTERM";
   j["events"] = {{"total", c.total}, {"flip", c.flip}, {"hull", c.hull}, {"disc_disc", c.disc_disc}, {"disc_wall", c.disc_wall}};
@@ -572,9 +583,13 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   if (interrupted && checkpoint_error.empty())
     std::cerr << "kinetri run: stopped by " << j["interrupted_by"].get<std::string>() << " after " << c.total
               << " events; continue with: kinetri run --resume " << opt.out << "\n";
-  Outcome out{j, !checkpoint_error.empty() ? kExitBadInput
-                 : !engine.error().empty() ? kExitInvariant
-                 : interrupted ? kExitInterrupted : kExitOk, {}, {}};
+  Outcome out{j,
+              !checkpoint_error.empty() ? kExitBadInput
+              : !engine.error().empty() ? kExitInvariant
+              : interrupted             ? kExitInterrupted
+                                        : kExitOk,
+              {},
+              {}};
   if (!checkpoint_error.empty()) {
     std::cerr << "kinetri run: checkpoint: " << checkpoint_error << "\n";
     out.summary["checkpoint_error"] = checkpoint_error;
@@ -610,12 +625,14 @@ void add_run(CLI::App& app, int& exit_code) {
   cmd->add_flag("--snapshot-triangulation", opt->snapshot_triangulation,
                 "Draw the triangulation's edges in the snapshots")->needs(snaps);
   cmd->add_option("--fps", opt->fps, "Frames per second of DIR/animation.mp4 (default 25)")->needs(snaps);
-  cmd->add_option("--checkpoint-every", opt->checkpoint_every,
-                  "Write DIR/checkpoint every SECONDS of wall time (and at the start and the end); SIGINT and "
-                  "SIGTERM always write one");
-  auto* resume = cmd->add_option("--resume", opt->resume,
-                                 "Continue the run whose checkpoint is DIR/checkpoint (its scene and settings; "
-                                 "--number, --checkpoint-every and --quiet may be given)");
+  cmd->add_option(
+      "--checkpoint-every", opt->checkpoint_every,
+      "Write DIR/checkpoint every SECONDS of wall time (and at the start and the end); SIGINT and "
+      "SIGTERM always write one");
+  auto* resume =
+      cmd->add_option("--resume", opt->resume,
+                      "Continue the run whose checkpoint is DIR/checkpoint (its scene and settings; "
+                      "--number, --checkpoint-every and --quiet may be given)");
   cmd->callback([opt, until, scene_arg, max_events, number, seed, out, snaps, resume, &exit_code] {
     if (opt->checkpoint_every && !(std::isfinite(*opt->checkpoint_every) && *opt->checkpoint_every >= 0)) {
       std::cerr << "kinetri run: --checkpoint-every must be a finite number of seconds >= 0 (got "
@@ -624,8 +641,9 @@ void add_run(CLI::App& app, int& exit_code) {
       return;
     }
     if (opt->checkpoint_every && opt->snapshots) {
-      std::cerr << "kinetri run: --checkpoint-every cannot be combined with --snapshots yet (the snapshot series "
-                   "and its animation cannot be resumed)\n";
+      std::cerr
+          << "kinetri run: --checkpoint-every cannot be combined with --snapshots yet (the snapshot series "
+             "and its animation cannot be resumed)\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -638,7 +656,8 @@ void add_run(CLI::App& app, int& exit_code) {
       for (CLI::Option* o : {scene_arg, until, max_events, seed, out, snaps})
         if (o->count() > 0) {
           std::cerr << "kinetri run: --resume DIR takes the scene and the settings from DIR/checkpoint; "
-                    << (o == scene_arg ? std::string("SCENE") : o->get_name()) << " cannot be given with it\n";
+                    << (o == scene_arg ? std::string("SCENE") : o->get_name())
+                    << " cannot be given with it\n";
           exit_code = kExitBadInput;
           return;
         }
@@ -659,13 +678,15 @@ void add_run(CLI::App& app, int& exit_code) {
       }
       const RunState& r = resumed->run;
       if (number->count() > 0 && opt->number != r.number)
-        return refuse("a checkpoint of a " + r.number + " run; --number " + opt->number + " cannot resume it");
+        return refuse("a checkpoint of a " + r.number + " run; --number " + opt->number +
+                      " cannot resume it");
       if (r.complete) return refuse("the run is complete (summary.json has its result); nothing to resume");
       const std::optional<std::string> scene_bytes = read_file(r.scene_file);
       if (!scene_bytes) return refuse("its scene file " + r.scene_file + " cannot be read");
       if (hex64(kinetic::fnv1a64(*scene_bytes)) != r.scene_hash)
         return refuse("its scene file " + r.scene_file + " has changed since the run started (FNV-1a " +
-                      hex64(kinetic::fnv1a64(*scene_bytes)) + ", the checkpoint records " + r.scene_hash + ")");
+                      hex64(kinetic::fnv1a64(*scene_bytes)) + ", the checkpoint records " + r.scene_hash +
+                      ")");
       opt->scene = r.scene;
       opt->until = r.until;
       opt->max_events = r.max_events;
@@ -674,8 +695,9 @@ void add_run(CLI::App& app, int& exit_code) {
       opt->out = opt->resume;
       if (opt->checkpoint_every) resumed->run.checkpoint_every = *opt->checkpoint_every;
     } else if (scene_arg->count() == 0) {
-      std::cerr << "kinetri run: a scene is required: give a SCENE file to run, or --resume DIR to continue a "
-                   "checkpointed run\n";
+      std::cerr
+          << "kinetri run: a scene is required: give a SCENE file to run, or --resume DIR to continue a "
+             "checkpointed run\n";
       exit_code = kExitBadInput;
       return;
     }
@@ -743,8 +765,8 @@ void add_run(CLI::App& app, int& exit_code) {
         return simulate<T>(*opt, scene.value(), run, resumed ? &*resumed : nullptr);
       });
     } catch (const kinetic::CheckpointError& e) {
-      std::cerr << "kinetri run: " << (std::filesystem::path(opt->out) / "checkpoint").string() << ": " << e.what()
-                << "\n";
+      std::cerr << "kinetri run: " << (std::filesystem::path(opt->out) / "checkpoint").string() << ": "
+                << e.what() << "\n";
       exit_code = kExitBadInput;
       return;
     } catch (const kinetic::UnsupportedScene& e) {

@@ -1,11 +1,11 @@
 #include "kinetri/kinetic/checkpoint.hpp"
 
+#include <mpfr.h>
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <type_traits>
-
-#include <mpfr.h>
 
 namespace kinetri::kinetic {
 
@@ -56,10 +56,26 @@ class Reader {
     std::memcpy(p, in_.data() + at_, n);
     at_ += n;
   }
-  std::uint8_t u8() { std::uint8_t v; bytes(&v, 1); return v; }
-  std::uint32_t u32() { std::uint32_t v; bytes(&v, 4); return v; }
-  std::uint64_t u64() { std::uint64_t v; bytes(&v, 8); return v; }
-  double f64() { double v; bytes(&v, 8); return v; }
+  std::uint8_t u8() {
+    std::uint8_t v;
+    bytes(&v, 1);
+    return v;
+  }
+  std::uint32_t u32() {
+    std::uint32_t v;
+    bytes(&v, 4);
+    return v;
+  }
+  std::uint64_t u64() {
+    std::uint64_t v;
+    bytes(&v, 8);
+    return v;
+  }
+  double f64() {
+    double v;
+    bytes(&v, 8);
+    return v;
+  }
   std::string str() {
     const std::uint64_t n = u64();
     if (n > in_.size() - at_) throw CheckpointError("engine state: a string runs past the end");
@@ -91,15 +107,22 @@ class Reader {
 };
 
 // long double on x86 is 80 bits in 16 bytes; the 6 padding bytes carry nothing.
-constexpr std::size_t kLongDoubleBytes = std::numeric_limits<long double>::digits == 64 ? 10 : sizeof(long double);
+constexpr std::size_t kLongDoubleBytes =
+    std::numeric_limits<long double>::digits == 64 ? 10 : sizeof(long double);
 
 template <>
-void Writer::num(const double& x) { f64(x); }
+void Writer::num(const double& x) {
+  f64(x);
+}
 template <>
-double Reader::num<double>() { return f64(); }
+double Reader::num<double>() {
+  return f64();
+}
 
 template <>
-void Writer::num(const long double& x) { bytes(&x, kLongDoubleBytes); }
+void Writer::num(const long double& x) {
+  bytes(&x, kLongDoubleBytes);
+}
 template <>
 long double Reader::num<long double>() {
   long double x = 0;
@@ -134,7 +157,8 @@ template <>
 number::Mpfr Reader::num<number::Mpfr>() {
   const std::uint32_t prec = u32();
   const std::string s = str();
-  if (prec < MPFR_PREC_MIN || prec > 1000000) throw CheckpointError("engine state: MPFR precision out of range");
+  if (prec < MPFR_PREC_MIN || prec > 1000000)
+    throw CheckpointError("engine state: MPFR precision out of range");
   number::Mpfr x;
   mpfr_set_prec(x.backend().data(), static_cast<mpfr_prec_t>(prec));
   char* end = nullptr;
@@ -254,7 +278,8 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
   if (triangulated != e.triangulated_) mismatch("triangulated", triangulated, e.triangulated_);
   triangulation::Tds& tds = e.tds_;
   const std::uint64_t vertex_slots = r.u64(), faces = r.u64();
-  if (vertex_slots != tds.vertex_slots()) mismatch("triangulation vertex slots", vertex_slots, tds.vertex_slots());
+  if (vertex_slots != tds.vertex_slots())
+    mismatch("triangulation vertex slots", vertex_slots, tds.vertex_slots());
   if (faces != tds.face_capacity()) mismatch("triangulation faces", faces, tds.face_capacity());
   const std::uint64_t half_edges = 3 * faces;
   std::vector<std::uint32_t> origin(half_edges), twin(half_edges), vertex_edge(vertex_slots);
@@ -273,9 +298,11 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
       throw CheckpointError("engine state: half-edge " + std::to_string(h) + " has an invalid twin");
   }
   for (std::uint32_t v = 0; v < vertex_slots; ++v)
-    if (vertex_edge[v] != triangulation::kNoEdge && (vertex_edge[v] >= half_edges || origin[vertex_edge[v]] != v))
+    if (vertex_edge[v] != triangulation::kNoEdge &&
+        (vertex_edge[v] >= half_edges || origin[vertex_edge[v]] != v))
       throw CheckpointError("engine state: vertex " + std::to_string(v) + " has an invalid half-edge");
-  if (inf_edge != triangulation::kNoEdge && (inf_edge >= half_edges || origin[inf_edge] != triangulation::kInfinite))
+  if (inf_edge != triangulation::kNoEdge &&
+      (inf_edge >= half_edges || origin[inf_edge] != triangulation::kInfinite))
     throw CheckpointError("engine state: the infinite vertex has an invalid half-edge");
   // Rebuilt through Tds's own building blocks: faces in index order (no free faces, so
   // add_face appends), then twins and vertex half-edges.
@@ -298,7 +325,8 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
     const std::uint8_t kind = r.u8();
     ev.data = r.u32();
     ev.time = r.num<T>();
-    if (ev.slot >= slots || (k > 0 && ev.slot <= last_slot) || kind > static_cast<std::uint8_t>(EventKind::disc_wall))
+    if (ev.slot >= slots || (k > 0 && ev.slot <= last_slot) ||
+        kind > static_cast<std::uint8_t>(EventKind::disc_wall))
       throw CheckpointError("engine state: event " + std::to_string(k) + " has an invalid slot or kind");
     last_slot = ev.slot;
     ev.kind = static_cast<EventKind>(kind);
@@ -377,7 +405,8 @@ CheckpointContent decode_checkpoint(std::string_view bytes) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError("not a kinetri checkpoint (bad magic; expected \"KTRICKPT\")");
   if (bytes.size() < kFixed + 8)
-    throw CheckpointError("truncated: " + std::to_string(bytes.size()) + " bytes, shorter than any checkpoint");
+    throw CheckpointError("truncated: " + std::to_string(bytes.size()) +
+                          " bytes, shorter than any checkpoint");
   std::uint32_t version;
   std::memcpy(&version, bytes.data() + 8, 4);
   if (version != kCheckpointVersion)
@@ -386,13 +415,16 @@ CheckpointContent decode_checkpoint(std::string_view bytes) {
   std::uint64_t total;
   std::memcpy(&total, bytes.data() + 12, 8);
   if (bytes.size() < total)
-    throw CheckpointError("truncated: " + std::to_string(bytes.size()) + " bytes of " + std::to_string(total));
+    throw CheckpointError("truncated: " + std::to_string(bytes.size()) + " bytes of " +
+                          std::to_string(total));
   if (bytes.size() > total)
-    throw CheckpointError("corrupt: " + std::to_string(bytes.size() - total) + " bytes after the end of the checkpoint");
+    throw CheckpointError("corrupt: " + std::to_string(bytes.size() - total) +
+                          " bytes after the end of the checkpoint");
   std::uint64_t sum;
   std::memcpy(&sum, bytes.data() + total - 8, 8);
   if (sum != fnv1a64(bytes.substr(0, total - 8)))
-    throw CheckpointError("corrupt: checksum mismatch (the file was changed or damaged after it was written)");
+    throw CheckpointError(
+        "corrupt: checksum mismatch (the file was changed or damaged after it was written)");
   Reader r(bytes.substr(kFixed, total - 8 - kFixed));
   CheckpointContent c;
   c.number = r.str();
