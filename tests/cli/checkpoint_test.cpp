@@ -170,7 +170,7 @@ TEST(Checkpoint, KilledAndResumedFloat128AndMpfr) {
   kill_and_resume("float128",
                   {"run", (kScenes / "default.json").string(), "--until", "0.25", "--number", "float128"}, 2);
   kill_and_resume("mpfr",
-                  {"run", (kScenes / "default.json").string(), "--until", "0.12", "--number", "mpfr-128"}, 2);
+                  {"run", (kScenes / "default.json").string(), "--until", "0.12", "--number", "mpfr-100"}, 2);
 }
 
 TEST(Checkpoint, CheckpointingChangesNothing) {

@@ -671,8 +671,6 @@ void add_run(CLI::App& app, int& exit_code) {
       try {
         const kinetic::CheckpointContent c = kinetic::decode_checkpoint(*bytes);
         resumed = Resume{RunState::from_json(c.header), c.state};
-        if (resumed->run.number != c.number)
-          return refuse("header says number type " + resumed->run.number + ", the state is " + c.number);
       } catch (const kinetic::CheckpointError& e) {
         return refuse(e.what());
       }
@@ -757,11 +755,13 @@ void add_run(CLI::App& app, int& exit_code) {
       run.until = opt->until;
       run.max_events = opt->max_events;
       run.checkpoint_every = opt->checkpoint_every.value_or(-1);
+      // As given: mpfr-100 runs at 101 bits (NumberTraits' name) and is resumed by setting
+      // 100 again; the state's own type tag then checks that the precision is the same.
+      run.number = opt->number;
     }
     std::optional<Outcome> outcome;
     try {
       outcome = with_number_type(opt->number, [&]<class T>() {
-        run.number = number::NumberTraits<T>::name();
         return simulate<T>(*opt, scene.value(), run, resumed ? &*resumed : nullptr);
       });
     } catch (const kinetic::CheckpointError& e) {
