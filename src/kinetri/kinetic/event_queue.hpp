@@ -1,4 +1,4 @@
-// EventQueue: an indexed binary min-heap with one slot per certificate holder (an edge
+// EventQueue: an indexed 4-ary min-heap with one slot per certificate holder (an edge
 // slot per half-edge, a wall slot per disc). Setting a slot replaces its event in
 // O(log n), so the heap never holds stale events. Ties in time are broken by kind, then
 // by the slot id: the order of equal-time events is the same on every run and machine.
@@ -6,6 +6,7 @@
 
 #include <cassert>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "kinetri/number/number_traits.hpp"
@@ -51,16 +52,14 @@ class EventQueue {
   /// Schedules (or reschedules) the event of e.slot.
   void set(const Event<T>& e) {
     if (log_) log_->push_back(e.slot);
-    std::uint32_t i = pos_[e.slot];
+    const std::uint32_t i = pos_[e.slot];
     if (i == kAbsent) {
-      i = static_cast<std::uint32_t>(heap_.size());
-      heap_.push_back(e);
-      pos_[e.slot] = i;
-      sift_up(i);
+      heap_.emplace_back();
+      sift_up(static_cast<std::uint32_t>(heap_.size() - 1), e);
+    } else if (less(e, heap_[i])) {
+      sift_up(i, e);
     } else {
-      const bool earlier = less(e, heap_[i]);
-      heap_[i] = e;
-      earlier ? sift_up(i) : sift_down(i);
+      sift_down(i, e);
     }
   }
 
@@ -72,11 +71,10 @@ class EventQueue {
     pos_[slot] = kAbsent;
     const std::uint32_t last = static_cast<std::uint32_t>(heap_.size() - 1);
     if (i != last) {
-      heap_[i] = heap_[last];
-      pos_[heap_[i].slot] = i;
+      Event<T> moved = std::move(heap_[last]);
       heap_.pop_back();
-      sift_down(i);
-      sift_up(i);
+      if (i > 0 && less(moved, heap_[(i - 1) / kArity])) sift_up(i, std::move(moved));
+      else sift_down(i, std::move(moved));
     } else {
       heap_.pop_back();
     }
@@ -96,30 +94,44 @@ class EventQueue {
   }
 
  private:
-  void sift_up(std::uint32_t i) {
+  // A 4-ary heap: half the levels of a binary one, and the four children of a node share
+  // one or two cache lines, which matters once the heap outgrows the cache (N = 1e5).
+  // Sifts move a hole rather than swapping, writing each moved event and its position once.
+  // Any heap gives the same top: the order is total (no two queued events share a slot).
+  static constexpr std::uint32_t kArity = 4;
+
+  /// Places e at hole i or above it.
+  template <class E>
+  void sift_up(std::uint32_t i, E&& e) {
     while (i > 0) {
-      const std::uint32_t parent = (i - 1) / 2;
-      if (!less(heap_[i], heap_[parent])) break;
-      swap_nodes(i, parent);
+      const std::uint32_t parent = (i - 1) / kArity;
+      if (!less(e, heap_[parent])) break;
+      place(i, std::move(heap_[parent]));
       i = parent;
     }
+    place(i, std::forward<E>(e));
   }
-  void sift_down(std::uint32_t i) {
+  /// Places e at hole i or below it.
+  template <class E>
+  void sift_down(std::uint32_t i, E&& e) {
     const std::uint32_t n = static_cast<std::uint32_t>(heap_.size());
     for (;;) {
-      const std::uint32_t l = 2 * i + 1, r = l + 1;
-      std::uint32_t m = i;
-      if (l < n && less(heap_[l], heap_[m])) m = l;
-      if (r < n && less(heap_[r], heap_[m])) m = r;
-      if (m == i) return;
-      swap_nodes(i, m);
+      const std::uint32_t first = kArity * i + 1;
+      if (first >= n) break;
+      const std::uint32_t end = first + kArity < n ? first + kArity : n;
+      std::uint32_t m = first;
+      for (std::uint32_t c = first + 1; c < end; ++c)
+        if (less(heap_[c], heap_[m])) m = c;
+      if (!less(heap_[m], e)) break;
+      place(i, std::move(heap_[m]));
       i = m;
     }
+    place(i, std::forward<E>(e));
   }
-  void swap_nodes(std::uint32_t i, std::uint32_t j) {
-    std::swap(heap_[i], heap_[j]);
+  template <class E>
+  void place(std::uint32_t i, E&& e) {
+    heap_[i] = std::forward<E>(e);
     pos_[heap_[i].slot] = i;
-    pos_[heap_[j].slot] = j;
   }
 
   std::vector<Event<T>> heap_;

@@ -1,0 +1,105 @@
+// EventQueue against a reference: random sets, reschedules and erases, with many time
+// ties, checked after every operation against a std::set ordered by EventQueue::less.
+// The engine's event sequence depends only on the top of this order, so any heap layout
+// must give the same top, contents and positions as the reference.
+#include "kinetri/kinetic/event_queue.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+namespace kinetri::kinetic {
+namespace {
+
+template <class T>
+class EventQueueTest : public ::testing::Test {
+ protected:
+  void SetUp() override { number::set_mpfr_bits(200); }
+};
+
+using FloatTypes = ::testing::Types<double, long double, number::Float128, number::Mpfr>;
+TYPED_TEST_SUITE(EventQueueTest, FloatTypes);
+
+template <class T>
+struct ByLess {
+  bool operator()(const Event<T>& a, const Event<T>& b) const { return EventQueue<T>::less(a, b); }
+};
+
+TYPED_TEST(EventQueueTest, MatchesAnOrderedSetUnderRandomOperations) {
+  using T = TypeParam;
+  for (const std::uint32_t slots : {1u, 2u, 5u, 17u, 300u}) {
+    std::mt19937 rng(slots);
+    EventQueue<T> q;
+    q.resize(slots);
+    std::set<Event<T>, ByLess<T>> ref;
+    std::map<std::uint32_t, Event<T>> of_slot;
+    std::vector<std::uint32_t> log;
+    q.set_log(&log);
+    std::size_t logged = 0;
+    for (int op = 0; op < 4000; ++op) {
+      const std::uint32_t s = static_cast<std::uint32_t>(rng() % slots);
+      const int what = static_cast<int>(rng() % 10);
+      std::uint32_t touched = s;
+      if (what < 6) {
+        // Few distinct times, so ties in time (broken by kind, then slot) are common.
+        const Event<T> e{T(static_cast<double>(rng() % 16) / 4), static_cast<EventKind>(rng() % 4), s,
+                         static_cast<std::uint32_t>(rng() % 3)};
+        if (of_slot.count(s)) ref.erase(of_slot.at(s));
+        ref.insert(e);
+        of_slot.insert_or_assign(s, e);
+        q.set(e);
+      } else if (what < 9) {
+        if (of_slot.count(s)) {
+          ref.erase(of_slot.at(s));
+          of_slot.erase(s);
+        }
+        q.erase(s);
+      } else {
+        // Pop the top, as the engine does.
+        if (ref.empty()) continue;
+        const Event<T> top = *ref.begin();
+        ASSERT_EQ(q.top().slot, top.slot);
+        touched = top.slot;
+        ref.erase(ref.begin());
+        of_slot.erase(top.slot);
+        q.erase(top.slot);
+      }
+      ASSERT_EQ(log.size(), ++logged) << "every set and erase is logged once";
+      ASSERT_EQ(log.back(), touched);
+      ASSERT_EQ(q.size(), ref.size());
+      ASSERT_EQ(q.empty(), ref.empty());
+      if (!ref.empty()) {
+        const Event<T>& top = q.top();
+        const Event<T>& want = *ref.begin();
+        ASSERT_TRUE(top.time == want.time && top.kind == want.kind && top.slot == want.slot &&
+                    top.data == want.data)
+            << "slots " << slots << ", operation " << op;
+      }
+      for (std::uint32_t k = 0; k < slots; ++k) {
+        ASSERT_EQ(q.contains(k), of_slot.count(k) == 1) << "slot " << k;
+        if (q.contains(k)) {
+          const Event<T>& e = q.at(k);
+          const Event<T>& want = of_slot.at(k);
+          ASSERT_EQ(e.slot, k);
+          ASSERT_TRUE(e.time == want.time && e.kind == want.kind && e.data == want.data) << "slot " << k;
+        }
+      }
+    }
+    // Draining gives the reference order.
+    while (!ref.empty()) {
+      ASSERT_EQ(q.top().slot, ref.begin()->slot);
+      q.erase(ref.begin()->slot);
+      ref.erase(ref.begin());
+    }
+    EXPECT_TRUE(q.empty());
+    q.set({T(1), EventKind::flip, 0, 0});
+    q.clear();
+    EXPECT_TRUE(q.empty());
+    EXPECT_FALSE(q.contains(0));
+  }
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic
