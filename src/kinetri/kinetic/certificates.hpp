@@ -67,11 +67,18 @@ double no_root_before(const polynomial::Polynomial<T>& c) {
   if (m == 0) return std::numeric_limits<double>::infinity();
   const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
   double bound = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= 4; ++k) {
+  // The least of the four roots; the cube root (a libm call, the slowest step here) last,
+  // and skipped when its argument exceeds twice bound^3: its root is then above 1.25
+  // bound, far beyond rounding, so the minimum is the same double either way.
+  for (int k : {1, 2, 4}) {
     if (neg[k] == 0) continue;
     const double x = c0 / (4.0 * m * neg[k]);
-    const double root = k == 1 ? x : k == 2 ? std::sqrt(x) : k == 3 ? std::cbrt(x) : std::sqrt(std::sqrt(x));
+    const double root = k == 1 ? x : k == 2 ? std::sqrt(x) : std::sqrt(std::sqrt(x));
     bound = std::min(bound, root * (1 - 0x1p-40));
+  }
+  if (neg[3] != 0) {
+    const double x = c0 / (4.0 * m * neg[3]);
+    if (!(x > 2 * (bound * bound * bound))) bound = std::min(bound, std::cbrt(x) * (1 - 0x1p-40));
   }
   // Each term is below c0 / (4m) at `bound`, so q(bound) >= 3 c0 / 4. Double it while q
   // stays above c0 / 4 (a margin far beyond the rounding of these few operations).
