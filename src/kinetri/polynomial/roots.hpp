@@ -109,10 +109,14 @@ T midpoint(const T& a, const T& b) {
 /// Unit roundoff 2^-p of T (p: T's precision in bits; for Mpfr the current default).
 template <class T>
 T unit_roundoff() {
-  if constexpr (std::is_same_v<T, number::Mpfr>)
+  if constexpr (std::is_same_v<T, number::Mpfr>) {
     return scale_pow2(T(1), -static_cast<int>(number::mpfr_bits()));
-  else
-    return scale_pow2(T(1), -number::NumberTraits<T>::digits);
+  } else {
+    // A constant of the type: computed once (the error bounds ask for it at every
+    // evaluation, and ldexp is a libm call).
+    static const T u = scale_pow2(T(1), -number::NumberTraits<T>::digits);
+    return u;
+  }
 }
 
 /// A bound on |Horner(q, x) - q(x)| in T: 2 gamma_{2n} sum |c_i| |x|^i (Higham, Accuracy
