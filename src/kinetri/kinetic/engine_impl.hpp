@@ -194,9 +194,11 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
 }
 
 template <class T>
-typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
+[[gnu::always_inline]] inline typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
   // A collision reschedules ~20 edges that read ~10 discs: evaluate each disc once per
-  // state (the stamp changes whenever now_ or a disc's motion changes).
+  // state (the stamp changes whenever now_ or a disc's motion changes). Inlined: the
+  // ~80 calls a collision makes mostly hit the cache, where a call and a returned copy
+  // cost more than the lookup.
   if (cache_stamp_[v] != stamp_) {
     cache_[v] = {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
     cache_stamp_[v] = stamp_;
