@@ -64,6 +64,8 @@ void triangulation_edges(const kinetic::Engine<T>& engine, std::vector<io::Index
   tds.for_each_edge([&](triangulation::HalfEdge h) {
     const auto u = tds.origin(h), w = tds.target(h);
     if (u == triangulation::kInfinite || w == triangulation::kInfinite) return;
+    // Periodic: an edge across the seam would cross the picture between wrapped positions.
+    if (engine.periodic() && !(triangulation::edge_offset(engine.corner_cells(), h) == triangulation::Cell{})) return;
     const bool hull = tds.apex(h) == triangulation::kInfinite || tds.apex(tds.twin(h)) == triangulation::kInfinite;
     (hull ? hull_edges : edges).emplace_back(u, w);
   });
@@ -74,8 +76,10 @@ void final_picture(const kinetic::Engine<T>& engine, const scene::Scene& s, Outc
   out.final_state = s;
   const auto discs = engine.discs_as_double();
   for (std::size_t i = 0; i < discs.size(); ++i) {
-    out.final_state.discs[i].x = discs[i].x;
-    out.final_state.discs[i].y = discs[i].y;
+    // Periodic positions are unwrapped; the picture shows them in the box.
+    const auto p = engine.wrapped_position(static_cast<std::uint32_t>(i));
+    out.final_state.discs[i].x = number::NumberTraits<T>::to_double(p.x);
+    out.final_state.discs[i].y = number::NumberTraits<T>::to_double(p.y);
   }
   if (!engine.has_triangulation()) return;
   triangulation_edges(engine, out.picture.edges, out.picture.hull);
@@ -146,7 +150,8 @@ io::Frame snapshot_frame(const kinetic::Engine<T>& engine, const scene::Scene& s
   for (std::uint32_t i = 0; i < discs.size(); ++i) {
     const auto v = engine.velocity(i);
     const double w = Traits::to_double(engine.angular_velocity(i));
-    f.discs.push_back({discs[i].x, discs[i].y, Traits::to_double(v.x), Traits::to_double(v.y), w, discs[i].r,
+    const auto p = engine.wrapped_position(i);  // periodic positions are unwrapped; frames show the box
+    f.discs.push_back({Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(v.x), Traits::to_double(v.y), w, discs[i].r,
                        Traits::to_double(engine.mass(i)), s.discs[i].colour});
   }
   return f;

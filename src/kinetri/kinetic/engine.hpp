@@ -18,6 +18,7 @@
 #include "kinetri/kinetic/engine_config.hpp"
 #include "kinetri/kinetic/event_queue.hpp"
 #include "kinetri/kinetic/motion.hpp"
+#include "kinetri/triangulation/periodic.hpp"
 #include "kinetri/triangulation/tds.hpp"
 
 namespace kinetri::kinetic {
@@ -127,6 +128,14 @@ class Engine {
   /// far a disc reaches past a wall.
   double current_max_overlap(const std::optional<T>& t = {}) const;
 
+  /// Periodic boundaries in x and y (docs/periodic.md): positions are unwrapped (continuous
+  /// trajectories), the triangulation lives on the torus with a lattice cell per face corner.
+  bool periodic() const { return periodic_; }
+  const triangulation::Corners& corner_cells() const { return cells_; }
+  /// Position of disc i at now wrapped into the box [0, width) x [0, height) (for display;
+  /// the unwrapped position() without periodic boundaries).
+  Vec2<T> wrapped_position(std::uint32_t i) const;
+
  private:
   /// Read access (and test-only fault injection) for the verifier in verify/; it lives
   /// outside the engine so the engine stays free of checking code.
@@ -199,6 +208,22 @@ class Engine {
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
   bool wall_search_stuck_ = false;  // a moving-wall search could not advance the clock (error_ says where)
+
+  // Periodic boundaries (periodic_impl.hpp): the torus triangulation's corner cells, and the
+  // shift of the partner's image in the collision being applied (zero without them).
+  bool periodic_ = false;
+  triangulation::Corners cells_;
+  Vec2<T> image_;
+  void check_periodic_config();
+  void build_periodic_triangulation();
+  Moving image_of(triangulation::VertexId v, const triangulation::Cell& c) const;
+  Vec2<T> cell_shift(const triangulation::Cell& c) const;
+  void schedule_periodic_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
+  bool apply_periodic_flip(triangulation::HalfEdge h);
+  bool periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> periodic_contact_edge_violations(
+      double tolerance, const std::optional<T>& t) const;
+  double periodic_max_overlap(const std::optional<T>& t) const;
 };
 
 extern template class Engine<double>;

@@ -62,6 +62,9 @@ struct EngineConfig {
   /// event; the reference that tests compare the triangulation against).
   enum class Detection { triangulation, all_pairs } detection = Detection::triangulation;
   std::vector<DiscInit> discs;
+  /// Periodic boundaries (docs/periodic.md): no walls in a periodic direction, the box is
+  /// one cell of the lattice. Only both directions together are supported.
+  bool periodic_x = false, periodic_y = false;
 };
 
 struct EventCounts {

@@ -84,6 +84,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   }
   model_.gravity = config.gx != 0 || config.gy != 0;
   model_.tc = model_.inelastic ? config.tc : 0;
+  check_periodic_config();
   if (model_.inelastic && model_.gravity && !(config.tc > 0))
     throw UnsupportedScene(
         "inelastic impacts under gravity with tc = 0: a resting disc would make infinitely many impacts "
@@ -165,7 +166,9 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   // same exact one for every number type.
   // Three discs or fewer: all pairs (a single triangle cannot be repaired by flips when
   // it turns over; with four or more discs that cannot happen without an earlier event).
-  if (n >= 4 && config.detection == EngineConfig::Detection::triangulation) {
+  if (periodic_) {
+    build_periodic_triangulation();
+  } else if (n >= 4 && config.detection == EngineConfig::Detection::triangulation) {
     std::vector<geometry::Disc<double>> discs(n);
     for (std::size_t i = 0; i < n; ++i) discs[i] = {config.discs[i].x, config.discs[i].y, config.discs[i].r};
     const triangulation::StaticGeometry geometry(discs);
@@ -224,6 +227,7 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 
 template <class T>
 void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
+  if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
   queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
@@ -292,6 +296,7 @@ Vec2<T> Engine<T>::wall_velocity(std::uint32_t k, const T& t) const {
 
 template <class T>
 void Engine<T>::schedule_wall(std::uint32_t i) {
+  if (periodic_) return;  // no walls
   const Moving d = moving(i);
   // Gap to each wall's rest line as a quadratic in the time since now, c0 + c1 t + c2 t^2;
   // the wall's displacement along +x / +y closes the left and bottom gaps and opens the
@@ -399,6 +404,7 @@ HalfEdge Engine<T>::resolve_hull_event(HalfEdge h) const {
 
 template <class T>
 bool Engine<T>::apply_flip(HalfEdge h) {
+  if (periodic_) return apply_periodic_flip(h);
   using triangulation::next;
   using triangulation::prev;
   const HalfEdge g = tds_.twin(h);
@@ -453,7 +459,8 @@ void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
   motion_[j].advance_to(now_, g_);
   Motion<T>& a = motion_[i];
   Motion<T>& b = motion_[j];
-  const Vec2<T> d{a.x - b.x, a.y - b.y};
+  const Vec2<T> d = periodic_ ? Vec2<T>{a.x - (b.x + image_.x), a.y - (b.y + image_.y)}
+                               : Vec2<T>{a.x - b.x, a.y - b.y};
   {
     const double d2d = Traits::to_double(d.x * d.x + d.y * d.y), sd = Traits::to_double(r_[i] + r_[j]);
     max_overlap_ = std::max(max_overlap_, sd - std::sqrt(d2d));
@@ -562,6 +569,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       if (triangulated_) {
         a = tds_.origin(e.slot);
         b = tds_.target(e.slot);
+        if (periodic_) image_ = cell_shift(triangulation::edge_offset(cells_, e.slot));
       } else {
         a = pairs_[e.slot].first;
         b = pairs_[e.slot].second;
@@ -674,6 +682,7 @@ std::vector<geometry::Disc<number::Rational>> Engine<T>::discs_exact(const std::
 
 template <class T>
 bool Engine<T>::triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
+  if (periodic_) return periodic_triangulation_is_valid(out, t);
   if (!triangulated_) return true;
   const ExactGeometry geometry(discs_exact(t));
   return triangulation::is_valid(tds_, geometry, out);
@@ -682,6 +691,7 @@ bool Engine<T>::triangulation_is_valid(std::ostream* out, const std::optional<T>
 template <class T>
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::contact_edge_violations(
     double tolerance, const std::optional<T>& t) const {
+  if (periodic_) return periodic_contact_edge_violations(tolerance, t);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
   if (!triangulated_) return bad;
   std::unordered_set<std::uint64_t> edges;
@@ -719,6 +729,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::contact_edge_vio
 
 template <class T>
 double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
+  if (periodic_) return periodic_max_overlap(t);
   const std::vector<geometry::Disc<double>> d = discs_as_double(t);
   double worst = 0;
   const T& at = t ? *t : now_;
@@ -737,3 +748,5 @@ double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
 }
 
 }  // namespace kinetri::kinetic
+
+#include "kinetri/kinetic/periodic_impl.hpp"

@@ -27,6 +27,8 @@ inline EngineConfig engine_config(const scene::Scene& s) {
     c.walls[w] = {engine_oscillation(s.walls[w].normal), engine_oscillation(s.walls[w].tangential),
                   s.walls[w].material};
   c.tc = s.tc;
+  c.periodic_x = s.periodic_x;
+  c.periodic_y = s.periodic_y;
   c.discs.reserve(s.discs.size());
   for (const scene::SceneDisc& d : s.discs) c.discs.push_back({d.x, d.y, d.r, d.mass, d.vx, d.vy, d.w, d.material});
   return c;

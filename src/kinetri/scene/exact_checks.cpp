@@ -37,6 +37,13 @@ bool inside_rect(double x, double y, double r, double x0, double y0, double x1, 
   return le_diff(x0, x, r) && sum_le(x, r, x1) && le_diff(y0, y, r) && sum_le(y, r, y1);
 }
 
+bool discs_overlap_shifted(double xa, double ya, double ra, double xb, double yb, double rb, double sx,
+                           double sy) {
+  const Rational dx = Rational(xa) - Rational(xb) - Rational(sx), dy = Rational(ya) - Rational(yb) - Rational(sy);
+  const Rational s = Rational(ra) + Rational(rb);
+  return s * s > dx * dx + dy * dy;
+}
+
 bool discs_overlap(double xa, double ya, double ra, double xb, double yb, double rb) {
   const double dx = xa - xb, dy = ya - yb, s = ra + rb;
   const double lhs = s * s, rhs = dx * dx + dy * dy;

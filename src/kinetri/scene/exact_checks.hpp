@@ -16,6 +16,10 @@ bool inside_rect(double x, double y, double r, double x0, double y0, double x1, 
 /// (ra + rb)^2 > (xa - xb)^2 + (ya - yb)^2, exactly: the open discs intersect.
 bool discs_overlap(double xa, double ya, double ra, double xb, double yb, double rb);
 
+/// Whether disc a overlaps the image of disc b shifted by (sx, sy), exactly (rationals:
+/// xb + sx may round in double).
+bool discs_overlap_shifted(double xa, double ya, double ra, double xb, double yb, double rb, double sx, double sy);
+
 /// Counts how often the exact fallback ran (this thread), for tests.
 std::uint64_t exact_check_fallbacks();
 

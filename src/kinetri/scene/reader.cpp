@@ -725,6 +725,25 @@ class Reader {
     return true;
   }
 
+  bool periodic(const json& root, Scene& sc) {
+    const json& j = root["periodic"];
+    if (!is_object(j, "periodic") || !check_keys(j, "periodic", {"x", "y"})) return false;
+    for (const char* k : {"x", "y"}) {
+      if (!j.contains(k)) continue;
+      if (!j[k].is_boolean())
+        return fail(join("periodic", k), std::string("must be true or false (got ") + type_name(j[k]) + ")");
+      (k[0] == 'x' ? sc.periodic_x : sc.periodic_y) = j[k].get<bool>();
+    }
+    if (sc.periodic_x != sc.periodic_y)
+      return fail("periodic", std::string("periodic in ") + (sc.periodic_x ? "x" : "y") +
+                                  " only (a cylinder) is not supported yet: set both \"x\" and \"y\" to true");
+    if (!sc.periodic_x) return true;
+    if (sc.gravity_x != 0 || sc.gravity_y != 0)
+      return fail("gravity", "a periodic scene has no gravity (discs would fall for ever through the seam)");
+    if (root.contains("walls")) return fail("walls", "a periodic scene has no walls");
+    return true;
+  }
+
   bool wall_table(const json& j, Scene& sc) {
     if (!is_object(j, "walls") || !check_keys(j, "walls", {"left", "right", "bottom", "top"})) return false;
     for (int w = 0; w < 4; ++w) {
@@ -778,7 +797,7 @@ class Reader {
     }
     if (!check_keys(root, "", {"kinetri_scene", "name", "description", "box", "gravity", "restitution",
                                "friction", "beta0", "materials", "contacts", "walls", "tc", "seed", "discs",
-                               "generators"}))
+                               "generators", "periodic"}))
       return done();
     for (const char* k : {"name", "description"})
       if (root.contains(k)) {
@@ -836,6 +855,7 @@ class Reader {
         !contact_laws(root, sc))
       return done();
     if (root.contains("walls") && !wall_table(root["walls"], sc)) return done();
+    if (root.contains("periodic") && !periodic(root, sc)) return done();
     if (root.contains("tc")) {
       auto v = non_negative(root["tc"], "tc", "tc (the TC model's duration, seconds)");
       if (!v) return done();
@@ -977,9 +997,15 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
   const bool displaced = box.x0 != 0 || box.y0 != 0 || box.x1 != sc.width || box.y1 != sc.height;
   double rsum = 0;
   std::size_t largest = 0;
+  const bool periodic = sc.periodic_x && sc.periodic_y;
   for (std::size_t i = 0; i < sc.discs.size(); ++i) {
     const auto& d = sc.discs[i];
-    if (!inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1))
+    if (periodic && !(d.x >= 0 && d.x < sc.width && d.y >= 0 && d.y < sc.height))
+      return err(i, "disc centre (x " + num(d.x) + ", y " + num(d.y) + ") is not in the periodic box [0, " +
+                        num(sc.width) + ") x [0, " + num(sc.height) + ")");
+    if (periodic && !(2 * d.r < std::min(sc.width, sc.height)))
+      return err(i, "disc diameter " + num(2 * d.r) + " m is not smaller than the periodic box: it would touch itself");
+    if (!periodic && !inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1))
       return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not inside the box [" +
                         num(box.x0) + ", " + num(box.x1) + "] x [" + num(box.y0) + ", " + num(box.y1) + "]" +
                         (displaced ? " (the walls at t = 0, displaced by their normal oscillations)" : ""));
@@ -1010,6 +1036,24 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
       const auto& b = sc.discs[j];
       if (discs_overlap(a.x, a.y, a.r, b.x, b.y, b.r)) hit = j;
     });
+    // Across the seams: a's images that reach into the box, against the stored discs, with
+    // a margin for the rounding of the shifted centre, then decided exactly.
+    for (int s = 0; periodic && !hit && s < 9; ++s) {
+      const double sx = (s % 3 - 1) * sc.width, sy = (s / 3 - 1) * sc.height;
+      if (s == 4) continue;
+      const double ix = a.x + sx, iy = a.y + sy, reach = a.r * (1 + 1e-9) + 1e-9 * (sc.width + sc.height);
+      if (ix + reach < 0 || ix - reach > sc.width || iy + reach < 0 || iy - reach > sc.height) continue;
+      grid.for_each_near(ix, iy, reach, [&](std::uint32_t j) {
+        const auto& b = sc.discs[j];
+        if (!hit && discs_overlap_shifted(b.x, b.y, b.r, a.x, a.y, a.r, sx, sy)) hit = j;
+      });
+      if (hit) {
+        const auto& b = sc.discs[*hit];
+        return SceneError{file, origin_path(sc.origins[*hit]) + " and " + origin_path(sc.origins[i]),
+                          "discs overlap across the periodic seam (centres " + num(b.x) + ", " + num(b.y) +
+                              " and " + num(a.x) + ", " + num(a.y) + ")"};
+      }
+    }
     if (hit) {
       const auto& b = sc.discs[*hit];
       // (s^2 - d^2) / (s + d) with the numerator exact: an overlap found only by exact

@@ -1,0 +1,202 @@
+// Engine<T> members for periodic boundaries (docs/periodic.md), included at the end of
+// engine_impl.hpp. The engine's hooks are one-line dispatches: the triangulation lives on
+// the torus (triangulation/periodic.hpp), every certificate is the walled engine's own,
+// applied to the discs' images shifted by their corner cells times the periods.
+#pragma once
+
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace kinetri::kinetic {
+
+template <class T>
+void Engine<T>::check_periodic_config() {
+  image_ = {T(0), T(0)};
+  if (!config_.periodic_x && !config_.periodic_y) return;
+  if (config_.periodic_x != config_.periodic_y)
+    throw UnsupportedScene(std::string("periodic in ") + (config_.periodic_x ? "x" : "y") +
+                           " only (a cylinder) is not supported yet: make the scene periodic in both x and y, "
+                           "or in neither");
+  if (config_.gx != 0 || config_.gy != 0)
+    throw UnsupportedScene("gravity in a periodic direction: the discs would fall for ever (unbounded energy); "
+                           "periodic scenes have no gravity");
+  for (std::uint32_t k = 0; k < 4; ++k)
+    if (config_.walls[k].normal.active() || config_.walls[k].tangential.active())
+      throw UnsupportedScene(std::string("the ") + kWallNames[k] +
+                             " wall oscillates, but a periodic scene has no walls");
+  if (config_.detection != EngineConfig::Detection::triangulation)
+    throw UnsupportedScene("all-pairs detection does not know periodic images: use the triangulation");
+  periodic_ = true;
+}
+
+template <class T>
+void Engine<T>::build_periodic_triangulation() {
+  const std::size_t n = motion_.size();
+  std::vector<geometry::Disc<double>> discs(n);
+  for (std::size_t i = 0; i < n; ++i) discs[i] = {config_.discs[i].x, config_.discs[i].y, config_.discs[i].r};
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(2 * config_.discs[i].r < std::min(config_.width, config_.height)))
+      throw UnsupportedScene("disc " + std::to_string(i) + " is as wide as the periodic box: it would touch itself");
+  if (n < 4) throw UnsupportedScene("a periodic scene needs at least 4 discs for its triangulation");
+  const triangulation::PeriodicBuildResult built =
+      triangulation::build_periodic(tds_, cells_, discs, discs_exact(), config_.width, config_.height);
+  if (!built.ok) throw UnsupportedScene("initial periodic triangulation failed: " + built.error);
+  triangulated_ = true;
+}
+
+template <class T>
+Vec2<T> Engine<T>::cell_shift(const triangulation::Cell& c) const {
+  return {T(c.x) * width_, T(c.y) * height_};
+}
+
+template <class T>
+typename Engine<T>::Moving Engine<T>::image_of(VertexId v, const triangulation::Cell& c) const {
+  Moving m = moving(v);
+  // Shifting by zero would be exact too; skipping it keeps interior quadrilaterals bit for
+  // bit those of the walled engine.
+  if (c.x != 0) m.p.x += T(c.x) * width_;
+  if (c.y != 0) m.p.y += T(c.y) * height_;
+  return m;
+}
+
+template <class T>
+void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
+  // schedule_edge's interior case on the quadrilateral's images (there is no hull).
+  const HalfEdge slot = edge_slot(h);
+  const HalfEdge tw = tds_.twin(slot);
+  queue_.erase(tw);
+  triangulation::Cell q[4];
+  triangulation::quad_cells(tds_, cells_, slot, q);
+  const Moving mu = moving(tds_.origin(slot)), mw = image_of(tds_.target(slot), q[1]);
+  const std::optional<T> t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+  const polynomial::Polynomial<T> c =
+      -power_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tw), q[3]));
+  const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
+  std::optional<T> t_cert;
+  bool tentative = false;
+  if (bound > 0) {
+    tentative = true;
+    if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
+  } else {
+    t_cert = first_failure_time(c, just_flipped);
+  }
+  if (t_contact && (!t_cert || *t_contact < *t_cert)) {
+    queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
+  } else if (t_cert) {
+    queue_.set({now_ + *t_cert, EventKind::flip, slot, tentative ? rechecks_left : 0u});
+  } else {
+    queue_.erase(slot);
+  }
+}
+
+template <class T>
+bool Engine<T>::apply_periodic_flip(HalfEdge h) {
+  using triangulation::next;
+  using triangulation::prev;
+  const HalfEdge g = tds_.twin(h);
+  triangulation::Cell q[4];
+  triangulation::quad_cells(tds_, cells_, h, q);
+  // The new diagonal a -> b (offset q[3] - q[2]) must not exist yet; another edge between
+  // the same two discs with another offset is a different edge on the torus.
+  const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
+  const triangulation::Cell diag = q[3] - q[2];
+  bool exists = pa == pb && diag == triangulation::Cell{0, 0};
+  tds_.for_each_outgoing(pa, [&](HalfEdge k) {
+    exists = exists || (tds_.target(k) == pb && triangulation::edge_offset(cells_, k) == diag);
+  });
+  if (exists) {
+    error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
+             std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
+             ": its other diagonal is already an edge (" + Traits::name() + " ordered two events wrongly)";
+    return false;
+  }
+  const HalfEdge around[4] = {next(h), prev(h), next(g), prev(g)};
+  queue_.erase(h);
+  queue_.erase(g);
+  for (HalfEdge k : around) {
+    queue_.erase(k);
+    queue_.erase(tds_.twin(k));
+  }
+  const HalfEdge diagonal = triangulation::flip_periodic(tds_, cells_, h);
+  schedule_edge(diagonal, true);
+  schedule_edge(h, false);
+  schedule_edge(g, false);
+  schedule_edge(around[0], false);
+  schedule_edge(around[2], false);
+  return true;
+}
+
+template <class T>
+bool Engine<T>::periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
+  return triangulation::periodic_is_valid(tds_, cells_, discs_exact(t), number::Rational(config_.width),
+                                          number::Rational(config_.height), out);
+}
+
+template <class T>
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact_edge_violations(
+    double tolerance, const std::optional<T>& t) const {
+  using R = number::Rational;
+  // Edges as (i < j, cell of j's image relative to i).
+  std::set<std::tuple<std::uint32_t, std::uint32_t, std::int32_t, std::int32_t>> edges;
+  tds_.for_each_edge([&](HalfEdge h) {
+    const VertexId u = tds_.origin(h), w = tds_.target(h);
+    const triangulation::Cell o = triangulation::edge_offset(cells_, h);
+    if (u < w) edges.emplace(u, w, o.x, o.y);
+    else edges.emplace(w, u, -o.x, -o.y);
+  });
+  const std::vector<geometry::Disc<double>> d = discs_as_double(t);
+  const std::vector<geometry::Disc<R>> exact = discs_exact(t);
+  const double lx = config_.width, ly = config_.height;
+  const R rlx(lx), rly(ly), factor = R(1) + R(tolerance);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
+  for (std::uint32_t i = 0; i < d.size(); ++i)
+    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
+      // The nearest image by doubles and its neighbours (generously), then decided exactly.
+      const std::int32_t kx = static_cast<std::int32_t>(std::lround((d[i].x - d[j].x) / lx));
+      const std::int32_t ky = static_cast<std::int32_t>(std::lround((d[i].y - d[j].y) / ly));
+      const double s2 = (d[i].r + d[j].r) * (1 + 2 * tolerance);
+      for (std::int32_t cx = kx - 1; cx <= kx + 1; ++cx)
+        for (std::int32_t cy = ky - 1; cy <= ky + 1; ++cy) {
+          const double dx = d[j].x + cx * lx - d[i].x, dy = d[j].y + cy * ly - d[i].y;
+          if (dx * dx + dy * dy > 1.0001 * s2 * s2) continue;
+          const R ex = exact[j].x + R(cx) * rlx - exact[i].x, ey = exact[j].y + R(cy) * rly - exact[i].y;
+          const R reach = (exact[i].r + exact[j].r) * factor;
+          if (ex * ex + ey * ey <= reach * reach && !edges.count({i, j, cx, cy})) bad.emplace_back(i, j);
+        }
+    }
+  return bad;
+}
+
+template <class T>
+double Engine<T>::periodic_max_overlap(const std::optional<T>& t) const {
+  const std::vector<geometry::Disc<double>> d = discs_as_double(t);
+  const double lx = config_.width, ly = config_.height;
+  double worst = 0;
+  for (std::uint32_t i = 0; i < d.size(); ++i)
+    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
+      // The nearest image is the closest (every disc is narrower than the box).
+      double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y;
+      dx -= lx * std::nearbyint(dx / lx);
+      dy -= ly * std::nearbyint(dy / ly);
+      const double s = d[i].r + d[j].r, dist2 = dx * dx + dy * dy;
+      if (dist2 < s * s) worst = std::max(worst, s - std::sqrt(dist2));
+    }
+  return worst;
+}
+
+template <class T>
+Vec2<T> Engine<T>::wrapped_position(std::uint32_t i) const {
+  Vec2<T> p = position(i);
+  if (!periodic_) return p;
+  using std::floor;
+  p.x -= floor(p.x / width_) * width_;
+  p.y -= floor(p.y / height_) * height_;
+  // Rounding can land exactly on the upper edge: that is the lower one.
+  if (!(p.x < width_)) p.x -= width_;
+  if (!(p.y < height_)) p.y -= height_;
+  return p;
+}
+
+}  // namespace kinetri::kinetic
