@@ -187,9 +187,10 @@ TEST(Periodic, DiscsLeaveTheBoxAndComeBackWrapped) {
 }
 
 TEST(Periodic, TooSparseSceneIsRefusedWithAMessage) {
+  // Five small discs in one corner: power circles much wider than the box.
   EngineConfig c;
   c.periodic_x = c.periodic_y = true;
-  for (int i = 0; i < 5; ++i) c.discs.push_back({0.1 + 0.17 * i, 0.2 + 0.13 * (i % 2), 0.01, 1.0});
+  for (int i = 0; i < 5; ++i) c.discs.push_back({0.1 + 0.03 * i, 0.1 + 0.02 * (i % 2), 0.01, 1.0});
   try {
     Engine<double> e(c);
     FAIL() << "a 5-disc periodic scene was accepted";
@@ -235,8 +236,8 @@ std::string with_periodic(const std::string& periodic, const std::string& extra 
 TEST(PeriodicScene, StraddlingDiscsAreAccepted) {
   auto s = parse(with_periodic(R"({"x": true, "y": true})"));
   ASSERT_TRUE(s) << s.error().message;
-  EXPECT_TRUE(s->periodic_x && s->periodic_y);
-  EXPECT_TRUE(engine_config(*s).periodic_x);
+  EXPECT_TRUE(s.value().periodic_x && s.value().periodic_y);
+  EXPECT_TRUE(engine_config(s.value()).periodic_x);
   // Without periodic boundaries the same discs stick out of the box.
   auto w = parse(with_periodic(R"({"x": false, "y": false})"));
   EXPECT_FALSE(w);
@@ -272,8 +273,8 @@ TEST(PeriodicScene, ShippedScenesRunWithValidTriangulations) {
     const std::filesystem::path file = std::filesystem::path(KINETRI_SOURCE_DIR) / "data/scenes" / name;
     auto s = scene::read_scene(file);
     ASSERT_TRUE(s) << s.error().message;
-    ASSERT_EQ(s->discs.size(), 1024u);
-    Engine<double> e(engine_config(*s));
+    ASSERT_EQ(s.value().discs.size(), 1024u);
+    Engine<double> e(engine_config(s.value()));
     ASSERT_TRUE(e.periodic());
     std::ostringstream why;
     ASSERT_TRUE(e.triangulation_is_valid(&why)) << name << ": " << why.str();

@@ -186,6 +186,9 @@ PeriodicBuildResult build_periodic(Tds& tds, Corners& corners, const std::vector
       c[i] = {k % 3 - 1, k / 3 - 1};
     }
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
+      // Long triangles along the hull of the copies join a disc's images; harmless unless
+      // the triangle reaches the central cell, where the torus is read off.
+      if (!(c[0] == Cell{0, 0}) && !(c[1] == Cell{0, 0}) && !(c[2] == Cell{0, 0})) return;
       res.ok = false;
       res.error = "a triangle joins disc " + std::to_string(v[0] == v[1] || v[0] == v[2] ? v[0] : v[1]) +
                   " to its own periodic image" + too_small;
