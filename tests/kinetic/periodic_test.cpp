@@ -78,7 +78,8 @@ SeamCounts expect_periodic_invariants(const EngineConfig& config, std::uint64_t 
     } else if (ev.kind == EventKind::disc_disc) {
       if (!(triangulation::edge_offset(e.corner_cells(), h) == Cell{})) ++sc.collisions_across;
     } else {
-      ADD_FAILURE() << "a periodic scene had a " << (ev.kind == EventKind::hull ? "hull" : "wall") << " event";
+      ADD_FAILURE() << "a periodic scene had a " << (ev.kind == EventKind::hull ? "hull" : "wall")
+                    << " event";
     }
     if (seen % check_every) return;
     const T t = e.check_time();
@@ -220,7 +221,8 @@ TEST(Periodic, ValidityCheckCatchesAWrongOffset) {
   cells[0].x += 1;
   std::ostringstream why;
   std::vector<geometry::Disc<number::Rational>> d = e.discs_exact();
-  EXPECT_FALSE(triangulation::periodic_is_valid(e.tds(), cells, d, number::Rational(1), number::Rational(1), &why));
+  EXPECT_FALSE(
+      triangulation::periodic_is_valid(e.tds(), cells, d, number::Rational(1), number::Rational(1), &why));
   EXPECT_FALSE(why.str().empty());
 }
 
@@ -255,9 +257,9 @@ TEST(PeriodicScene, BadInputNamesThePath) {
   expect_error(with_periodic(R"({"x": true, "z": true})"), "periodic.z", "unknown key");
   expect_error(with_periodic(R"({"x": true})"), "periodic", "cylinder");
   expect_error(with_periodic("true"), "periodic", "must be an object");
-  expect_error(with_periodic(R"({"x": true, "y": true})", R"("gravity": [0, -9.81], )"), "gravity", "no gravity");
-  expect_error(with_periodic(R"({"x": true, "y": true})", R"("walls": {"left": {"material": "wall"}}, )"), "walls",
-               "no walls");
+  const std::string both = R"({"x": true, "y": true})";
+  expect_error(with_periodic(both, R"("gravity": [0, -9.81], )"), "gravity", "no gravity");
+  expect_error(with_periodic(both, R"("walls": {"left": {"material": "wall"}}, )"), "walls", "no walls");
   // Overlap across the seam (0.99 and 0.03 are 0.04 apart through it).
   auto s = parse(R"({"kinetri_scene": 1, "box": {"width": 1, "height": 1}, "periodic": {"x": true, "y": true},
                     "discs": [{"x": 0.99, "y": 0.5, "r": 0.05}, {"x": 0.03, "y": 0.5, "r": 0.05}]})");

@@ -64,8 +64,18 @@ void triangulation_edges(const kinetic::Engine<T>& engine, std::vector<io::Index
   tds.for_each_edge([&](triangulation::HalfEdge h) {
     const auto u = tds.origin(h), w = tds.target(h);
     if (u == triangulation::kInfinite || w == triangulation::kInfinite) return;
-    // Periodic: an edge across the seam would cross the picture between wrapped positions.
-    if (engine.periodic() && !(triangulation::edge_offset(engine.corner_cells(), h) == triangulation::Cell{})) return;
+    // Periodic: the picture shows wrapped positions; an edge whose wrapped ends are not its
+    // geometric ends (it crosses the seam) would cross the picture, so it is left out.
+    if (engine.periodic()) {
+      using Tr = number::NumberTraits<T>;
+      const triangulation::Cell o = triangulation::edge_offset(engine.corner_cells(), h);
+      const auto pu = engine.position(u), pw = engine.position(w);
+      const auto qu = engine.wrapped_position(u), qw = engine.wrapped_position(w);
+      const double lx = Tr::to_double(engine.box_width()), ly = Tr::to_double(engine.box_height());
+      const double gx = Tr::to_double(pw.x - pu.x) + o.x * lx, gy = Tr::to_double(pw.y - pu.y) + o.y * ly;
+      const double dx = Tr::to_double(qw.x - qu.x), dy = Tr::to_double(qw.y - qu.y);
+      if (std::fabs(gx - dx) > 0.5 * lx || std::fabs(gy - dy) > 0.5 * ly) return;
+    }
     const bool hull = tds.apex(h) == triangulation::kInfinite || tds.apex(tds.twin(h)) == triangulation::kInfinite;
     (hull ? hull_edges : edges).emplace_back(u, w);
   });
@@ -151,8 +161,8 @@ io::Frame snapshot_frame(const kinetic::Engine<T>& engine, const scene::Scene& s
     const auto v = engine.velocity(i);
     const double w = Traits::to_double(engine.angular_velocity(i));
     const auto p = engine.wrapped_position(i);  // periodic positions are unwrapped; frames show the box
-    f.discs.push_back({Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(v.x), Traits::to_double(v.y), w, discs[i].r,
-                       Traits::to_double(engine.mass(i)), s.discs[i].colour});
+    f.discs.push_back({Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(v.x),
+                       Traits::to_double(v.y), w, discs[i].r, Traits::to_double(engine.mass(i)), s.discs[i].colour});
   }
   return f;
 }

@@ -135,6 +135,8 @@ class Engine {
   /// Position of disc i at now wrapped into the box [0, width) x [0, height) (for display;
   /// the unwrapped position() without periodic boundaries).
   Vec2<T> wrapped_position(std::uint32_t i) const;
+  const T& box_width() const { return width_; }
+  const T& box_height() const { return height_; }
 
  private:
   /// Read access (and test-only fault injection) for the verifier in verify/; it lives

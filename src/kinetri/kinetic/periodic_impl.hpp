@@ -17,11 +17,11 @@ void Engine<T>::check_periodic_config() {
   if (!config_.periodic_x && !config_.periodic_y) return;
   if (config_.periodic_x != config_.periodic_y)
     throw UnsupportedScene(std::string("periodic in ") + (config_.periodic_x ? "x" : "y") +
-                           " only (a cylinder) is not supported yet: make the scene periodic in both x and y, "
-                           "or in neither");
+                           " only (a cylinder) is not supported yet: make the scene periodic in both x and "
+                           "y, or in neither");
   if (config_.gx != 0 || config_.gy != 0)
-    throw UnsupportedScene("gravity in a periodic direction: the discs would fall for ever (unbounded energy); "
-                           "periodic scenes have no gravity");
+    throw UnsupportedScene("gravity in a periodic direction: the discs would fall for ever (unbounded "
+                           "energy); periodic scenes have no gravity");
   for (std::uint32_t k = 0; k < 4; ++k)
     if (config_.walls[k].normal.active() || config_.walls[k].tangential.active())
       throw UnsupportedScene(std::string("the ") + kWallNames[k] +
@@ -38,7 +38,8 @@ void Engine<T>::build_periodic_triangulation() {
   for (std::size_t i = 0; i < n; ++i) discs[i] = {config_.discs[i].x, config_.discs[i].y, config_.discs[i].r};
   for (std::size_t i = 0; i < n; ++i)
     if (!(2 * config_.discs[i].r < std::min(config_.width, config_.height)))
-      throw UnsupportedScene("disc " + std::to_string(i) + " is as wide as the periodic box: it would touch itself");
+      throw UnsupportedScene("disc " + std::to_string(i) +
+                             " is as wide as the periodic box: it would touch itself");
   if (n < 4) throw UnsupportedScene("a periodic scene needs at least 4 discs for its triangulation");
   const triangulation::PeriodicBuildResult built =
       triangulation::build_periodic(tds_, cells_, discs, discs_exact(), config_.width, config_.height);

@@ -107,7 +107,8 @@ bool periodic_is_valid(const Tds& tds, const Corners& corners, const std::vector
       return fail("half-edge ", h, " and its twin ", t, " are not reversed");
     if (!(edge_offset(corners, t) == Cell{0, 0} - edge_offset(corners, h)))
       return fail("half-edge ", h, " and its twin ", t, " disagree on the edge's periodic offset");
-    if (tds.origin(h) >= discs.size()) return fail("half-edge ", h, " starts at unknown vertex ", tds.origin(h));
+    if (tds.origin(h) >= discs.size())
+      return fail("half-edge ", h, " starts at unknown vertex ", tds.origin(h));
   }
   std::size_t reached = 0;
   for (VertexId v = 0; v < discs.size(); ++v) {
@@ -116,7 +117,8 @@ bool periodic_is_valid(const Tds& tds, const Corners& corners, const std::vector
     HalfEdge h = start;
     bool closed = false;
     for (std::size_t steps = 0; steps <= live; ++steps) {
-      if (h >= 3 * tds.face_capacity() || tds.origin(h) != v) return fail("umbrella of vertex ", v, " is broken");
+      if (h >= 3 * tds.face_capacity() || tds.origin(h) != v)
+        return fail("umbrella of vertex ", v, " is broken");
       ++reached;
       h = tds.twin(prev(h));
       if (h == start) {
@@ -150,7 +152,8 @@ bool periodic_is_valid(const Tds& tds, const Corners& corners, const std::vector
   return ok;
 }
 
-PeriodicBuildResult build_periodic(Tds& tds, Corners& corners, const std::vector<geometry::Disc<double>>& discs,
+PeriodicBuildResult build_periodic(Tds& tds, Corners& corners,
+                                   const std::vector<geometry::Disc<double>>& discs,
                                    const std::vector<RDisc>& exact, double lx, double ly) {
   PeriodicBuildResult res;
   auto fail = [&](std::string msg) {
@@ -161,7 +164,8 @@ PeriodicBuildResult build_periodic(Tds& tds, Corners& corners, const std::vector
     return res;
   };
   const std::size_t n = discs.size();
-  const std::string too_small = " (the scene is too small or sparse for a periodic triangulation: use more discs)";
+  const std::string too_small =
+      " (the scene is too small or sparse for a periodic triangulation: use more discs)";
   std::vector<geometry::Disc<double>> copies;
   copies.reserve(9 * n);
   for (int k = 0; k < 9; ++k)

@@ -59,7 +59,8 @@ struct PeriodicBuildResult {
 /// Lawson flips decided on `exact` (the same discs as rationals; the copies were shifted
 /// in double). Fails (ok = false, a message saying why) for a scene too small or sparse
 /// for that: a face whose power circle reaches past the copies, or discs that overlap.
-PeriodicBuildResult build_periodic(Tds& tds, Corners& corners, const std::vector<geometry::Disc<double>>& discs,
+PeriodicBuildResult build_periodic(Tds& tds, Corners& corners,
+                                   const std::vector<geometry::Disc<double>>& discs,
                                    const std::vector<geometry::Disc<number::Rational>>& exact, double lx,
                                    double ly);
 
