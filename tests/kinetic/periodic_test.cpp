@@ -134,8 +134,10 @@ TEST(Periodic, InvariantsForEveryNumberType) {
   expect_seam_exercised(expect_periodic_invariants<double>(c, 800));
   expect_seam_exercised(expect_periodic_invariants<long double>(c, 800));
   expect_seam_exercised(expect_periodic_invariants<number::Float128>(c, 800));
+  const unsigned bits = number::mpfr_bits();
   number::set_mpfr_bits(128);
   expect_seam_exercised(expect_periodic_invariants<number::Mpfr>(c, 400));
+  number::set_mpfr_bits(bits);  // leave the process's precision as it was
 }
 
 TEST(Periodic, EventHashIsDeterministic) {
