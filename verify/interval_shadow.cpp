@@ -46,6 +46,8 @@ IntervalShadow::IntervalShadow(const kinetic::Engine<double>& e, unsigned bits) 
   report_.bits = number::set_mpfr_bits(bits);
   using In = kinetic::EngineInspector<double>;
   config_ = In::config(e);
+  if (config_.periodic_x || config_.periodic_y)
+    throw std::invalid_argument("periodic boundaries: the interval shadow does not follow periodic images yet");
   materials_ = std::max<std::uint32_t>(1, config_.materials);
   friction_ = e.model().friction;
   tc_ = e.model().tc;

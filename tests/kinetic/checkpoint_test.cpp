@@ -35,6 +35,12 @@ EngineConfig shaken(int n, std::uint64_t seed) {
   return c;
 }
 
+// On the flat torus: the corner cells of the triangulation are state too.
+EngineConfig periodic(EngineConfig c) {
+  c.periodic_x = c.periodic_y = true;
+  return c;
+}
+
 struct Case {
   const char* name;
   EngineConfig config;
@@ -44,7 +50,8 @@ struct Case {
 std::vector<Case> cases() {
   return {{"elastic gas", testing::lattice_gas(80, 1.0, 0.01, 0.04, 1.0, 7), 400, 600},
           {"shaken frictional", shaken(60, 3), 400, 600},
-          {"three discs, all pairs", testing::lattice_gas(3, 1.0, 0.05, 0.1, 1.0, 11, -9.81), 50, 80}};
+          {"three discs, all pairs", testing::lattice_gas(3, 1.0, 0.05, 0.1, 1.0, 11, -9.81), 50, 80},
+          {"periodic gas", periodic(testing::lattice_gas(64, 1.0, 0.02, 0.04, 1.0, 5)), 400, 600}};
 }
 
 template <class T>

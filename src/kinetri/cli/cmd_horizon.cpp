@@ -130,7 +130,7 @@ void add_horizon(CLI::App& app, int& exit_code) {
     verify::HorizonReport r;
     try {
       r = verify::horizon_run(kinetic::engine_config(scene.value()), spec);
-    } catch (const kinetic::UnsupportedScene& e) {
+    } catch (const std::exception& e) {  // UnsupportedScene, or a scene the shadow cannot follow
       std::cerr << opt->scene << ": " << e.what() << "\n";
       exit_code = kExitBadInput;
       return;

@@ -241,12 +241,10 @@ nlohmann::json pressure_summary(const measure::PressureMeter<T>* meter, const ki
   const double eta = covered / (config.width * config.height);
   const measure::PressureResult r =
       meter->result(Traits::to_double(engine.now()), Traits::to_double(measure::translational_kT(engine)));
-  return {{"method", "collision_virial"},
-          {"boundary", "walls"},
+  nlohmann::json j = {{"method", "collision_virial"},
+          {"boundary", engine.periodic() ? "periodic" : "walls"},
           {"Z", r.z.mean},
           {"Z_error", r.z.error},
-          {"Z_wall", r.z_wall.mean},
-          {"Z_wall_error", r.z_wall.error},
           {"kT", r.kT},
           {"collision_rate_per_disc", r.collision_rate.mean},
           {"collision_rate_error", r.collision_rate.error},
@@ -260,6 +258,12 @@ nlohmann::json pressure_summary(const measure::PressureMeter<T>* meter, const ki
           {"wall_impacts", r.wall_impacts},
           {"packing_fraction", eta},
           {"henderson_Z", measure::henderson_z(eta)}};
+  // The walls' momentum flux: there are none on the torus, where Z is the bulk Z itself.
+  if (!engine.periodic()) {
+    j["Z_wall"] = r.z_wall.mean;
+    j["Z_wall_error"] = r.z_wall.error;
+  }
+  return j;
 }
 
 const char* stop_name(kinetic::StopReason r) {
@@ -663,8 +667,10 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
       std::cout << "  pressure not measured: " << p["not_applicable"].get<std::string>() << "\n";
     else
       std::cout << "  pressure over " << p["measured_time"].get<double>() << " s after " << opt.equilibrate
-                << " s: Z " << num(p["Z"]) << " +- " << num(p["Z_error"]) << " (virial), " << num(p["Z_wall"])
-                << " +- " << num(p["Z_wall_error"]) << " (walls); Henderson " << num(p["henderson_Z"])
+                << " s: Z " << num(p["Z"]) << " +- " << num(p["Z_error"]) << " (virial)"
+                << (p.contains("Z_wall") ? ", " + num(p["Z_wall"]) + " +- " + num(p["Z_wall_error"]) + " (walls)"
+                                         : std::string())
+                << "; Henderson " << num(p["henderson_Z"])
                 << " at packing fraction " << num(p["packing_fraction"]) << "; mean free time "
                 << num(p["mean_free_time"]) << " +- " << num(p["mean_free_time_error"]) << " s\n";
     if (!engine.error().empty()) std::cerr << "kinetri run: " << engine.error() << "\n";

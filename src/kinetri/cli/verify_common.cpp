@@ -22,6 +22,12 @@ CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
   spec.options.command = c.command;
   try {
     const kinetic::EngineConfig config = kinetic::engine_config(s);
+    if (config.periodic_x || config.periodic_y) {
+      out.status = CaseResult::Status::unsupported;
+      out.message = "periodic boundaries: the verifier does not know the torus's periodic images yet "
+                    "(kinetri run checks the invariants on the torus exactly; docs/periodic.md)";
+      return out;
+    }
     const auto r = with_number_type(c.number, [&]<class T>() { return verify::verify_run<T>(config, spec); });
     if (!r) {
       if (c.number == "certified") {

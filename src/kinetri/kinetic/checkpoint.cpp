@@ -213,6 +213,13 @@ std::string CheckpointAccess<T>::save(const Engine<T>& e) {
   }
   for (std::uint32_t v = 0; v < tds.vertex_slots(); ++v) w.u32(tds.edge_of(v));
   w.u32(tds.edge_of(triangulation::kInfinite));
+  // On the torus, each face corner's lattice cell (periodic.hpp; format version 2).
+  w.u8(e.periodic_ ? 1 : 0);
+  w.u64(e.cells_.size());
+  for (const triangulation::Cell& c : e.cells_) {
+    w.u32(static_cast<std::uint32_t>(c.x));
+    w.u32(static_cast<std::uint32_t>(c.y));
+  }
   w.u64(e.pairs_.size());
   // The schedule, event by event in slot order. The heap's layout is not stored: the
   // queue's order is total (time, kind, slot; slots are unique), so its top and every
@@ -311,6 +318,14 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
   for (HalfEdge h = 0; h < half_edges; ++h) tds.link(h, twin[h]);
   for (std::uint32_t v = 0; v < vertex_slots; ++v) tds.set_edge_of(v, vertex_edge[v]);
   tds.set_edge_of(triangulation::kInfinite, inf_edge);
+  const bool periodic = r.u8() != 0;
+  if (periodic != e.periodic_) mismatch("periodic", periodic, e.periodic_);
+  const std::uint64_t cells = r.u64();
+  if (cells != e.cells_.size()) mismatch("torus corner cells", cells, e.cells_.size());
+  for (triangulation::Cell& c : e.cells_) {
+    c.x = static_cast<std::int32_t>(r.u32());
+    c.y = static_cast<std::int32_t>(r.u32());
+  }
   const std::uint64_t pairs = r.u64();
   if (pairs != e.pairs_.size()) mismatch("all-pairs count", pairs, e.pairs_.size());
 

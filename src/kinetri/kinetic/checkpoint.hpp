@@ -42,7 +42,7 @@ void restore_engine_state(Engine<T>& engine, std::string_view state);
 /// The checkpoint file: magic "KTRICKPT", format version, number type, a JSON header
 /// (what the caller needs to resume: the CLI's settings and counters), the engine state,
 /// and an FNV-1a-64 checksum of everything before it.
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the torus corner cells
 
 struct CheckpointContent {
   std::string number;  // NumberTraits<T>::name(), e.g. "double", "mpfr-256"
