@@ -187,7 +187,8 @@ template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
-  const kinetic::EngineConfig config = kinetic::engine_config(s);
+  kinetic::EngineConfig config = kinetic::engine_config(s);
+  config.certified = is_certified_number(opt.number);
   kinetic::Engine<T> engine(config);
   const kinetic::Ledger<T> ledger0 = engine.ledger();
   const double e0 = Traits::to_double(ledger0.total());
@@ -217,7 +218,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(engine.event_hash()));
   nlohmann::json j;
   j["scene"] = opt.scene;
-  j["number"] = Traits::name();
+  j["number"] = config.certified ? opt.number : Traits::name();
   if (opt.seed) j["seed"] = *opt.seed;
   j["discs"] = engine.size();
   j["sim_time"] = Traits::to_double(engine.now());
@@ -251,9 +252,15 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
   const geometry::FilterStats& fs = geometry::filter_stats();
   j["filter"] = {{"power_calls", fs.power_calls}, {"power_exact", fs.power_exact},
                  {"orient_calls", fs.orient_calls}, {"orient_exact", fs.orient_exact}};
+  if (config.certified) {
+    const kinetic::CertifiedStats& cs = engine.certified_stats();
+    j["certified"] = {{"filtered", cs.filtered}, {"exact_slots", cs.exact_slots}, {"close_calls", cs.close_calls},
+                      {"exact_orders", cs.exact_orders}, {"known_ties", cs.known_ties},
+                      {"uncertified_walls", cs.uncertified_walls}};
+  }
   if (!engine.error().empty()) j["error"] = engine.error();
   if (!opt.quiet) {
-    std::cout << "kinetri run " << opt.scene << " (" << Traits::name() << ", " << engine.size() << " discs)\n"
+    std::cout << "kinetri run " << opt.scene << " (" << j["number"].get<std::string>() << ", " << engine.size() << " discs)\n"
               << "  simulated " << j["sim_time"].get<double>() << " s in " << wall << " s wall ("
               << stop_name(stop) << ")\n"
               << "  events " << c.total << ": flip " << c.flip << ", hull " << c.hull << ", disc-disc "

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <iosfwd>
 #include <optional>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "kinetri/geometry/predicates.hpp"
+#include "kinetri/kinetic/certified.hpp"
 #include "kinetri/kinetic/engine_config.hpp"
 #include "kinetri/kinetic/event_queue.hpp"
 #include "kinetri/kinetic/motion.hpp"
@@ -39,6 +41,17 @@ struct Model {
   bool moving_walls = false;      // some wall oscillates along its normal
   bool sliding_walls = false;     // some wall oscillates along itself (felt through friction only)
   double tc = 0;                  // TC model duration when inelastic, else 0
+};
+
+/// How certified mode took its decisions (EngineConfig::certified; docs/certified.md).
+struct CertifiedStats {
+  std::uint64_t filtered = 0;           // holders scheduled by the double filter alone
+  std::uint64_t exact_slots = 0;        // holders the filter could not decide: scheduled exactly
+  std::uint64_t close_calls = 0;        // pops whose enclosure overlapped another event's
+  std::uint64_t exact_orders = 0;       // pairs of events ordered by exact comparison
+  std::uint64_t known_ties = 0;         // pairs equal because they are the same certificate
+  std::uint64_t exact_until = 0;        // events compared exactly with the run's end time
+  std::uint64_t uncertified_walls = 0;  // moving-wall contacts (transcendental; not certified)
 };
 
 /// The energy ledger at one instant: E = kinetic + rotational + potential, and the sums
@@ -78,6 +91,28 @@ class Engine {
   bool has_triangulation() const { return triangulated_; }
   const triangulation::Tds& tds() const { return tds_; }
   const std::string& error() const { return error_; }
+
+  /// Certified mode: true when every decision is the exact one (EngineConfig::certified).
+  bool certified() const { return certified_; }
+  const CertifiedStats& certified_stats() const { return cstats_; }
+  /// Certified mode: the scheduled event of `slot` happens at an exact time in
+  /// [queue().at(slot).time, certified_upper(slot)] (+infinity for a recheck, which is no
+  /// event); it was computed at time certified_origin(slot), after the certificate turns
+  /// valid when certified_just_flipped(slot) (an edge created by a flip then).
+  double certified_upper(std::uint32_t slot) const { return upper_[slot]; }
+  double certified_origin(std::uint32_t slot) const { return origin_[slot]; }
+  bool certified_just_flipped(std::uint32_t slot) const { return just_flipped_[slot] != 0; }
+  /// The schedule (read only), the first wall slot (wall slot of disc i: base + i), the
+  /// discs' motions and the all-pairs list: what an observer needs to recompute every
+  /// scheduled certificate exactly.
+  const EventQueue<T>& queue() const { return queue_; }
+  std::uint32_t wall_slot_base() const { return wall_slot0_; }
+  const Motion<T>& motion(std::uint32_t i) const { return motion_[i]; }
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
+  const Vec2<T>& gravity() const { return g_; }
+  const EngineConfig& config() const { return config_; }
+  /// Observers may ask for the slots every queue change touches (EventQueue::set_log).
+  void set_queue_log(std::vector<std::uint32_t>* log) { queue_.set_log(log); }
 
   /// Kinetic + rotational + potential energy at now.
   T energy() const;
@@ -143,6 +178,12 @@ class Engine {
   /// = rechecks left) up to kRechecks times before it is solved exactly.
   void schedule_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left = kRechecks);
   static constexpr std::uint32_t kRechecks = 3;
+  /// schedule_edge, or its certified counterpart in certified mode (the test sits in the
+  /// callers so that the plain function stays as it was).
+  void schedule(triangulation::HalfEdge h, bool just_flipped) {
+    if (certified_) schedule_edge_certified(h, just_flipped, kRechecks);
+    else schedule_edge(h, just_flipped);
+  }
   void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
   void schedule_wall(std::uint32_t i);
   /// Reschedules every certificate that reads disc i or j (each edge once).
@@ -163,6 +204,37 @@ class Engine {
   LawT law(std::uint32_t i, std::uint32_t j, bool wall);
   static constexpr std::uint32_t kWallRecheck = 4;  // Event::data of a wall search that ran out
   void record(const Event<T>& e, std::uint32_t a, std::uint32_t b);
+  /// Applies event e at now_ (flip, collision or wall impact); false on an inconsistent flip.
+  bool apply_event(const Event<T>& e, std::uint32_t& a, std::uint32_t& b);
+
+  // Certified mode (engine_certified.hpp). Each slot's event time lies in
+  // [Event::time, upper_[slot]]; origin_[slot] is the now_ it was computed at.
+  void schedule_edge_certified(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
+  void schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
+  void schedule_wall_certified(std::uint32_t i);
+  bool step_certified(const T& until, const EventObserver<T>& observer);
+  /// moving(v) and its error bound, from one cache (certified mode).
+  const certified::CertDisc& cmoving(triangulation::VertexId v) const;
+  /// Schedules slot's event at the relative enclosure (lo, hi) of now_ (lo == hi == 0: now).
+  void set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi);
+  /// The exact event of a slot, from its origin (t0 = origin - now_ <= 0), as the plain
+  /// rules define it, in time relative to now_.
+  struct ExactEvent {
+    EventKind kind;
+    std::uint32_t data;
+    polynomial::ExactTime time;
+  };
+  std::optional<ExactEvent> exact_event(std::uint32_t slot, bool just_flipped) const;
+  /// Schedules slot from its exact event (the filter could not decide).
+  void schedule_exact(std::uint32_t slot, bool just_flipped);
+  /// The certificate's discs and kind of an edge slot (hull: orient(d0, d1, d2); flip:
+  /// -power(d0, d1, d2, d3)).
+  EventKind edge_certificate(triangulation::HalfEdge slot, triangulation::VertexId d[4]) const;
+  /// Sign of F(x) - F(y) for the scheduled events of slots x and y, exactly.
+  int exact_order(std::uint32_t x, std::uint32_t y);
+  /// The exact time (relative to now_) of slot's scheduled event, cached for this step;
+  /// nullptr (with error_ set) if the exact event is not the scheduled one.
+  polynomial::ExactTime* exact_time(std::uint32_t slot);
 
   EngineConfig config_;
   Model model_;
@@ -198,6 +270,31 @@ class Engine {
   mutable std::vector<std::uint64_t> cache_stamp_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
+  // Certified mode
+  bool certified_ = false;
+  std::vector<double> upper_, origin_;
+  // 1 when slot's flip event came from the filter's first_failure: the certificate is then
+  // proven positive from its origin to the event's lower end, so after the flip the new
+  // diagonal's certificate (the old one negated) is exactly negative at the flip time.
+  std::vector<std::uint8_t> proven_;
+  std::vector<std::uint8_t> just_flipped_;  // slot's certificate is sought after turning valid
+  bool diagonal_negative_ = false;  // set while such a flip is applied
+  triangulation::VertexId popped_[4] = {0, 0, 0, 0};  // that flip's certificate discs
+  int popped_size_ = 0;
+  CertifiedStats cstats_;
+  mutable std::vector<certified::CertDisc> ccache_;
+  mutable std::vector<std::uint64_t> ccache_stamp_;
+  std::vector<std::uint32_t> candidates_, scratch_;
+  struct CachedExact {
+    std::uint32_t slot;
+    std::optional<ExactEvent> event;
+  };
+  std::deque<CachedExact> exact_cache_;  // per step (a deque: references stay valid as it grows)
+  struct MovingWallHit {
+    double time;         // absolute; +infinity when none
+    std::uint32_t wall;
+  };
+  std::vector<MovingWallHit> moving_wall_;  // per disc: its moving-wall contact (not certified)
 };
 
 extern template class Engine<double>;

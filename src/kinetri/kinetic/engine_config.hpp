@@ -55,6 +55,11 @@ struct EngineConfig {
   /// Collision detection: the kinetic triangulation, or every pair of discs (O(n^2) per
   /// event; the reference that tests compare the triangulation against).
   enum class Detection { triangulation, all_pairs } detection = Detection::triangulation;
+  /// Certified mode (`--number certified`, double only): every decision the engine takes
+  /// (event order, whether and when a certificate fails, signs at now) is the exact one for
+  /// the state it holds; the double filter decides when it can prove its answer, exact
+  /// rational arithmetic decides the rest (docs/certified.md).
+  bool certified = false;
   std::vector<DiscInit> discs;
 };
 

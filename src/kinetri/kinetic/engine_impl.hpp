@@ -8,6 +8,7 @@
 #include <cstring>
 #include <ostream>
 #include <limits>
+#include <type_traits>
 #include <unordered_set>
 
 #include <boost/math/constants/constants.hpp>
@@ -43,6 +44,9 @@ template <class T>
 Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   if (!(config.restitution >= 0 && config.restitution <= 1))
     throw UnsupportedScene("restitution must be in [0, 1]");
+  certified_ = config.certified;
+  if (certified_ && !std::is_same_v<T, double>)
+    throw UnsupportedScene("certified mode runs on double arithmetic (--number certified), not on " + Traits::name());
   // The impact laws, and from them the model: only what the scene requires.
   materials_ = std::max<std::uint32_t>(1, config.materials);
   if (config.laws.empty()) {
@@ -147,6 +151,15 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   cache_stamp_.assign(n, 0);
   stamp_ = 1;
   queue_.resize(edge_slots + n);
+  if (certified_) {
+    upper_.assign(edge_slots + n, std::numeric_limits<double>::infinity());
+    origin_.assign(edge_slots + n, 0.0);
+    proven_.assign(edge_slots + n, 0);
+    just_flipped_.assign(edge_slots + n, 0);
+    ccache_.resize(n);
+    ccache_stamp_.assign(n, 0);
+    moving_wall_.assign(n, {std::numeric_limits<double>::infinity(), 0});
+  }
   build_schedule();
 }
 
@@ -164,7 +177,7 @@ typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
 template <class T>
 void Engine<T>::build_schedule() {
   if (triangulated_) {
-    tds_.for_each_edge([&](HalfEdge h) { schedule_edge(h, false); });
+    tds_.for_each_edge([&](HalfEdge h) { schedule(h, false); });
   } else {
     for (std::uint32_t s = 0; s < pairs_.size(); ++s) schedule_pair(s, pairs_[s].first, pairs_[s].second);
   }
@@ -173,6 +186,7 @@ void Engine<T>::build_schedule() {
 
 template <class T>
 void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j) {
+  if (certified_) return schedule_pair_certified(slot, i, j);
   const Moving a = moving(i), b = moving(j);
   const std::optional<T> tc = contact_time(a.p, a.v, a.r, b.p, b.v, b.r);
   if (tc) queue_.set({now_ + *tc, EventKind::disc_disc, slot, 0});
@@ -248,6 +262,7 @@ Vec2<T> Engine<T>::wall_velocity(std::uint32_t k, const T& t) const {
 
 template <class T>
 void Engine<T>::schedule_wall(std::uint32_t i) {
+  if (certified_) return schedule_wall_certified(i);
   const Moving d = moving(i);
   // Gap to each wall's rest line as a quadratic in the time since now, c0 + c1 t + c2 t^2;
   // the wall's displacement along +x / +y closes the left and bottom gaps and opens the
@@ -306,7 +321,11 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
     if (j != i) collect_edges(j);
     std::sort(touched_.begin(), touched_.end());  // each edge once, in a fixed order
     touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
-    for (HalfEdge h : touched_) schedule_edge(h, false);
+    if (certified_) {
+      for (HalfEdge h : touched_) schedule_edge_certified(h, false, kRechecks);
+    } else {
+      for (HalfEdge h : touched_) schedule_edge(h, false);
+    }
   } else {
     for (std::uint32_t s = 0; s < pairs_.size(); ++s)
       if (pairs_[s].first == i || pairs_[s].second == i || pairs_[s].first == j || pairs_[s].second == j)
@@ -361,11 +380,11 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   }
   const HalfEdge diagonal = tds_.flip(h);
   // The new diagonal's certificate is the old one negated: it just became valid.
-  schedule_edge(diagonal, true);
-  schedule_edge(h, false);
-  schedule_edge(g, false);
-  schedule_edge(around[0], false);
-  schedule_edge(around[2], false);
+  schedule(diagonal, true);
+  schedule(h, false);
+  schedule(g, false);
+  schedule(around[0], false);
+  schedule(around[2], false);
   return true;
 }
 
@@ -464,6 +483,7 @@ void Engine<T>::record(const Event<T>& e, std::uint32_t a, std::uint32_t b) {
 
 template <class T>
 bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
+  if (certified_) return step_certified(until, observer);
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
   while (!queue_.empty() && !(until < queue_.top().time) &&
@@ -488,6 +508,14 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   now_ = e.time;
   ++stamp_;
   std::uint32_t a = 0, b = 0;
+  if (!apply_event(e, a, b)) return false;
+  record(e, a, b);
+  if (observer) observer(*this, e);
+  return true;
+}
+
+template <class T>
+bool Engine<T>::apply_event(const Event<T>& e, std::uint32_t& a, std::uint32_t& b) {
   switch (e.kind) {
     case EventKind::flip:
     case EventKind::hull: {
@@ -519,8 +547,6 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       reschedule_discs(a, a);
       break;
   }
-  record(e, a, b);
-  if (observer) observer(*this, e);
   return true;
 }
 
@@ -676,3 +702,5 @@ double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
 }
 
 }  // namespace kinetri::kinetic
+
+#include "kinetri/kinetic/engine_certified.hpp"

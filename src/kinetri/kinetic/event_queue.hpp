@@ -45,6 +45,10 @@ class EventQueue {
   bool contains(std::uint32_t slot) const { return pos_[slot] != kAbsent; }
   const Event<T>& at(std::uint32_t slot) const { return heap_[pos_[slot]]; }
 
+  /// The heap itself (read only): heap()[0] is the top, and an event's children
+  /// (2i + 1, 2i + 2) are never earlier than it.
+  const std::vector<Event<T>>& heap() const { return heap_; }
+
   /// Observers (the verifier) may ask for the slots every set and erase touches.
   void set_log(std::vector<std::uint32_t>* log) { log_ = log; }
 

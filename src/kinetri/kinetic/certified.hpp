@@ -1,0 +1,103 @@
+// Certified mode's view of the engine's certificates (docs/certified.md): each
+// certificate the double engine computes, with a forward error bound per coefficient
+// against the exact certificate of the state the engine holds (positions, velocities and
+// reference times are doubles; discs move exactly on those trajectories), and the same
+// certificates built exactly over GMP rationals for the fallback. Double only.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+
+#include "kinetri/kinetic/motion.hpp"
+#include "kinetri/number/number_traits.hpp"
+#include "kinetri/polynomial/certified_roots.hpp"
+#include "kinetri/polynomial/certificates.hpp"
+#include "kinetri/polynomial/sturm.hpp"
+
+namespace kinetri::kinetic::certified {
+
+using polynomial::certified::Ball;
+using polynomial::certified::Failure;
+using polynomial::certified::Outcome;
+
+/// Bounds on how far a disc's computed state at now (Motion::position_at / velocity_at
+/// in double) is from its exact state: |p~ - p| <= dp per coordinate, |v~_x - v_x| <= dvx,
+/// |v~_y - v_y| <= dvy. Zero where the computation is exact (no time elapsed since the
+/// reference; no gravity along an axis).
+struct DiscError {
+  double dp = 0, dvx = 0, dvy = 0;
+};
+
+DiscError disc_error(const Motion<double>& m, double t, const Vec2<double>& g);
+
+/// A disc's computed state at now and its error bound.
+struct CertDisc {
+  MovingDisc<double> m;
+  DiscError e;
+};
+
+/// Motion::position_at / velocity_at at t (the same operations) and disc_error, at once.
+inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec2<double>& g) {
+  constexpr double u = polynomial::certified::kUnit, up = polynomial::certified::kUp;
+  const double dt = t - m.t_ref;
+  const double half = dt * dt / 2;
+  const double ax = m.vx * dt, ay = m.vy * dt, gx = g.x * half, gy = g.y * half;
+  CertDisc c{{{m.x + ax + gx, m.y + ay + gy}, {m.vx + g.x * dt, m.vy + g.y * dt}, r}, {}};
+  if (dt != 0) {
+    // As disc_error.
+    c.e.dp = up * 7 * u * std::max(std::fabs(m.x) + std::fabs(ax) + std::fabs(gx), std::fabs(m.y) + std::fabs(ay) + std::fabs(gy));
+    c.e.dvx = g.x == 0 ? 0 : up * 4 * u * (std::fabs(m.vx) + std::fabs(g.x * dt));
+    c.e.dvy = g.y == 0 ? 0 : up * 4 * u * (std::fabs(m.vy) + std::fabs(g.y * dt));
+  }
+  return c;
+}
+
+/// The next double below / above x (x finite; toward -inf / +inf), without a libm call.
+inline double next_down(double x) {
+  if (x == 0) return -0x1p-1074;
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0 ? bits - 1 : bits + 1);
+}
+inline double next_up(double x) {
+  if (x == 0) return 0x1p-1074;
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0 ? bits + 1 : bits - 1);
+}
+
+/// The engine's flip certificate of an interior edge, -power_polynomial(p, q, r, s) (valid
+/// while positive), computed exactly as the plain engine does, with error bounds.
+Ball power_ball(const CertDisc& p, const CertDisc& q, const CertDisc& r, const CertDisc& s);
+/// orient_polynomial(a, b, c) with error bounds (the hull certificates).
+Ball orient_ball(const CertDisc& a, const CertDisc& b, const CertDisc& c);
+
+/// polynomial::collision_time of discs a and b decided for the exact state: none
+/// (receding or missing), a root in (lo, hi), "now" (lo == hi == 0: approaching and in
+/// contact or overlapping), or uncertain.
+Failure contact(const CertDisc& a, const CertDisc& b);
+
+/// kinetic::wall_contact_time of a disc and a static wall (0 left, 1 right, 2 bottom,
+/// 3 top) at rest on its line, decided for the exact state.
+Failure static_wall(const CertDisc& d, std::uint32_t wall, double width, double height, const Vec2<double>& g);
+
+/// A time tau >= 0 with the exact certificate > 0 on [0, tau] (kinetic::no_root_before
+/// applied to a lower bound of the exact polynomial); 0 when p(0) > 0 is not certain.
+double no_root_before(const Ball& p);
+
+/// The exact state at time t of a disc on its exact trajectory (rationals).
+polynomial::MovingDisc<number::Rational> exact_moving(const Motion<double>& m, double r, const number::Rational& t,
+                                                      const number::Rational& gx, const number::Rational& gy);
+
+/// The exact counterparts (times relative to the state's time, from t0 <= 0: the
+/// semantics are those of the double functions started at t0).
+std::optional<polynomial::ExactTime> exact_contact(const polynomial::MovingDisc<number::Rational>& a,
+                                                   const polynomial::MovingDisc<number::Rational>& b,
+                                                   const number::Rational& t0);
+std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingDisc<number::Rational>& d,
+                                                       std::uint32_t wall, double width, double height,
+                                                       const number::Rational& gx, const number::Rational& gy,
+                                                       const number::Rational& t0);
+
+}  // namespace kinetri::kinetic::certified

@@ -1,0 +1,531 @@
+// Engine<T>'s certified mode (EngineConfig::certified; T = double, refused otherwise):
+// the scheduling and event selection of the plain engine with every decision taken
+// exactly for the state the engine holds. Included at the end of engine_impl.hpp. The
+// design and its proofs: docs/certified.md. In short:
+//  * every scheduled event carries an enclosure [Event::time, upper_[slot]] of its exact
+//    time; the heap orders by the lower end, and a lower end is never later than the exact
+//    time of any event, so advancing the clock to the top's lower end skips nothing;
+//  * a pop compares the top with every event whose lower end is <= the top's upper end,
+//    exactly when their enclosures overlap (Sturm sequences over rationals);
+//  * a certificate the double filter cannot decide (a sign within its error bound, roots
+//    it cannot separate, a touch) is scheduled from exact arithmetic instead.
+#pragma once
+
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
+
+namespace kinetri::kinetic {
+
+template <class T>
+const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
+  if constexpr (std::is_same_v<T, double>) {
+    if (ccache_stamp_[v] != stamp_) {
+      ccache_[v] = certified::cert_disc(motion_[v], r_[v], now_, g_);
+      ccache_stamp_[v] = stamp_;
+    }
+    return ccache_[v];
+  } else {
+    (void)v;
+    throw std::logic_error("certified mode runs on double only");
+  }
+}
+
+namespace detail {
+/// Whether b is an odd permutation of a (n distinct ids; false if not a permutation).
+inline bool odd_permutation(const triangulation::VertexId* a, const triangulation::VertexId* b, int n) {
+  int pos[4];
+  for (int i = 0; i < n; ++i) {
+    pos[i] = -1;
+    for (int j = 0; j < n; ++j)
+      if (b[i] == a[j]) pos[i] = j;
+    if (pos[i] < 0) return false;
+  }
+  int inversions = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) inversions += pos[i] > pos[j];
+  return inversions % 2 == 1;
+}
+}  // namespace detail
+
+template <class T>
+void Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
+  if constexpr (std::is_same_v<T, double>) {
+    // now + lo rounded, then one double down (below the exact sum) and not before now.
+    const double t_lo = lo == 0 ? now_ : std::max(now_, certified::next_down(now_ + lo));
+    const double t_hi = hi == 0 ? now_ : certified::next_up(now_ + hi);
+    queue_.set({t_lo, kind, slot, data});
+    upper_[slot] = t_hi;
+    origin_[slot] = now_;
+  } else {
+    (void)slot, (void)kind, (void)data, (void)lo, (void)hi;
+  }
+}
+
+template <class T>
+EventKind Engine<T>::edge_certificate(HalfEdge slot, VertexId d[4]) const {
+  const HalfEdge tw = tds_.twin(slot);
+  const VertexId u = tds_.origin(slot), w = tds_.target(slot);
+  const VertexId a = tds_.apex(slot), b = tds_.apex(tw);
+  if (u == kInfinite || w == kInfinite) {
+    // schedule_edge's spoke: orient(p, x, q).
+    d[0] = u == kInfinite ? a : b;
+    d[1] = u == kInfinite ? w : u;
+    d[2] = u == kInfinite ? b : a;
+    d[3] = kInfinite;
+    return EventKind::hull;
+  }
+  if (a == kInfinite || b == kInfinite) {
+    d[0] = b == kInfinite ? u : w;
+    d[1] = b == kInfinite ? w : u;
+    d[2] = b == kInfinite ? a : b;
+    d[3] = kInfinite;
+    return EventKind::hull;
+  }
+  d[0] = u;
+  d[1] = w;
+  d[2] = a;
+  d[3] = b;
+  return EventKind::flip;
+}
+
+template <class T>
+void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
+  if constexpr (std::is_same_v<T, double>) {
+    using certified::Failure;
+    using certified::Outcome;
+    namespace pc = polynomial::certified;
+    const double inf = std::numeric_limits<double>::infinity();
+    const HalfEdge slot = edge_slot(h);
+    queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
+    VertexId d[4];
+    const EventKind kind = edge_certificate(slot, d);
+    origin_[slot] = now_;
+    just_flipped_[slot] = just_flipped;
+    proven_[slot] = 0;
+    // The new diagonal of a flip whose certificate was proven positive up to now: its own
+    // certificate (the old one negated) is negative now, exactly.
+    const int size = kind == EventKind::flip ? 4 : 3;
+    const bool negative_now = just_flipped && diagonal_negative_ && size == popped_size_ &&
+                              detail::odd_permutation(popped_, d, size);
+    bool proven = false;
+    // first_failure_time's rules, on the certified answers.
+    const auto failure_of = [&](const certified::Ball& c) -> Failure {
+      const Sign s0 = negative_now ? Sign::negative : pc::sign_at(c, 0.0);
+      if (s0 == Sign::positive) {
+        proven = true;
+        return pc::first_failure(c);
+      }
+      if (s0 == Sign::negative)
+        return just_flipped ? pc::failure_after_turning_valid(c, negative_now) : Failure{Outcome::root, 0, 0};
+      return Failure{};
+    };
+    const certified::CertDisc& c0 = cmoving(d[0]);
+    const certified::CertDisc& c1 = cmoving(d[1]);
+    const certified::CertDisc& c2 = cmoving(d[2]);
+    // A finite edge's discs are d[0], d[1] (in some order; the contact is symmetric).
+    Failure contact{Outcome::none};
+    if (tds_.origin(slot) != kInfinite && tds_.target(slot) != kInfinite) contact = certified::contact(c0, c1);
+    const certified::Ball c = kind == EventKind::hull ? certified::orient_ball(c0, c1, c2)
+                                                      : certified::power_ball(c0, c1, c2, cmoving(d[3]));
+    Failure cert;
+    double recheck = -1;  // >= 0: the certificate certainly has no failure on [0, recheck]
+    if (kind == EventKind::flip && rechecks_left > 0) {
+      // A tentative bound instead of a solve (most flip certificates are replaced before
+      // they fail). Unlike the plain engine, also for a just-flipped certificate: once it
+      // has turned positive (within rounding of now) it is an ordinary one.
+      const Sign s0 = !just_flipped ? Sign::positive : negative_now ? Sign::negative : pc::sign_at(c, 0.0);
+      double bound = 0;
+      if (s0 == Sign::positive) {
+        bound = certified::no_root_before(c);
+      } else if (s0 == Sign::negative) {
+        double turned = 0;
+        bound = pc::positive_after_turn_until(c, negative_now, turned);
+        // The recheck must come after the turn: then the certificate is valid there.
+        if (bound > 0 && !(certified::next_down(now_ + bound) > certified::next_up(now_ + turned))) bound = 0;
+      }
+      if (bound > 0) recheck = bound;
+    }
+    if (recheck >= 0) {
+      if (contact.outcome == Outcome::uncertain) return schedule_exact(slot, just_flipped);
+      if (contact.outcome == Outcome::root && contact.hi <= recheck) {
+        ++cstats_.filtered;
+        return set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi);
+      }
+      if (contact.outcome == Outcome::root && contact.lo < recheck) {
+        recheck = -1;  // the contact may come before or after the bound: solve the certificate now
+      } else if (recheck == inf) {
+        cert = Failure{Outcome::none};  // no coefficient can be negative: it never fails
+      } else {
+        ++cstats_.filtered;
+        // A recheck (not an event), no later than now + recheck.
+        queue_.set({std::max(now_, certified::next_down(now_ + recheck)), EventKind::flip, slot, rechecks_left});
+        upper_[slot] = inf;
+        return;
+      }
+    }
+    if (recheck < 0) cert = failure_of(c);
+    if (cert.outcome == Outcome::uncertain || contact.outcome == Outcome::uncertain)
+      return schedule_exact(slot, just_flipped);
+    const bool has_contact = contact.outcome == Outcome::root, has_cert = cert.outcome == Outcome::root;
+    // The plain rule: the contact when it is strictly earlier, else the certificate.
+    if (!has_contact && !has_cert) {
+      ++cstats_.filtered;
+      queue_.erase(slot);
+    } else if (has_contact && (!has_cert || contact.hi < cert.lo)) {
+      ++cstats_.filtered;
+      set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi);
+    } else if (has_cert && (!has_contact || cert.hi <= contact.lo)) {
+      ++cstats_.filtered;
+      set_relative(slot, kind, 0, cert.lo, cert.hi);
+      // first_failure proved the certificate positive on [0, lo] (the flip at lo then
+      // leaves the new diagonal's certificate negative).
+      proven_[slot] = proven && cert.lo > 0;
+    } else {
+      schedule_exact(slot, just_flipped);
+    }
+  } else {
+    (void)h, (void)just_flipped, (void)rechecks_left;
+  }
+}
+
+template <class T>
+void Engine<T>::schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std::uint32_t j) {
+  if constexpr (std::is_same_v<T, double>) {
+    origin_[slot] = now_;
+    const certified::Failure f = certified::contact(cmoving(i), cmoving(j));
+    if (f.outcome == certified::Outcome::uncertain) return schedule_exact(slot, false);
+    ++cstats_.filtered;
+    if (f.outcome == certified::Outcome::none) queue_.erase(slot);
+    else set_relative(slot, EventKind::disc_disc, 0, f.lo, f.hi);
+  } else {
+    (void)slot, (void)i, (void)j;
+  }
+}
+
+template <class T>
+void Engine<T>::schedule_wall_certified(std::uint32_t i) {
+  if constexpr (std::is_same_v<T, double>) {
+    using certified::Failure;
+    using certified::Outcome;
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::uint32_t slot = wall_slot(i);
+    origin_[slot] = now_;
+    const certified::CertDisc& cd = cmoving(i);
+    const Moving& d = cd.m;
+    // Static walls: certified. Moving walls: the plain search (a transcendental root, not
+    // certified; counted), kept as a point so that the exact path can include it.
+    Failure best{Outcome::none};
+    std::uint32_t best_wall = 0;
+    bool uncertain = false;
+    double moving_t = inf, recheck = inf;
+    std::uint32_t moving_k = 0;
+    const double half = 0.5;
+    const double gaps[4][3] = {{d.p.x - d.r, d.v.x, g_.x * half},
+                               {width_ - d.r - d.p.x, -d.v.x, -g_.x * half},
+                               {d.p.y - d.r, d.v.y, g_.y * half},
+                               {height_ - d.r - d.p.y, -d.v.y, -g_.y * half}};
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      if (amp_[k] == 0) {
+        const Failure f = certified::static_wall(cd, k, config_.width, config_.height, g_);
+        if (f.outcome == Outcome::uncertain) uncertain = true;
+        if (f.outcome != Outcome::root) continue;
+        // In wall order, a later wall replaces the best only when strictly earlier.
+        if (best.outcome == Outcome::none || f.hi < best.lo) {
+          best = f;
+          best_wall = k;
+        } else if (!(best.hi <= f.lo)) {
+          uncertain = true;
+        }
+        continue;
+      }
+      const double toward = k % 2 == 0 ? 1.0 : -1.0;
+      std::optional<double> t;
+      if (omega_[k] == 0) {
+        t = wall_contact_time(gaps[k][0] - toward * wall_offset(k, now_), gaps[k][1], gaps[k][2]);
+      } else {
+        const double theta = omega_[k] * now_ + phase_[k];
+        const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
+                                         omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
+        const physics::WallSearch<double> found = physics::first_wall_contact(g, wall_horizon_);
+        t = found.contact;
+        if (!t && found.searched_to < recheck) recheck = found.searched_to;
+      }
+      if (t && *t < moving_t) {
+        moving_t = *t;
+        moving_k = k;
+      }
+    }
+    moving_wall_[i] = {moving_t < inf ? now_ + moving_t : inf, moving_k};
+    if (moving_t < inf) {
+      ++cstats_.uncertified_walls;
+      // The moving wall's contact, a point, against the static walls' best.
+      if (best.outcome == Outcome::none || moving_t < best.lo) {
+        best = Failure{Outcome::root, moving_t, moving_t};
+        best_wall = moving_k;
+      } else if (!(best.hi < moving_t)) {
+        uncertain = true;
+      }
+    }
+    if (uncertain) return schedule_exact(slot, false);
+    ++cstats_.filtered;
+    if (recheck < inf && (best.outcome == Outcome::none || recheck <= best.hi)) {
+      // The search ran out first (or within the best's enclosure): search on from there,
+      // or from the best's lower end, whichever comes first.
+      const double at = best.outcome == Outcome::none ? recheck : std::min(recheck, best.lo);
+      queue_.set({std::max(now_, certified::next_down(now_ + at)), EventKind::disc_wall, slot, kWallRecheck});
+      upper_[slot] = inf;
+    } else if (best.outcome == Outcome::root) {
+      if (best.lo == best.hi && best.lo > 0) {
+        // A moving-wall point: scheduled as the plain engine would.
+        queue_.set({now_ + best.lo, EventKind::disc_wall, slot, best_wall});
+        upper_[slot] = now_ + best.lo;
+      } else {
+        set_relative(slot, EventKind::disc_wall, best_wall, best.lo, best.hi);
+      }
+    } else {
+      queue_.erase(slot);
+    }
+  } else {
+    (void)i;
+  }
+}
+
+template <class T>
+std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event(std::uint32_t slot, bool just_flipped) const {
+  if constexpr (std::is_same_v<T, double>) {
+    using number::Rational;
+    using polynomial::ExactTime;
+    const Rational now(now_), gx(g_.x), gy(g_.y);
+    const Rational t0 = Rational(origin_[slot]) - now;
+    const auto X = [&](VertexId v) { return certified::exact_moving(motion_[v], r_[v], now, gx, gy); };
+    if (slot >= wall_slot0_) {
+      const std::uint32_t i = slot - wall_slot0_;
+      const polynomial::MovingDisc<Rational> d = X(i);
+      std::optional<ExactEvent> best;
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        std::optional<ExactTime> t;
+        if (amp_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, t0);
+        else if (moving_wall_[i].wall == k && moving_wall_[i].time < std::numeric_limits<double>::infinity())
+          t = ExactTime::point(Rational(moving_wall_[i].time) - now);
+        if (t && (!best || polynomial::compare(*t, best->time) < 0)) best = ExactEvent{EventKind::disc_wall, k, *t};
+      }
+      return best;
+    }
+    if (!triangulated_) {
+      std::optional<ExactTime> t = certified::exact_contact(X(pairs_[slot].first), X(pairs_[slot].second), t0);
+      if (!t) return std::nullopt;
+      return ExactEvent{EventKind::disc_disc, 0, *t};
+    }
+    VertexId v[4];
+    const EventKind kind = edge_certificate(slot, v);
+    polynomial::RationalPolynomial c;
+    if (kind == EventKind::hull) {
+      c = polynomial::orient_polynomial(X(v[0]), X(v[1]), X(v[2]));
+    } else {
+      c = -polynomial::power_polynomial(X(v[0]), X(v[1]), X(v[2]), X(v[3]));
+    }
+    std::optional<ExactTime> fail = polynomial::exact_failure(c, t0, just_flipped);
+    const VertexId u = tds_.origin(slot), w = tds_.target(slot);
+    std::optional<ExactTime> touch;
+    if (u != kInfinite && w != kInfinite) touch = certified::exact_contact(X(u), X(w), t0);
+    if (touch && (!fail || polynomial::compare(*touch, *fail) < 0)) return ExactEvent{EventKind::disc_disc, 0, *touch};
+    if (fail) return ExactEvent{kind, 0, *fail};
+    return std::nullopt;
+  } else {
+    (void)slot, (void)just_flipped;
+    return std::nullopt;
+  }
+}
+
+template <class T>
+void Engine<T>::schedule_exact(std::uint32_t slot, bool just_flipped) {
+  if constexpr (std::is_same_v<T, double>) {
+    using number::Rational;
+    ++cstats_.exact_slots;
+    origin_[slot] = now_;
+    just_flipped_[slot] = just_flipped;
+    std::optional<ExactEvent> ev = exact_event(slot, just_flipped);
+    if (!ev) {
+      queue_.erase(slot);
+      return;
+    }
+    const Rational now(now_);
+    if (!ev->time.is_point) {
+      // Tight: about a quarter of an ulp of the absolute time.
+      const double approx = std::fabs(polynomial::round_down(now + ev->time.lo));
+      const double ulp = std::nextafter(approx, std::numeric_limits<double>::infinity()) - approx;
+      polynomial::refine(ev->time, Rational(ulp) / 4);
+    }
+    const auto [lo, hi] = polynomial::enclose(ev->time, now);
+    queue_.set({std::max(lo, now_), ev->kind, slot, ev->data});
+    upper_[slot] = hi;
+  } else {
+    (void)slot, (void)just_flipped;
+  }
+}
+
+template <class T>
+polynomial::ExactTime* Engine<T>::exact_time(std::uint32_t slot) {
+  for (CachedExact& c : exact_cache_)
+    if (c.slot == slot) return c.event ? &c.event->time : nullptr;
+  const Event<T>& e = queue_.at(slot);
+  exact_cache_.push_back({slot, exact_event(slot, just_flipped_[slot] != 0)});
+  CachedExact& c = exact_cache_.back();
+  if (!c.event || c.event->kind != e.kind || (e.kind == EventKind::disc_wall && c.event->data != e.data)) {
+    // The filter's answer contradicts the exact one: a bug in the filter; say so and stop.
+    error_ = "certified mode: slot " + std::to_string(slot) + " was scheduled as " + to_string(e.kind) +
+             " at t = " + std::to_string(Traits::to_double(e.time)) + " but its exact event differs";
+    c.event.reset();
+    return nullptr;
+  }
+  return &c.event->time;
+}
+
+template <class T>
+int Engine<T>::exact_order(std::uint32_t x, std::uint32_t y) {
+  if constexpr (std::is_same_v<T, double>) {
+    const Event<T>& ex = queue_.at(x);
+    const Event<T>& ey = queue_.at(y);
+    // Two point enclosures are exact times already.
+    if (ex.time == upper_[x] && ey.time == upper_[y]) return ex.time < ey.time ? -1 : (ey.time < ex.time ? 1 : 0);
+    // The same orientation certificate on two holders (an ear's hull edge and the spoke of
+    // its middle vertex): equal polynomials, equal times.
+    if (triangulated_ && x < wall_slot0_ && y < wall_slot0_ && ex.kind == EventKind::hull &&
+        ey.kind == EventKind::hull && !just_flipped_[x] && !just_flipped_[y] &&
+        origin_[x] == origin_[y]) {
+      VertexId a[4], b[4];
+      edge_certificate(x, a);
+      edge_certificate(y, b);
+      for (int r = 0; r < 3; ++r)
+        if (a[0] == b[r] && a[1] == b[(r + 1) % 3] && a[2] == b[(r + 2) % 3]) {
+          ++cstats_.known_ties;
+          return 0;
+        }
+    }
+    polynomial::ExactTime* tx = exact_time(x);
+    polynomial::ExactTime* ty = exact_time(y);
+    if (!tx || !ty) return 0;
+    ++cstats_.exact_orders;
+    return polynomial::compare(*tx, *ty);
+  } else {
+    (void)x, (void)y;
+    return 0;
+  }
+}
+
+template <class T>
+bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer) {
+  if constexpr (std::is_same_v<T, double>) {
+    exact_cache_.clear();
+    for (;;) {
+      if (!error_.empty() || queue_.empty()) return false;
+      const Event<T> top = queue_.top();
+      // Every event's exact time is >= every lower end, so nothing happens before top.time.
+      if (until < top.time) return false;
+      const bool flip_recheck = top.kind == EventKind::flip && top.data != 0;
+      const bool wall_recheck = top.kind == EventKind::disc_wall && top.data == kWallRecheck;
+      if (flip_recheck || wall_recheck) {
+        // No event: the certificate's bound ran out; solve it from there.
+        now_ = std::max(now_, top.time);
+        ++stamp_;
+        ++rechecks_;
+        exact_cache_.clear();
+        if (flip_recheck) schedule_edge_certified(top.slot, false, top.data - 1);
+        else schedule_wall(top.slot - wall_slot0_);
+        continue;
+      }
+      // Events that may come before top: those whose lower end is <= top's upper end.
+      candidates_.clear();
+      {
+        // Depth-first over the heap: a node later than the bound has no earlier descendant.
+        const std::vector<Event<T>>& heap = queue_.heap();
+        const double bound = upper_[top.slot];
+        scratch_.assign(1, 0);
+        while (!scratch_.empty()) {
+          const std::uint32_t i = scratch_.back();
+          scratch_.pop_back();
+          if (bound < heap[i].time) continue;
+          if (heap[i].slot != top.slot) candidates_.push_back(heap[i].slot);
+          if (2 * i + 1 < heap.size()) scratch_.push_back(2 * i + 1);
+          if (2 * i + 2 < heap.size()) scratch_.push_back(2 * i + 2);
+        }
+      }
+      std::uint32_t chosen = top.slot;
+      if (!candidates_.empty()) {
+        ++cstats_.close_calls;
+        bool restart = false;
+        for (const std::uint32_t c : candidates_) {
+          const Event<T>& ce = queue_.at(c);
+          if (ce.kind == EventKind::flip && ce.data != 0) {
+            // A tentative bound inside top's enclosure: solve that certificate now (from
+            // now_, before every event) and look again.
+            exact_cache_.clear();
+            schedule_edge_certified(c, false, 0);
+            restart = true;
+            break;
+          }
+        }
+        if (restart) continue;
+        for (const std::uint32_t c : candidates_) {
+          const Event<T>& ce = queue_.at(c);
+          if (ce.kind == EventKind::disc_wall && ce.data == kWallRecheck) {
+            // A moving-wall search that ran out at ce.time: first if no later than top.
+            polynomial::ExactTime* tt = exact_time(top.slot);
+            if (!tt) return false;
+            if (polynomial::compare(*tt, number::Rational(ce.time) - number::Rational(now_)) >= 0) {
+              now_ = std::max(now_, ce.time);
+              ++stamp_;
+              ++rechecks_;
+              exact_cache_.clear();
+              schedule_wall(c - wall_slot0_);
+              restart = true;
+              break;
+            }
+            continue;
+          }
+          const Event<T>& be = queue_.at(chosen);
+          if (upper_[chosen] < ce.time) continue;  // chosen certainly first
+          if (upper_[c] < be.time) {                // c certainly first
+            chosen = c;
+            continue;
+          }
+          const int o = exact_order(chosen, c);
+          if (!error_.empty()) return false;
+          if (o > 0 || (o == 0 && (ce.kind < be.kind || (ce.kind == be.kind && ce.slot < be.slot)))) chosen = c;
+        }
+        if (restart) continue;
+      }
+      const Event<T> e = queue_.at(chosen);
+      if (until < upper_[chosen]) {
+        // Does it happen by `until`? Exactly.
+        ++cstats_.exact_until;
+        polynomial::ExactTime* t = exact_time(chosen);
+        if (!t) return false;
+        if (polynomial::compare(*t, number::Rational(until) - number::Rational(now_)) > 0) return false;
+      }
+      same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
+      if (same_time_events_ > 1000 + 100 * motion_.size()) {
+        error_ = "event cycle: more than " + std::to_string(same_time_events_) +
+                 " events at the same time t = " + std::to_string(now_) + " (certified mode)";
+        return false;
+      }
+      now_ = std::max(now_, e.time);
+      ++stamp_;
+      std::uint32_t a = 0, b = 0;
+      diagonal_negative_ = (e.kind == EventKind::flip || e.kind == EventKind::hull) && proven_[e.slot];
+      if (diagonal_negative_) popped_size_ = edge_certificate(e.slot, popped_) == EventKind::flip ? 4 : 3;
+      const bool applied = apply_event(e, a, b);
+      diagonal_negative_ = false;
+      if (!applied) return false;
+      record(e, a, b);
+      if (observer) observer(*this, e);
+      return true;
+    }
+  } else {
+    (void)until, (void)observer;
+    return false;
+  }
+}
+
+}  // namespace kinetri::kinetic
