@@ -260,22 +260,52 @@ double positive_until(const Ball& p) {
 
 namespace {
 
+/// A point at or after b1 (where p > 0, p increasing on [a1, b1]) moved out of the rounding
+/// noise around the turn (p there well above its error bound), if p stays increasing that
+/// far: what follows proves positivity from there on, which the noise would defeat.
+double out_of_noise(const Ball& p, double a1, double b1) {
+  double far = b1;
+  for (int grow = 0; grow < 12; ++grow) {
+    const Value v = evaluate(p, far);
+    if (v.v > 4096 * v.err) break;
+    if (sign_at(p, far * 16) != Sign::positive) break;
+    far *= 16;
+  }
+  if (far > b1 && (p.n <= 2 || positive_on(derivative(p), a1, far))) return far;
+  return b1;
+}
+
 /// b1 > 0 with p(b1) > 0 and p increasing on [0, b1], given p(0) < 0 (known): exactly one
-/// turn to positive in (0, b1). 0 when not shown.
+/// turn to positive in (0, b1), out of the noise (out_of_noise). 0 when not shown.
 double turn_near_zero(const Ball& p, double r1) {
   const Value v0 = evaluate(p, 0.0);
   const double slope = p.c[1];
   double delta = std::max(r1, 0.0) + (slope > 0 ? 2 * v0.err / slope : 0.0);
   if (!(delta > 0)) delta = 0x1p-1000;
-  for (int attempt = 0; attempt < 6; ++attempt, delta *= 16) {
+  bool found = false;
+  for (int attempt = 0; attempt < 6 && !found; ++attempt) {
     if (!std::isfinite(delta)) return 0;
-    if (sign_at(p, delta) == Sign::positive) {
-      // Degree <= 2: p(0) < 0 < p(b1) leaves room for one root only.
-      if (p.n > 2 && !positive_on(derivative(p), 0, delta)) return 0;
-      return delta;
-    }
+    found = sign_at(p, delta) == Sign::positive;
+    if (!found) delta *= 16;
   }
-  return 0;
+  if (!found) return 0;
+  // Degree <= 2: p(0) < 0 < p(b1) leaves room for one root only.
+  if (p.n > 2 && !positive_on(derivative(p), 0, delta)) return 0;
+  return out_of_noise(p, 0, delta);
+}
+
+/// No root of p in [a, lo], given p(lo) > 0 > p(hi) certain (a < lo < hi): positive on
+/// [a, lo] directly, or else on [a, m] with p decreasing on [m, hi] for some m < lo (near
+/// lo the value is within the transform's rounding, so the direct proof fails there).
+bool no_root_before_crossing(const Ball& p, double a, double lo, double hi) {
+  if (positive_on(p, a, lo)) return true;
+  const Ball slope = negated(derivative(p));
+  for (const double f : {0x1p-12, 0x1p-6, 0x1p-2}) {
+    const double m = lo - (lo - a) * f;
+    if (!(a < m && m < lo)) continue;
+    if (positive_on(slope, m, hi) && positive_on(p, a, m)) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -303,7 +333,7 @@ Failure first_failure(const Ball& in) {
   Failure f{Outcome::root};
   if (!enclose_crossing(p, *r, Sign::positive, f.lo, f.hi) || !(f.lo > 0)) return {};
   // Degree <= 2: p(0) > 0, p(lo) > 0, p(hi) < 0 leave no room for roots in (0, lo).
-  if (p.n > 2 && !positive_on(p, 0, f.lo)) return {};
+  if (p.n > 2 && !no_root_before_crossing(p, 0, f.lo, f.hi)) return {};
   return f;
 }
 
@@ -332,6 +362,7 @@ Failure failure_after_turning_valid(const Ball& in, bool negative_at_zero) {
     // Degree <= 2: p(0) < 0, p(a1) < 0, p(b1) > 0 place exactly one root in (a1, b1) and
     // none before; degree 3-4: negative on [0, a1] and increasing on [a1, b1].
     if (p.n > 2 && (!positive_on(negated(p), 0, a1) || !positive_on(derivative(p), a1, b1))) return {};
+    b1 = out_of_noise(p, a1, b1);
   } else {
     // The turn is within rounding of 0: (0, b1) with p(0) < 0, p(b1) > 0, p increasing.
     a1 = 0;
@@ -341,7 +372,7 @@ Failure failure_after_turning_valid(const Ball& in, bool negative_at_zero) {
   if (!r2) return positive_from(p, b1) ? Failure{Outcome::none} : Failure{};
   Failure f{Outcome::root};
   if (!enclose_crossing(p, *r2, Sign::positive, f.lo, f.hi) || !(f.lo > b1)) return {};
-  if (p.n > 2 && !positive_on(p, b1, f.lo)) return {};
+  if (p.n > 2 && !no_root_before_crossing(p, b1, f.lo, f.hi)) return {};
   return f;
 }
 

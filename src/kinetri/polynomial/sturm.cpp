@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace kinetri::polynomial {
 
@@ -224,20 +225,19 @@ int odd_roots_after(const RationalPolynomial& p, const Rational& t0, int count, 
     Rational a, b;
     int va, vb;
   };
-  std::array<Piece, 64> stack;
-  int top = 0;
-  stack[static_cast<std::size_t>(top++)] = {from, end, vfrom, sturm.variations(end)};
-  while (top > 0) {
-    const Piece piece = stack[static_cast<std::size_t>(--top)];
+  // (The depth is log2 of the bound over the roots' separation: unbounded in principle.)
+  std::vector<Piece> stack;
+  stack.push_back({from, end, vfrom, sturm.variations(end)});
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
     const int n = piece.va - piece.vb;
     if (n <= 0) continue;
     if (n >= 2) {
       const Rational m = (piece.a + piece.b) / 2;
       const int vm = sturm.variations(m);
-      if (top + 2 > static_cast<int>(stack.size()))
-        throw std::runtime_error("kinetri::polynomial::odd_roots_after: isolation stack overflow");
-      stack[static_cast<std::size_t>(top++)] = {m, piece.b, vm, piece.vb};
-      stack[static_cast<std::size_t>(top++)] = {piece.a, m, piece.va, vm};
+      stack.push_back({m, piece.b, vm, piece.vb});
+      stack.push_back({piece.a, m, piece.va, vm});
       continue;
     }
     const ExactTime root = isolated(s, sturm, piece.a, piece.b, piece.vb);
