@@ -67,14 +67,29 @@ inline std::vector<std::pair<Algebraic, int>> roots_of(const RPoly& p) {
   return roots;
 }
 
+/// Sign of p at an algebraic time, and just after it (the first nonzero derivative).
+inline Sign sign_at(const RPoly& p, const Algebraic& t) {
+  if (p.is_zero()) return Sign::zero;
+  if (p.degree() == 0) return number::sign_of(p[0]);
+  const CGAL::Sign s = kernel().sign_at_1_object()(integer_polynomial(p), t);
+  return s == CGAL::NEGATIVE ? Sign::negative : s == CGAL::POSITIVE ? Sign::positive : Sign::zero;
+}
+inline Sign sign_after(RPoly p, const Algebraic& t) {
+  while (!p.is_zero()) {
+    const Sign s = sign_at(p, t);
+    if (s != Sign::zero) return s;
+    p = p.derivative();
+  }
+  return Sign::zero;
+}
+
 /// The first time >= t0 at which p turns negative (first_failure's semantics); with
 /// `after_turning_valid` and p < 0 just after t0, the first one after p turns positive.
-inline std::optional<Algebraic> failure(const RPoly& p, const Rational& t0, bool after_turning_valid) {
+inline std::optional<Algebraic> failure(const RPoly& p, const Algebraic& start, bool after_turning_valid) {
   if (p.is_zero()) return std::nullopt;
-  const Sign s = polynomial::sign_after(p, t0);
-  if (s == Sign::negative && !after_turning_valid) return point(t0);
+  const Sign s = sign_after(p, start);
+  if (s == Sign::negative && !after_turning_valid) return start;
   bool skip = s == Sign::negative;  // the first odd root turns it valid
-  const Algebraic start = point(t0);
   for (const auto& [r, m] : roots_of(p)) {
     if (cmp(r, start) <= 0 || m % 2 == 0) continue;
     if (skip) {
@@ -84,6 +99,9 @@ inline std::optional<Algebraic> failure(const RPoly& p, const Rational& t0, bool
     return r;
   }
   return std::nullopt;
+}
+inline std::optional<Algebraic> failure(const RPoly& p, const Rational& t0, bool after_turning_valid) {
+  return failure(p, point(t0), after_turning_valid);
 }
 
 /// A disc's exact trajectory minus the common free fall g t^2 / 2 (linear in absolute
@@ -128,8 +146,9 @@ class Recount {
     const std::size_t slots = e_.queue().slots();
     shadow_.resize(slots);
     pair_of_.assign(slots, kNoPair);
+    const Algebraic start = point(Rational(e_.now()));
     for (std::uint32_t s = 0; s < slots; ++s) {
-      refresh(s, false);
+      refresh(s, false, start);
       if (e_.has_triangulation() && s < e_.wall_slot_base()) {
         pair_of_[s] = current_pair(s);
         if (pair_of_[s] != kNoPair) edges_.insert(pair_of_[s]);
@@ -208,10 +227,13 @@ class Recount {
           if (pair_of_[s] != kNoPair) edges_.insert(pair_of_[s]);
         }
     }
+    // The holders the event rescheduled are decided from its exact time (just after it);
+    // those a recheck in the same step rescheduled have no failure before it either.
+    const Algebraic from = mine ? mine->time : point(Rational(e_.now()));
     for (std::uint32_t s : changed) {
       const bool just_flipped =
           e_.has_triangulation() && s < e_.wall_slot_base() && created.count(current_pair(s)) > 0;
-      refresh(s, just_flipped);
+      refresh(s, just_flipped, from);
     }
   }
 
@@ -239,24 +261,18 @@ class Recount {
   }
   static polynomial::MovingDisc<Rational> as_moving(const Linear& l) { return {l.x, l.y, l.vx, l.vy, l.r}; }
 
-  std::optional<Algebraic> contact(std::uint32_t i, std::uint32_t j, const Rational& t0) const {
+  std::optional<Algebraic> contact(std::uint32_t i, std::uint32_t j, const Algebraic& t0) const {
     const Linear a = linear(i), b = linear(j);
-    const Rational dvx = a.vx - b.vx, dvy = a.vy - b.vy;
-    const Rational dx0 = a.x - b.x + dvx * t0, dy0 = a.y - b.y + dvy * t0;
-    const Rational bb = dx0 * dvx + dy0 * dvy;
-    if (bb >= 0) return std::nullopt;
-    const Rational sigma = a.r + b.r;
-    const Rational c = dx0 * dx0 + dy0 * dy0 - sigma * sigma;
-    if (c <= 0) return point(t0);
-    const Rational aa = dvx * dvx + dvy * dvy;
-    if (bb * bb - aa * c < 0) return std::nullopt;
-    // The gap |dx0 + dv s|^2 - sigma^2 in s = t - t0: positive at 0 and decreasing, so both
-    // roots are after t0; the smaller one (a graze: the double root).
-    const RPoly q = polynomial::contact_polynomial(as_moving(a), as_moving(b));
+    const RPoly q = polynomial::contact_polynomial(as_moving(a), as_moving(b));  // absolute time
+    if (sign_at(q.derivative(), t0) != Sign::negative) return std::nullopt;    // receding
+    if (sign_at(q, t0) != Sign::positive) return t0;                           // touching: now
+    if (q[1] * q[1] - 4 * q[2] * q[0] < 0) return std::nullopt;                // missing
+    // Positive at t0 and decreasing: both roots are after t0; the smaller one (a graze:
+    // the double root).
     return roots_of(q).front().first;
   }
 
-  std::optional<Algebraic> wall(std::uint32_t i, std::uint32_t k, const Rational& t0) const {
+  std::optional<Algebraic> wall(std::uint32_t i, std::uint32_t k, const Algebraic& t0) const {
     const kinetic::Motion<double>& m = e_.motion(i);
     const bool x_axis = k < 2;
     const Rational g(x_axis ? e_.gravity().x : e_.gravity().y), tr(m.t_ref);
@@ -265,19 +281,18 @@ class Recount {
     const RPoly pos{p - v * tr + g * tr * tr / 2, v - g * tr, g / 2};
     const Rational far(x_axis ? e_.config().width : e_.config().height);
     const RPoly gap = k % 2 == 0 ? pos - RPoly::constant(r) : RPoly::constant(far - r) - pos;
-    const Rational c0 = gap(t0), c1 = gap.derivative()(t0);
-    if (g == 0 && c0 > 0) {
-      if (!(c1 < 0)) return std::nullopt;
-      return point(t0 + c0 / -c1);
+    const Sign c0 = sign_at(gap, t0);
+    if (g == 0 && c0 == Sign::positive) {
+      if (!(gap[1] < 0)) return std::nullopt;
+      return point(gap[0] / -gap[1]);
     }
-    if (c0 > 0) return failure(gap, t0, false);
-    if (polynomial::sign_after(gap.derivative(), t0) == Sign::negative) return point(t0);
+    if (c0 == Sign::positive) return failure(gap, t0, false);
+    if (sign_after(gap.derivative(), t0) == Sign::negative) return t0;
     return failure(gap, t0, true);
   }
 
-  std::optional<ExactEvent> event_of(std::uint32_t s, bool just_flipped) {
+  std::optional<ExactEvent> event_of(std::uint32_t s, bool just_flipped, const Algebraic& now) {
     using kinetic::EventKind;
-    const Rational now(e_.now());
     std::optional<Algebraic> t;
     EventKind kind = EventKind::disc_disc;
     std::uint32_t data = 0;
@@ -328,9 +343,9 @@ class Recount {
     return ExactEvent{kind, data, *t, CGAL::to_interval(lo).first, CGAL::to_interval(hi).second};
   }
 
-  void refresh(std::uint32_t s, bool just_flipped) {
+  void refresh(std::uint32_t s, bool just_flipped, const Algebraic& from) {
     ++report_.recomputed;
-    shadow_[s] = event_of(s, just_flipped);
+    shadow_[s] = event_of(s, just_flipped, from);
   }
 
   kinetic::Engine<double>& e_;

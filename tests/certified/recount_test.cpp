@@ -14,6 +14,7 @@
 #include <random>
 
 #include "certified/recount.hpp"
+#include "kinetri/kinetic/certified.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
@@ -61,14 +62,17 @@ void expect_certified_exact(const std::string& name, const EngineConfig& c, std:
   EXPECT_EQ(cert.report.events, cert.events) << name;
   EXPECT_TRUE(cert.report.clean()) << name << ": " << cert.report.summary() << "\n"
                                    << cert.report.first_problem << cert.report.first_late;
-  // Accuracy, not a decision. Impacts happen at the lower end of their enclosure: a few
-  // ulps of their conditioning; flips (which move nothing) at the lower end of the power
-  // certificate's enclosure, whose semi-static bound is looser (docs/certified.md).
+  // Accuracy, not a decision. Every event happens at the lower end of its enclosure, made
+  // exact when wider than kTightening (relative): that is certified mode's promise for
+  // event times, checked here against CGAL (the factor covers normalizing by the exact
+  // time instead of the enclosure's upper end). Impacts' enclosures are a few ulps of
+  // their conditioning, far inside it in these scenes (docs/certified.md).
   const double* by_kind = cert.report.max_error_by_kind;
+  const double promise = kinetic::certified::kTightening * (1 + 0x1p-20);
   EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::disc_disc)], 1e-11) << name;
   EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::disc_wall)], 1e-11) << name;
-  EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::hull)], 1e-7) << name;
-  EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::flip)], 1e-6) << name;
+  EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::hull)], promise) << name;
+  EXPECT_LE(by_kind[static_cast<int>(kinetic::EventKind::flip)], promise) << name;
   const Outcome dbl = recount(c, false, events);
   std::cout << "[recount] " << name << " double:    " << dbl.report.summary()
             << (dbl.error.empty() ? "" : "; stopped: " + dbl.error) << "\n";

@@ -256,7 +256,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s) {
     const kinetic::CertifiedStats& cs = engine.certified_stats();
     j["certified"] = {{"filtered", cs.filtered}, {"exact_slots", cs.exact_slots}, {"close_calls", cs.close_calls},
                       {"exact_orders", cs.exact_orders}, {"known_ties", cs.known_ties},
-                      {"uncertified_walls", cs.uncertified_walls}};
+                      {"tightened", cs.tightened}, {"uncertified_walls", cs.uncertified_walls}};
   }
   if (!engine.error().empty()) j["error"] = engine.error();
   if (!opt.quiet) {

@@ -20,15 +20,6 @@ namespace {
 
 constexpr double u = polynomial::certified::kUnit;
 
-/// A magnitude and how far it may grow when its inputs move by their error bounds:
-/// products follow (a + da)(b + db) - ab = a db + da b + da db (no cancellation).
-struct Dev {
-  double v, d;
-};
-Dev mul(const Dev& a, const Dev& b) { return {a.v * b.v, a.v * b.d + a.d * b.v + a.d * b.d}; }
-Dev add(const Dev& a, const Dev& b) { return {a.v + b.v, a.d + b.d}; }
-Dev twice(const Dev& a) { return {2 * a.v, 2 * a.d}; }
-
 double dv_of(const DiscError& e) { return std::max(e.dvx, e.dvy); }
 
 }  // namespace
@@ -64,6 +55,69 @@ void power_majorant(double P, double V, double W, double m[5]) {
 }
 
 }  // namespace
+
+namespace {
+Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc);
+
+/// Lowers the degree of a certificate whose high coefficients are exactly zero, both
+/// computed (every contribution has a factor that is exactly 0) and exact; keeps it when a
+/// computed coefficient above the claimed degree is not 0 (then nothing is claimed).
+void lower_degree(Ball& b, int n) {
+  for (int k = n + 1; k <= b.n; ++k)
+    if (b.c[k] != 0) return;
+  for (int k = n + 1; k <= b.n; ++k) b.e[k] = 0;
+  b.n = n;
+}
+}  // namespace
+
+std::optional<Ball> power_ball_comoving(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr,
+                                        const CertDisc& cs) {
+  // Co-moving discs (free fall from rest, a rigid cluster): with one of them as the
+  // reference row s, their rows have no velocity at all, exactly, and a product
+  // X_a(t) Y_b(t) Z_c(t) has degree [a moves] + [b moves] + 2 [c moves]: with k moving rows
+  // the certificate has degree 0, 2, 3 or 4 (k = 0 .. 3). The power determinant alternates
+  // under permutations, so a reordering only changes its sign.
+  const CertDisc* d[4] = {&cp, &cq, &cr, &cs};
+  int best = 3, best_count = 0;
+  for (int i = 0; i < 4; ++i) {
+    int count = 0;
+    for (int j = 0; j < 4; ++j) count += j != i && comoving(*d[i], *d[j]);
+    if (count > best_count) {
+      best = i;
+      best_count = count;
+    }
+  }
+  if (best_count == 0) return std::nullopt;
+  // Move disc `best` to the reference position: the transposition (best, 3) flips the sign.
+  std::swap(d[best], d[3]);
+  Ball b = power_ball(*d[0], *d[1], *d[2], *d[3]);
+  if (best != 3) b = polynomial::certified::negated(b);
+  static constexpr int degree_for_moving[4] = {0, 2, 3, 4};
+  lower_degree(b, degree_for_moving[3 - best_count]);
+  return b;
+}
+
+Ball orient_ball(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
+  // As power_ball: orient(a, b, c) relative to a; a row co-moving with the reference has no
+  // velocity, and the degree is the number of moving rows. Transpositions flip the sign.
+  const CertDisc* d[3] = {&ca, &cb, &cc};
+  int best = -1, best_count = 0;
+  for (int i = 0; i < 3; ++i) {
+    int count = 0;
+    for (int j = 0; j < 3; ++j) count += j != i && d[i]->m.v.x == d[j]->m.v.x && d[i]->m.v.y == d[j]->m.v.y &&
+                                         comoving(*d[i], *d[j]);
+    if (count > best_count) {
+      best = i;
+      best_count = count;
+    }
+  }
+  if (best < 0) return orient_ball_rows(ca, cb, cc);
+  std::swap(d[best], d[0]);
+  Ball b = orient_ball_rows(*d[0], *d[1], *d[2]);
+  if (best != 0) b = polynomial::certified::negated(b);
+  lower_degree(b, 2 - best_count);
+  return b;
+}
 
 Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, const CertDisc& cs) {
   const MovingDisc<double>& s = cs.m;
@@ -121,7 +175,9 @@ Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, cons
   return out;
 }
 
-Ball orient_ball(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
+namespace {
+
+Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
   const MovingDisc<double>&a = ca.m, &b = cb.m, &c = cc.m;
   const polynomial::Polynomial<double> o = orient_certificate(a, b, c);
   Ball out;
@@ -140,7 +196,12 @@ Ball orient_ball(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
   return out;
 }
 
+}  // namespace
+
 Failure contact(const CertDisc& ca, const CertDisc& cb) {
+  // Co-moving discs: relative velocity exactly 0, so b = 0 and the pair is "receding" (no
+  // event), exactly.
+  if (comoving(ca, cb)) return {Outcome::none};
   const MovingDisc<double>&a = ca.m, &b = cb.m;
   const DiscError &ea = ca.e, &eb = cb.e;
   // The same operations as polynomial::collision_time, each with its bound.
@@ -234,33 +295,35 @@ polynomial::MovingDisc<Rational> exact_moving(const Motion<double>& m, double r,
 }
 
 std::optional<polynomial::ExactTime> exact_contact(const polynomial::MovingDisc<Rational>& a,
-                                                   const polynomial::MovingDisc<Rational>& b, const Rational& t0) {
+                                                   const polynomial::MovingDisc<Rational>& b, polynomial::ExactTime& t0) {
   using polynomial::ExactTime;
   const Rational dvx = a.vx - b.vx, dvy = a.vy - b.vy;
   const Rational dx = a.x - b.x, dy = a.y - b.y;
-  const Rational dx0 = dx + dvx * t0, dy0 = dy + dvy * t0;
-  const Rational bq = dx0 * dvx + dy0 * dvy;
-  if (!(bq < 0)) return std::nullopt;  // receding (or no relative motion)
   const Rational sigma = a.r + b.r;
-  const Rational c = dx0 * dx0 + dy0 * dy0 - sigma * sigma;
-  if (!(c > 0)) return ExactTime::point(t0);  // approaching and touching: now
   const Rational aa = dvx * dvx + dvy * dvy;
-  const Rational disc = bq * bq - aa * c;
+  // The gap |dx + dv t|^2 - sigma^2 and its half slope (dx + dv t).dv, at t0.
+  const polynomial::RationalPolynomial gap{dx * dx + dy * dy - sigma * sigma, 2 * (dx * dvx + dy * dvy), aa};
+  const polynomial::RationalPolynomial slope{dx * dvx + dy * dvy, aa};
+  if (polynomial::exact_sign_at(slope, t0) != Sign::negative) return std::nullopt;  // receding
+  if (polynomial::exact_sign_at(gap, t0) != Sign::positive) return t0;  // approaching and touching: now
+  const Rational b0 = dx * dvx + dy * dvy;
+  const Rational disc = b0 * b0 - aa * gap[0];  // invariant under a shift of time
   if (disc < 0) return std::nullopt;
-  const Rational vertex = t0 - bq / aa;  // the minimum of the gap, after t0
+  const Rational vertex = -b0 / aa;  // the minimum of the gap, after t0
   if (disc == 0) return ExactTime::point(vertex);  // a graze: its touching time
-  // The smaller root: the gap is > 0 at t0 and < 0 at the vertex.
+  // The smaller root: the gap is > 0 at t0's upper end (no root of it in t0's interval
+  // after exact_sign_at) and < 0 at the vertex.
   ExactTime t;
   t.is_point = false;
-  t.lo = t0;
+  t.lo = t0.hi;
   t.hi = vertex;
-  t.s = polynomial::RationalPolynomial{dx * dx + dy * dy - sigma * sigma, 2 * (dx * dvx + dy * dvy), aa};
+  t.s = gap;
   return t;
 }
 
 std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingDisc<Rational>& d, std::uint32_t wall,
                                                        double width, double height, const Rational& gx,
-                                                       const Rational& gy, const Rational& t0) {
+                                                       const Rational& gy, polynomial::ExactTime& t0) {
   using polynomial::ExactTime;
   const bool x_axis = wall < 2;
   const Rational& p = x_axis ? d.x : d.y;
@@ -269,16 +332,18 @@ std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingD
   polynomial::RationalPolynomial gap;
   if (wall % 2 == 0) gap = polynomial::RationalPolynomial{p - d.r, v, half_g};
   else gap = polynomial::RationalPolynomial{Rational(x_axis ? width : height) - d.r - p, -v, -half_g};
-  const Rational c0 = gap(t0), c1 = gap.derivative()(t0);
-  if (number::sign_of(half_g) == Sign::zero && c0 > 0) {
-    if (!(c1 < 0)) return std::nullopt;
-    return ExactTime::point(t0 + c0 / -c1);
+  const polynomial::RationalPolynomial slope = gap.derivative();
+  const Sign s0 = polynomial::exact_sign_at(gap, t0);
+  if (number::sign_of(half_g) == Sign::zero && s0 == Sign::positive) {
+    // Linear: closing iff the (constant) slope is negative; its root is rational.
+    if (!(gap[1] < 0)) return std::nullopt;
+    return ExactTime::point(gap[0] / -gap[1]);
   }
-  if (c0 > 0) return polynomial::exact_failure(gap, t0, false);
+  if (s0 == Sign::positive) return polynomial::exact_failure_after(gap, t0, false);
   // Touching or overlapping: approaching collides now, else the first failure after the
   // gap turns positive.
-  if (polynomial::sign_after(gap.derivative(), t0) == Sign::negative) return ExactTime::point(t0);
-  return polynomial::exact_failure(gap, t0, true);
+  if (polynomial::exact_sign_after(slope, t0) == Sign::negative) return t0;
+  return polynomial::exact_failure_after(gap, t0, true);
 }
 
 }  // namespace kinetri::kinetic::certified

@@ -33,11 +33,17 @@ struct DiscError {
 
 DiscError disc_error(const Motion<double>& m, double t, const Vec2<double>& g);
 
-/// A disc's computed state at now and its error bound.
+/// A disc's computed state at now and its error bound, and its motion's parameters: two
+/// discs with the same (vx, vy, t_ref) move together exactly (co-moving: their exact
+/// relative velocity is 0, and so is the computed one).
 struct CertDisc {
   MovingDisc<double> m;
   DiscError e;
+  const Motion<double>* motion;
 };
+inline bool comoving(const CertDisc& a, const CertDisc& b) {
+  return a.motion->vx == b.motion->vx && a.motion->vy == b.motion->vy && a.motion->t_ref == b.motion->t_ref;
+}
 
 /// Motion::position_at / velocity_at at t (the same operations) and disc_error, at once.
 inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec2<double>& g) {
@@ -45,7 +51,7 @@ inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec
   const double dt = t - m.t_ref;
   const double half = dt * dt / 2;
   const double ax = m.vx * dt, ay = m.vy * dt, gx = g.x * half, gy = g.y * half;
-  CertDisc c{{{m.x + ax + gx, m.y + ay + gy}, {m.vx + g.x * dt, m.vy + g.y * dt}, r}, {}};
+  CertDisc c{{{m.x + ax + gx, m.y + ay + gy}, {m.vx + g.x * dt, m.vy + g.y * dt}, r}, {}, &m};
   if (dt != 0) {
     // As disc_error.
     c.e.dp = up * 7 * u * std::max(std::fabs(m.x) + std::fabs(ax) + std::fabs(gx), std::fabs(m.y) + std::fabs(ay) + std::fabs(gy));
@@ -56,6 +62,14 @@ inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec
 }
 
 /// The next double below / above x (x finite; toward -inf / +inf), without a libm call.
+/// The accuracy certified mode promises for event times: an event is processed at the
+/// lower end lo of its exact time's enclosure [lo, hi], and an enclosure wider than
+/// kTightening max(1, |hi|) is first made exact (about an ulp), so |time - exact| <=
+/// kTightening max(1, |hi|). Decisions never depend on it. Tighter costs exact root
+/// isolations on ordinary events (gas-1024, 60,000 events: 0 tightenings at 2^-25, 220
+/// at 2^-30, 4,969 at 2^-35, 18,915 at 2^-40, about 2.5 ms each; docs/certified.md).
+inline constexpr double kTightening = 0x1p-25;
+
 inline double next_down(double x) {
   if (x == 0) return -0x1p-1074;
   const auto bits = std::bit_cast<std::uint64_t>(x);
@@ -70,6 +84,10 @@ inline double next_up(double x) {
 /// The engine's flip certificate of an interior edge, -power_polynomial(p, q, r, s) (valid
 /// while positive), computed exactly as the plain engine does, with error bounds.
 Ball power_ball(const CertDisc& p, const CertDisc& q, const CertDisc& r, const CertDisc& s);
+/// The same when some of the discs move together exactly (comoving): one of them as the
+/// reference row, and the exactly zero high coefficients dropped (the semi-static bound
+/// cannot see that they vanish). nullopt when no two discs are co-moving.
+std::optional<Ball> power_ball_comoving(const CertDisc& p, const CertDisc& q, const CertDisc& r, const CertDisc& s);
 /// orient_polynomial(a, b, c) with error bounds (the hull certificates).
 Ball orient_ball(const CertDisc& a, const CertDisc& b, const CertDisc& c);
 
@@ -90,14 +108,28 @@ double no_root_before(const Ball& p);
 polynomial::MovingDisc<number::Rational> exact_moving(const Motion<double>& m, double r, const number::Rational& t,
                                                       const number::Rational& gx, const number::Rational& gy);
 
-/// The exact counterparts (times relative to the state's time, from t0 <= 0: the
-/// semantics are those of the double functions started at t0).
+/// The exact counterparts (times relative to the state's time, from an origin t0: the
+/// semantics are those of the double functions started at t0, a rational or an algebraic
+/// time, which is refined).
 std::optional<polynomial::ExactTime> exact_contact(const polynomial::MovingDisc<number::Rational>& a,
                                                    const polynomial::MovingDisc<number::Rational>& b,
-                                                   const number::Rational& t0);
+                                                   polynomial::ExactTime& t0);
 std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingDisc<number::Rational>& d,
                                                        std::uint32_t wall, double width, double height,
                                                        const number::Rational& gx, const number::Rational& gy,
-                                                       const number::Rational& t0);
+                                                       polynomial::ExactTime& t0);
+inline std::optional<polynomial::ExactTime> exact_contact(const polynomial::MovingDisc<number::Rational>& a,
+                                                          const polynomial::MovingDisc<number::Rational>& b,
+                                                          const number::Rational& t0) {
+  polynomial::ExactTime t = polynomial::ExactTime::point(t0);
+  return exact_contact(a, b, t);
+}
+inline std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingDisc<number::Rational>& d,
+                                                              std::uint32_t wall, double width, double height,
+                                                              const number::Rational& gx, const number::Rational& gy,
+                                                              const number::Rational& t0) {
+  polynomial::ExactTime t = polynomial::ExactTime::point(t0);
+  return exact_static_wall(d, wall, width, height, gx, gy, t);
+}
 
 }  // namespace kinetri::kinetic::certified

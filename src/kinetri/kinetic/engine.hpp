@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,7 @@ struct CertifiedStats {
   std::uint64_t exact_orders = 0;       // pairs of events ordered by exact comparison
   std::uint64_t known_ties = 0;         // pairs equal because they are the same certificate
   std::uint64_t exact_until = 0;        // events compared exactly with the run's end time
+  std::uint64_t tightened = 0;          // popped events whose wide enclosure was made exact
   std::uint64_t uncertified_walls = 0;  // moving-wall contacts (transcendental; not certified)
 };
 
@@ -101,7 +103,7 @@ class Engine {
   /// valid when certified_just_flipped(slot) (an edge created by a flip then).
   double certified_upper(std::uint32_t slot) const { return upper_[slot]; }
   double certified_origin(std::uint32_t slot) const { return origin_[slot]; }
-  bool certified_just_flipped(std::uint32_t slot) const { return just_flipped_[slot] != 0; }
+  bool certified_just_flipped(std::uint32_t slot) const { return (flags_[slot] & kJustFlipped) != 0; }
   /// The schedule (read only), the first wall slot (wall slot of disc i: base + i), the
   /// discs' motions and the all-pairs list: what an observer needs to recompute every
   /// scheduled certificate exactly.
@@ -215,8 +217,13 @@ class Engine {
   bool step_certified(const T& until, const EventObserver<T>& observer);
   /// moving(v) and its error bound, from one cache (certified mode).
   const certified::CertDisc& cmoving(triangulation::VertexId v) const;
-  /// Schedules slot's event at the relative enclosure (lo, hi) of now_ (lo == hi == 0: now).
-  void set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi);
+  /// Schedules slot's event at the relative enclosure (lo, hi) of now_ (lo == hi == 0: now);
+  /// false (nothing set) when it is not beyond the event being applied (beyond_event).
+  bool set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi);
+  /// While an event with a non-point enclosure is applied, the holders it reschedules are
+  /// decided from its exact time F in [now_, event_upper_]: a filter answer at relative
+  /// time rel stands iff rel >= event_upper_ - now_ (it is then the same from F).
+  bool beyond_event(double rel) const { return rel >= event_w_; }
   /// The exact event of a slot, from its origin (t0 = origin - now_ <= 0), as the plain
   /// rules define it, in time relative to now_.
   struct ExactEvent {
@@ -225,6 +232,11 @@ class Engine {
     polynomial::ExactTime time;
   };
   std::optional<ExactEvent> exact_event(std::uint32_t slot, bool just_flipped) const;
+  /// The same from the origin t0 (relative to now_; a point, or an event's exact time).
+  std::optional<ExactEvent> exact_event_from(std::uint32_t slot, bool just_flipped, const polynomial::ExactTime& t0) const;
+  /// The exact time (relative to now_) of the event being applied, computed on demand from
+  /// what step_certified saved before applying it; nullptr (with error_) if it has none.
+  polynomial::ExactTime* event_time_exact();
   /// Schedules slot from its exact event (the filter could not decide).
   void schedule_exact(std::uint32_t slot, bool just_flipped);
   /// The certificate's discs and kind of an edge slot (hull: orient(d0, d1, d2); flip:
@@ -273,11 +285,19 @@ class Engine {
   // Certified mode
   bool certified_ = false;
   std::vector<double> upper_, origin_;
-  // 1 when slot's flip event came from the filter's first_failure: the certificate is then
+  // kProven: slot's flip event came from the filter's first_failure: the certificate is then
   // proven positive from its origin to the event's lower end, so after the flip the new
   // diagonal's certificate (the old one negated) is exactly negative at the flip time.
-  std::vector<std::uint8_t> proven_;
-  std::vector<std::uint8_t> just_flipped_;  // slot's certificate is sought after turning valid
+  // Per slot, one byte: kJustFlipped (its certificate is sought after turning valid),
+  // kProven (see below), kExact (slot_exact_ holds its exact event).
+  std::vector<std::uint8_t> flags_;
+  static constexpr std::uint8_t kJustFlipped = 1, kProven = 2, kExact = 4;
+  /// Starts a slot's scheduling at now_: origin, semantics, no proof, no exact event kept.
+  void begin_slot(std::uint32_t slot, bool just_flipped) {
+    origin_[slot] = Traits::to_double(now_);  // certified mode: T is double
+    if (flags_[slot] & kExact) slot_exact_[slot].reset();
+    flags_[slot] = just_flipped ? kJustFlipped : 0;
+  }
   bool diagonal_negative_ = false;  // set while such a flip is applied
   triangulation::VertexId popped_[4] = {0, 0, 0, 0};  // that flip's certificate discs
   int popped_size_ = 0;
@@ -295,6 +315,22 @@ class Engine {
     std::uint32_t wall;
   };
   std::vector<MovingWallHit> moving_wall_;  // per disc: its moving-wall contact (not certified)
+  // The event being applied (for its exact time, if a holder needs it).
+  double event_upper_ = 0;
+  double event_w_ = 0;  // next_up(event_upper_ - now_) while such an event is applied, else 0
+  struct Processed {
+    EventKind kind = EventKind::flip;
+    std::uint32_t slot = 0, data = 0, i = 0, j = 0;
+    triangulation::VertexId d[4] = {0, 0, 0, 0};
+    Motion<T> mi{}, mj{};
+    double origin = 0, time = 0;
+    bool just_flipped = false;
+    std::shared_ptr<const ExactEvent> exact;  // its holder's exact event, when decided from an algebraic origin
+  } processed_;
+  std::optional<polynomial::ExactTime> event_exact_;
+  // Holders decided exactly from an algebraic origin keep their exact event (absolute time):
+  // it cannot be recomputed from a double origin.
+  std::vector<std::shared_ptr<const ExactEvent>> slot_exact_;
 };
 
 extern template class Engine<double>;

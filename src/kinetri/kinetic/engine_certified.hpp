@@ -49,16 +49,19 @@ inline bool odd_permutation(const triangulation::VertexId* a, const triangulatio
 }  // namespace detail
 
 template <class T>
-void Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
+bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
   if constexpr (std::is_same_v<T, double>) {
+    if (!beyond_event(lo)) return false;
     // now + lo rounded, then one double down (below the exact sum) and not before now.
     const double t_lo = lo == 0 ? now_ : std::max(now_, certified::next_down(now_ + lo));
     const double t_hi = hi == 0 ? now_ : certified::next_up(now_ + hi);
     queue_.set({t_lo, kind, slot, data});
     upper_[slot] = t_hi;
     origin_[slot] = now_;
+    return true;
   } else {
     (void)slot, (void)kind, (void)data, (void)lo, (void)hi;
+    return false;
   }
 }
 
@@ -100,9 +103,7 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
     queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
     VertexId d[4];
     const EventKind kind = edge_certificate(slot, d);
-    origin_[slot] = now_;
-    just_flipped_[slot] = just_flipped;
-    proven_[slot] = 0;
+    begin_slot(slot, just_flipped);
     // The new diagonal of a flip whose certificate was proven positive up to now: its own
     // certificate (the old one negated) is negative now, exactly.
     const int size = kind == EventKind::flip ? 4 : 3;
@@ -149,11 +150,14 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
     if (recheck >= 0) {
       if (contact.outcome == Outcome::uncertain) return schedule_exact(slot, just_flipped);
       if (contact.outcome == Outcome::root && contact.hi <= recheck) {
+        if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) return schedule_exact(slot, just_flipped);
         ++cstats_.filtered;
-        return set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi);
+        return;
       }
-      if (contact.outcome == Outcome::root && contact.lo < recheck) {
-        recheck = -1;  // the contact may come before or after the bound: solve the certificate now
+      if ((contact.outcome == Outcome::root && contact.lo < recheck) || !beyond_event(recheck)) {
+        // The contact may come before or after the bound, or the bound is not beyond the
+        // event being applied: solve the certificate now.
+        recheck = -1;
       } else if (recheck == inf) {
         cert = Failure{Outcome::none};  // no coefficient can be negative: it never fails
       } else {
@@ -164,7 +168,14 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
         return;
       }
     }
-    if (recheck < 0) cert = failure_of(c);
+    if (recheck < 0) {
+      cert = failure_of(c);
+      if (cert.outcome == Outcome::uncertain && kind == EventKind::flip) {
+        // Co-moving discs: the exact certificate has lower degree than the bound can see.
+        if (const std::optional<certified::Ball> lower = certified::power_ball_comoving(c0, c1, c2, cmoving(d[3])))
+          cert = failure_of(*lower);
+      }
+    }
     if (cert.outcome == Outcome::uncertain || contact.outcome == Outcome::uncertain)
       return schedule_exact(slot, just_flipped);
     const bool has_contact = contact.outcome == Outcome::root, has_cert = cert.outcome == Outcome::root;
@@ -173,14 +184,14 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       ++cstats_.filtered;
       queue_.erase(slot);
     } else if (has_contact && (!has_cert || contact.hi < cert.lo)) {
+      if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) return schedule_exact(slot, just_flipped);
       ++cstats_.filtered;
-      set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi);
     } else if (has_cert && (!has_contact || cert.hi <= contact.lo)) {
+      if (!set_relative(slot, kind, 0, cert.lo, cert.hi)) return schedule_exact(slot, just_flipped);
       ++cstats_.filtered;
-      set_relative(slot, kind, 0, cert.lo, cert.hi);
       // first_failure proved the certificate positive on [0, lo] (the flip at lo then
       // leaves the new diagonal's certificate negative).
-      proven_[slot] = proven && cert.lo > 0;
+      if (proven && cert.lo > 0) flags_[slot] |= kProven;
     } else {
       schedule_exact(slot, just_flipped);
     }
@@ -192,12 +203,12 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
 template <class T>
 void Engine<T>::schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std::uint32_t j) {
   if constexpr (std::is_same_v<T, double>) {
-    origin_[slot] = now_;
+    begin_slot(slot, false);
     const certified::Failure f = certified::contact(cmoving(i), cmoving(j));
     if (f.outcome == certified::Outcome::uncertain) return schedule_exact(slot, false);
-    ++cstats_.filtered;
     if (f.outcome == certified::Outcome::none) queue_.erase(slot);
-    else set_relative(slot, EventKind::disc_disc, 0, f.lo, f.hi);
+    else if (!set_relative(slot, EventKind::disc_disc, 0, f.lo, f.hi)) return schedule_exact(slot, false);
+    ++cstats_.filtered;
   } else {
     (void)slot, (void)i, (void)j;
   }
@@ -210,7 +221,7 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
     using certified::Outcome;
     const double inf = std::numeric_limits<double>::infinity();
     const std::uint32_t slot = wall_slot(i);
-    origin_[slot] = now_;
+    begin_slot(slot, false);
     const certified::CertDisc& cd = cmoving(i);
     const Moving& d = cd.m;
     // Static walls: certified. Moving walls: the plain search (a transcendental root, not
@@ -268,24 +279,26 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
       }
     }
     if (uncertain) return schedule_exact(slot, false);
-    ++cstats_.filtered;
     if (recheck < inf && (best.outcome == Outcome::none || recheck <= best.hi)) {
       // The search ran out first (or within the best's enclosure): search on from there,
       // or from the best's lower end, whichever comes first.
       const double at = best.outcome == Outcome::none ? recheck : std::min(recheck, best.lo);
+      if (!beyond_event(at)) return schedule_exact(slot, false);
       queue_.set({std::max(now_, certified::next_down(now_ + at)), EventKind::disc_wall, slot, kWallRecheck});
       upper_[slot] = inf;
     } else if (best.outcome == Outcome::root) {
       if (best.lo == best.hi && best.lo > 0) {
         // A moving-wall point: scheduled as the plain engine would.
+        if (!beyond_event(best.lo)) return schedule_exact(slot, false);
         queue_.set({now_ + best.lo, EventKind::disc_wall, slot, best_wall});
         upper_[slot] = now_ + best.lo;
-      } else {
-        set_relative(slot, EventKind::disc_wall, best_wall, best.lo, best.hi);
+      } else if (!set_relative(slot, EventKind::disc_wall, best_wall, best.lo, best.hi)) {
+        return schedule_exact(slot, false);
       }
     } else {
       queue_.erase(slot);
     }
+    ++cstats_.filtered;
   } else {
     (void)i;
   }
@@ -294,10 +307,26 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
 template <class T>
 std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event(std::uint32_t slot, bool just_flipped) const {
   if constexpr (std::is_same_v<T, double>) {
+    const number::Rational now(now_);
+    if (flags_[slot] & kExact) {
+      ExactEvent e = *slot_exact_[slot];
+      e.time = polynomial::shifted(e.time, -now);
+      return e;
+    }
+    return exact_event_from(slot, just_flipped, polynomial::ExactTime::point(number::Rational(origin_[slot]) - now));
+  } else {
+    (void)slot, (void)just_flipped;
+    return std::nullopt;
+  }
+}
+
+template <class T>
+std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event_from(std::uint32_t slot, bool just_flipped,
+                                                                          const polynomial::ExactTime& t0) const {
+  if constexpr (std::is_same_v<T, double>) {
     using number::Rational;
     using polynomial::ExactTime;
     const Rational now(now_), gx(g_.x), gy(g_.y);
-    const Rational t0 = Rational(origin_[slot]) - now;
     const auto X = [&](VertexId v) { return certified::exact_moving(motion_[v], r_[v], now, gx, gy); };
     if (slot >= wall_slot0_) {
       const std::uint32_t i = slot - wall_slot0_;
@@ -305,7 +334,8 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event(std::uint32
       std::optional<ExactEvent> best;
       for (std::uint32_t k = 0; k < 4; ++k) {
         std::optional<ExactTime> t;
-        if (amp_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, t0);
+        ExactTime from = t0;
+        if (amp_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, from);
         else if (moving_wall_[i].wall == k && moving_wall_[i].time < std::numeric_limits<double>::infinity())
           t = ExactTime::point(Rational(moving_wall_[i].time) - now);
         if (t && (!best || polynomial::compare(*t, best->time) < 0)) best = ExactEvent{EventKind::disc_wall, k, *t};
@@ -313,7 +343,8 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event(std::uint32
       return best;
     }
     if (!triangulated_) {
-      std::optional<ExactTime> t = certified::exact_contact(X(pairs_[slot].first), X(pairs_[slot].second), t0);
+      ExactTime from = t0;
+      std::optional<ExactTime> t = certified::exact_contact(X(pairs_[slot].first), X(pairs_[slot].second), from);
       if (!t) return std::nullopt;
       return ExactEvent{EventKind::disc_disc, 0, *t};
     }
@@ -325,16 +356,61 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event(std::uint32
     } else {
       c = -polynomial::power_polynomial(X(v[0]), X(v[1]), X(v[2]), X(v[3]));
     }
-    std::optional<ExactTime> fail = polynomial::exact_failure(c, t0, just_flipped);
+    ExactTime from = t0;
+    std::optional<ExactTime> fail = polynomial::exact_failure_after(c, from, just_flipped);
     const VertexId u = tds_.origin(slot), w = tds_.target(slot);
     std::optional<ExactTime> touch;
-    if (u != kInfinite && w != kInfinite) touch = certified::exact_contact(X(u), X(w), t0);
+    if (u != kInfinite && w != kInfinite) {
+      ExactTime from_contact = t0;
+      touch = certified::exact_contact(X(u), X(w), from_contact);
+    }
     if (touch && (!fail || polynomial::compare(*touch, *fail) < 0)) return ExactEvent{EventKind::disc_disc, 0, *touch};
     if (fail) return ExactEvent{kind, 0, *fail};
     return std::nullopt;
   } else {
-    (void)slot, (void)just_flipped;
+    (void)slot, (void)just_flipped, (void)t0;
     return std::nullopt;
+  }
+}
+
+template <class T>
+polynomial::ExactTime* Engine<T>::event_time_exact() {
+  if constexpr (std::is_same_v<T, double>) {
+    using number::Rational;
+    using polynomial::ExactTime;
+    if (event_exact_) return &*event_exact_;
+    const Rational now(now_), gx(g_.x), gy(g_.y);
+    const Processed& p = processed_;
+    std::optional<ExactTime> t;
+    if (p.exact) {
+      t = polynomial::shifted(p.exact->time, -now);
+    } else {
+      ExactTime from = ExactTime::point(Rational(p.origin) - now);
+      if (p.kind == EventKind::flip || p.kind == EventKind::hull) {
+        // Flips change no motion: the certificate from the current state.
+        const auto X = [&](VertexId v) { return certified::exact_moving(motion_[v], r_[v], now, gx, gy); };
+        const polynomial::RationalPolynomial c =
+            p.kind == EventKind::hull ? polynomial::orient_polynomial(X(p.d[0]), X(p.d[1]), X(p.d[2]))
+                                      : -polynomial::power_polynomial(X(p.d[0]), X(p.d[1]), X(p.d[2]), X(p.d[3]));
+        t = polynomial::exact_failure_after(c, from, p.just_flipped);
+      } else if (p.kind == EventKind::disc_disc) {
+        t = certified::exact_contact(certified::exact_moving(p.mi, r_[p.i], now, gx, gy),
+                                     certified::exact_moving(p.mj, r_[p.j], now, gx, gy), from);
+      } else if (amp_[p.data] == 0) {
+        t = certified::exact_static_wall(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), p.data, config_.width,
+                                         config_.height, gx, gy, from);
+      } else {
+        t = ExactTime::point(Rational(p.time) - now);  // a moving wall's point (not certified)
+      }
+    }
+    if (!t) {
+      error_ = "certified mode: the event being applied has no exact time (a bug in the certified filter)";
+      return nullptr;
+    }
+    event_exact_ = *t;
+    return &*event_exact_;
+  } else {
+    return nullptr;
   }
 }
 
@@ -343,14 +419,27 @@ void Engine<T>::schedule_exact(std::uint32_t slot, bool just_flipped) {
   if constexpr (std::is_same_v<T, double>) {
     using number::Rational;
     ++cstats_.exact_slots;
-    origin_[slot] = now_;
-    just_flipped_[slot] = just_flipped;
-    std::optional<ExactEvent> ev = exact_event(slot, just_flipped);
+    begin_slot(slot, just_flipped);
+    const Rational now(now_);
+    std::optional<ExactEvent> ev;
+    if (event_w_ > 0) {
+      // Decided from the exact time of the event being applied; kept, since it cannot be
+      // recomputed from a double origin later.
+      polynomial::ExactTime* origin = event_time_exact();
+      if (!origin) return;
+      ev = exact_event_from(slot, just_flipped, *origin);
+      if (ev) {
+        slot_exact_[slot] = std::make_shared<const ExactEvent>(
+            ExactEvent{ev->kind, ev->data, polynomial::shifted(ev->time, now)});
+        flags_[slot] |= kExact;
+      }
+    } else {
+      ev = exact_event_from(slot, just_flipped, polynomial::ExactTime::point(Rational(0)));
+    }
     if (!ev) {
       queue_.erase(slot);
       return;
     }
-    const Rational now(now_);
     if (!ev->time.is_point) {
       // Tight: about a quarter of an ulp of the absolute time.
       const double approx = std::fabs(polynomial::round_down(now + ev->time.lo));
@@ -370,7 +459,7 @@ polynomial::ExactTime* Engine<T>::exact_time(std::uint32_t slot) {
   for (CachedExact& c : exact_cache_)
     if (c.slot == slot) return c.event ? &c.event->time : nullptr;
   const Event<T>& e = queue_.at(slot);
-  exact_cache_.push_back({slot, exact_event(slot, just_flipped_[slot] != 0)});
+  exact_cache_.push_back({slot, exact_event(slot, (flags_[slot] & kJustFlipped) != 0)});
   CachedExact& c = exact_cache_.back();
   if (!c.event || c.event->kind != e.kind || (e.kind == EventKind::disc_wall && c.event->data != e.data)) {
     // The filter's answer contradicts the exact one: a bug in the filter; say so and stop.
@@ -392,7 +481,7 @@ int Engine<T>::exact_order(std::uint32_t x, std::uint32_t y) {
     // The same orientation certificate on two holders (an ear's hull edge and the spoke of
     // its middle vertex): equal polynomials, equal times.
     if (triangulated_ && x < wall_slot0_ && y < wall_slot0_ && ex.kind == EventKind::hull &&
-        ey.kind == EventKind::hull && !just_flipped_[x] && !just_flipped_[y] &&
+        ey.kind == EventKind::hull && !(flags_[x] & kJustFlipped) && !(flags_[y] & kJustFlipped) &&
         origin_[x] == origin_[y]) {
       VertexId a[4], b[4];
       edge_certificate(x, a);
@@ -417,7 +506,7 @@ int Engine<T>::exact_order(std::uint32_t x, std::uint32_t y) {
 template <class T>
 bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer) {
   if constexpr (std::is_same_v<T, double>) {
-    exact_cache_.clear();
+    if (!exact_cache_.empty()) exact_cache_.clear();
     for (;;) {
       if (!error_.empty() || queue_.empty()) return false;
       const Event<T> top = queue_.top();
@@ -431,7 +520,9 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
         ++stamp_;
         ++rechecks_;
         exact_cache_.clear();
-        if (flip_recheck) schedule_edge_certified(top.slot, false, top.data - 1);
+        // Its semantics from its origin (after turning valid for an edge created by a flip:
+        // the same answer from any later time, since no failure came before).
+        if (flip_recheck) schedule_edge_certified(top.slot, (flags_[top.slot] & kJustFlipped) != 0, top.data - 1);
         else schedule_wall(top.slot - wall_slot0_);
         continue;
       }
@@ -461,7 +552,7 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
             // A tentative bound inside top's enclosure: solve that certificate now (from
             // now_, before every event) and look again.
             exact_cache_.clear();
-            schedule_edge_certified(c, false, 0);
+            schedule_edge_certified(c, (flags_[c] & kJustFlipped) != 0, 0);
             restart = true;
             break;
           }
@@ -496,7 +587,24 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
         }
         if (restart) continue;
       }
-      const Event<T> e = queue_.at(chosen);
+      Event<T> e = queue_.at(chosen);
+      if (upper_[chosen] - e.time > certified::kTightening * std::max(1.0, std::fabs(upper_[chosen]))) {
+        // A wide enclosure (an ill-conditioned root, or the semi-static bound's slack):
+        // the event would happen early by up to its width; tighten it exactly (only
+        // events actually processed pay this).
+        polynomial::ExactTime* t = exact_time(chosen);
+        if (!t) return false;
+        const number::Rational now(now_);
+        if (!t->is_point) {
+          const double approx = std::fabs(polynomial::round_down(now + t->lo));
+          const double ulp = std::nextafter(approx, std::numeric_limits<double>::infinity()) - approx;
+          polynomial::refine(*t, number::Rational(ulp) / 4);
+        }
+        const auto [lo, hi] = polynomial::enclose(*t, now);
+        e.time = std::max(e.time, lo);
+        upper_[chosen] = std::min(upper_[chosen], hi);
+        ++cstats_.tightened;
+      }
       if (until < upper_[chosen]) {
         // Does it happen by `until`? Exactly.
         ++cstats_.exact_until;
@@ -513,11 +621,43 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
       now_ = std::max(now_, e.time);
       ++stamp_;
       std::uint32_t a = 0, b = 0;
-      diagonal_negative_ = (e.kind == EventKind::flip || e.kind == EventKind::hull) && proven_[e.slot];
+      diagonal_negative_ = (e.kind == EventKind::flip || e.kind == EventKind::hull) && (flags_[e.slot] & kProven);
       if (diagonal_negative_) popped_size_ = edge_certificate(e.slot, popped_) == EventKind::flip ? 4 : 3;
+      // What the holders this event reschedules may need: its exact time, computed on
+      // demand from the state before the event.
+      event_upper_ = upper_[chosen];
+      event_w_ = 0;
+      if (event_upper_ > now_) {
+        event_w_ = certified::next_up(event_upper_ - now_);
+        Processed& p = processed_;
+        p.kind = e.kind;
+        p.slot = chosen;
+        p.data = e.data;
+        p.origin = origin_[chosen];
+        p.time = e.time;
+        p.just_flipped = (flags_[chosen] & kJustFlipped) != 0;
+        if (flags_[chosen] & kExact) p.exact = slot_exact_[chosen];
+        if (e.kind == EventKind::flip || e.kind == EventKind::hull) {
+          edge_certificate(chosen, p.d);
+        } else if (e.kind == EventKind::disc_disc) {
+          p.i = triangulated_ ? tds_.origin(chosen) : pairs_[chosen].first;
+          p.j = triangulated_ ? tds_.target(chosen) : pairs_[chosen].second;
+          p.mi = motion_[p.i];
+          p.mj = motion_[p.j];
+        } else {
+          p.i = chosen - wall_slot0_;
+          p.mi = motion_[p.i];
+        }
+      }
       const bool applied = apply_event(e, a, b);
       diagonal_negative_ = false;
-      if (!applied) return false;
+      if (event_w_ > 0) {
+        event_w_ = 0;
+        event_exact_.reset();
+        processed_.exact.reset();
+      }
+      event_upper_ = now_;
+      if (!applied || !error_.empty()) return false;
       record(e, a, b);
       if (observer) observer(*this, e);
       return true;

@@ -154,8 +154,8 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   if (certified_) {
     upper_.assign(edge_slots + n, std::numeric_limits<double>::infinity());
     origin_.assign(edge_slots + n, 0.0);
-    proven_.assign(edge_slots + n, 0);
-    just_flipped_.assign(edge_slots + n, 0);
+    flags_.assign(edge_slots + n, 0);
+    slot_exact_.assign(edge_slots + n, nullptr);
     ccache_.resize(n);
     ccache_stamp_.assign(n, 0);
     moving_wall_.assign(n, {std::numeric_limits<double>::infinity(), 0});

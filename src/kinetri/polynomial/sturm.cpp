@@ -263,6 +263,76 @@ std::optional<ExactTime> exact_failure(const RationalPolynomial& p, const Ration
   return roots[0];
 }
 
+namespace {
+
+/// Refines the root t until q's square-free part has no root in (t.lo, t.hi] other than t
+/// itself. Returns whether q(t) = 0. t must be a root (not a point).
+bool separate(const RationalPolynomial& q, ExactTime& t) {
+  const RationalPolynomial sq = square_free(q);
+  if (sq.degree() <= 0) return false;
+  const Sturm sturm(sq);
+  const RationalPolynomial g = gcd(sq, t.s);
+  for (int iter = 0; iter < 100000; ++iter) {
+    if (t.is_point) return number::sign_of(q(t.lo)) == Sign::zero;
+    const int count = sturm.variations(t.lo) - sturm.variations(t.hi);
+    // t is a root of q iff the gcd changes sign over t's interval (its roots there are
+    // roots of t.s, which has only t).
+    const bool root = g.degree() >= 1 && to_int(sign_q(g(t.lo))) * to_int(sign_q(g(t.hi))) < 0;
+    if (count == (root ? 1 : 0) && sign_q(q(t.hi)) != Sign::zero) return root;
+    bisect(t);
+  }
+  throw std::runtime_error("kinetri::polynomial::separate: did not converge");
+}
+
+}  // namespace
+
+Sign exact_sign_at(const RationalPolynomial& q, ExactTime& t) {
+  if (t.is_point) return sign_q(q(t.lo));
+  if (q.is_zero()) return Sign::zero;
+  if (separate(q, t)) return Sign::zero;
+  return sign_q(q(t.hi));  // no root of q in (t.lo, t.hi]
+}
+
+Sign exact_sign_after(const RationalPolynomial& q, ExactTime& t) {
+  if (t.is_point) return sign_after(q, t.lo);
+  if (q.is_zero()) return Sign::zero;
+  separate(q, t);
+  return sign_q(q(t.hi));  // q keeps one sign on (t, t.hi]
+}
+
+std::optional<ExactTime> exact_failure_after(const RationalPolynomial& p, ExactTime& origin, bool after_turning_valid) {
+  if (origin.is_point) return exact_failure(p, origin.lo, after_turning_valid);
+  if (p.is_zero()) return std::nullopt;
+  separate(p, origin);
+  // p has no root in (origin, origin.hi]: the roots after origin are those after hi.
+  const Sign after = sign_q(p(origin.hi));
+  ExactTime roots[2];
+  if (after == Sign::negative) {
+    if (!after_turning_valid) return origin;
+    if (odd_roots_after(p, origin.hi, 2, roots) < 2) return std::nullopt;
+    return roots[1];
+  }
+  if (odd_roots_after(p, origin.hi, 1, roots) < 1) return std::nullopt;
+  return roots[0];
+}
+
+ExactTime shifted(const ExactTime& t, const Rational& offset) {
+  ExactTime r = t;
+  r.lo += offset;
+  r.hi += offset;
+  if (!t.is_point) {
+    // s(x - offset): the Taylor shift by -offset.
+    std::array<Rational, 5> c;
+    for (int i = 0; i < 5; ++i) c[static_cast<std::size_t>(i)] = t.s[i];
+    const int n = t.s.degree();
+    const Rational a = -offset;
+    for (int i = 0; i < n; ++i)
+      for (int j = n - 1; j >= i; --j) c[static_cast<std::size_t>(j)] += a * c[static_cast<std::size_t>(j + 1)];
+    r.s = RationalPolynomial{c[0], c[1], c[2], c[3], c[4]};
+  }
+  return r;
+}
+
 int compare(const ExactTime& a, const Rational& q) {
   if (a.is_point) return a.lo.compare(q) < 0 ? -1 : (a.lo.compare(q) > 0 ? 1 : 0);
   if (!(a.lo < q)) return 1;

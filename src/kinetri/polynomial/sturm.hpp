@@ -49,6 +49,18 @@ RationalPolynomial square_free(const RationalPolynomial& p);
 std::optional<ExactTime> exact_failure(const RationalPolynomial& p, const number::Rational& t0,
                                        bool after_turning_valid);
 
+/// The same decided from an algebraic time: the first t >= origin at which p turns
+/// negative, with p's sign just after `origin` deciding "fails now" (`origin` is refined).
+std::optional<ExactTime> exact_failure_after(const RationalPolynomial& p, ExactTime& origin, bool after_turning_valid);
+
+/// Sign of q at the algebraic time t, and just after it (t is refined until q has no other
+/// root in its interval).
+Sign exact_sign_at(const RationalPolynomial& q, ExactTime& t);
+Sign exact_sign_after(const RationalPolynomial& q, ExactTime& t);
+
+/// t + offset.
+ExactTime shifted(const ExactTime& t, const number::Rational& offset);
+
 /// The odd-multiplicity roots of p in (t0, +infinity), increasing, at most `count` of them.
 /// p must not be the zero polynomial.
 int odd_roots_after(const RationalPolynomial& p, const number::Rational& t0, int count, ExactTime* out);
