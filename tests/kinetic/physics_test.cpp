@@ -16,8 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 /// A box shaken vertically (floor and ceiling together) with Gamma = A (2 pi f)^2 / g,
 /// frictional inelastic impacts, optionally with the side walls sliding up and down in
 /// opposite directions (the seed's shear).
-EngineConfig shaken_box(int n, double gamma, bool shear, std::uint64_t seed) {
-  EngineConfig c = testing::lattice_gas(n, 1.0, 0.01, 0.03, 0.5, seed, -9.81);
+EngineConfig shaken_box(int n, double gamma, bool shear, std::uint64_t seed, double gy = -9.81) {
+  EngineConfig c = testing::lattice_gas(n, 1.0, 0.01, 0.03, 0.5, seed, gy);
   c.materials = 2;  // 0: discs, 1: walls
   c.laws = {{0.5, 0.5, 0.0}, {0.6, 0.4, 0.0}, {0.6, 0.4, 0.0}, {1.0, 0.0, 0.0}};
   const double f = 5, a = gamma * 9.81 / std::pow(2 * kPi * f, 2);
@@ -117,9 +117,13 @@ TEST(Physics, RestingDiscDoesNotStall) {
 // Energy ledger over a shaken, frictional, inelastic scene: E(0) - E(T) = dissipated -
 // wall work, to 1e-9 relative over 1e5 events; each event's change of E equals the
 // change of the ledger's sums to rounding; dissipation never decreases; both branches
-// of the friction law occur.
-TEST(Physics, EnergyBalanceShakenFrictionalInelastic) {
-  Engine<double> engine(shaken_box(100, 3.0, true, 7));
+// of the friction law occur. Under gravity most impacts of a bed on a shaking floor are
+// TC-elastic rattles (docs/physics.md); the gravity-free box keeps the dissipative
+// branches busy as well.
+class EnergyBalance : public ::testing::TestWithParam<double> {};
+
+TEST_P(EnergyBalance, ShakenFrictionalInelastic) {
+  Engine<double> engine(shaken_box(100, 3.0, true, 7, GetParam()));
   const Ledger<double> l0 = engine.ledger();
   Ledger<double> prev = l0;
   double worst_step = 0;
@@ -151,6 +155,30 @@ TEST(Physics, EnergyBalanceShakenFrictionalInelastic) {
   EXPECT_GT(engine.sliding_impacts(), 0u);
 }
 
+INSTANTIATE_TEST_SUITE_P(Physics, EnergyBalance, ::testing::Values(-9.81, 0.0),
+                         [](const auto& info) { return info.param == 0 ? std::string("NoGravity") : std::string("Gravity"); });
+
+// Runs up to `events` events and checks after each (at the check time, on exact
+// trajectories) that the triangulation is valid and regular, that touching pairs are
+// edges, and how far anything overlaps (walls at their displaced positions included).
+struct CheckedRun {
+  StopReason stop;
+  int checked = 0;
+  double worst_overlap = 0;
+};
+
+CheckedRun run_checking_invariants(Engine<double>& engine, std::uint64_t events) {
+  CheckedRun r;
+  r.stop = engine.run(1e9, events, [&](const Engine<double>& en, const Event<double>&) {
+    const double t = en.check_time();
+    ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
+    ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
+    r.worst_overlap = std::max(r.worst_overlap, en.current_max_overlap(t));
+    ++r.checked;
+  });
+  return r;
+}
+
 // The kinetic invariants hold with shaking and sliding walls: after every event (at the
 // check time, on exact trajectories) the triangulation is valid and regular, touching
 // pairs are edges, and nothing overlaps (walls at their displaced positions included).
@@ -158,18 +186,10 @@ TEST(Physics, InvariantsWithShakingWalls) {
   for (bool shear : {false, true}) {
     Engine<double> engine(shaken_box(60, 3.5, shear, 11));
     ASSERT_TRUE(engine.has_triangulation());
-    int checked = 0;
-    double worst_overlap = 0;
-    const StopReason stop = engine.run(1e9, 4000, [&](const Engine<double>& en, const Event<double>&) {
-      const double t = en.check_time();
-      ASSERT_TRUE(en.triangulation_is_valid(nullptr, t)) << "after event " << en.counts().total;
-      ASSERT_TRUE(en.contact_edge_violations(1e-9, t).empty()) << "after event " << en.counts().total;
-      worst_overlap = std::max(worst_overlap, en.current_max_overlap(t));
-      ++checked;
-    });
-    EXPECT_EQ(stop, StopReason::max_events) << engine.error();
-    EXPECT_EQ(checked, 4000);
-    EXPECT_LE(worst_overlap, 1e-12) << "shear " << shear;
+    const CheckedRun r = run_checking_invariants(engine, 4000);
+    EXPECT_EQ(r.stop, StopReason::max_events) << engine.error();
+    EXPECT_EQ(r.checked, 4000);
+    EXPECT_LE(r.worst_overlap, 1e-12) << "shear " << shear;
     EXPECT_LE(engine.max_overlap(), 1e-12) << "shear " << shear;
   }
 }
@@ -196,6 +216,68 @@ TEST(Physics, SlidingWallDoesWorkThroughFriction) {
   EXPECT_NE(l.wall_work, 0);
   EXPECT_LE(balance_error(l0, l), 1e-14);
 }
+
+}  // namespace
+}  // namespace kinetri::kinetic
+
+namespace kinetri::kinetic {
+namespace {
+
+// A disc at rest exactly on the floor under gravity, or one a plastic impact (e = 0)
+// would stop dead there, is a resting contact: refused with a message, not an event
+// cycle.
+TEST(Physics, RestingContactWithAWallIsRefused) {
+  EngineConfig c;
+  c.gy = -9.81;
+  c.laws = {{0.5, 0.0, 0}};
+  c.discs.push_back({0.5, 0.05, 0.05, 1.0});
+  try {
+    Engine<double> e(c);
+    FAIL() << "accepted a disc resting on the floor";
+  } catch (const UnsupportedScene& e) {
+    EXPECT_NE(std::string(e.what()).find("disc 0 starts at rest on the bottom wall"), std::string::npos) << e.what();
+  }
+  c.discs[0].y = 0.05 + 1e-6;  // a little above: it falls and bounces
+  EXPECT_NO_THROW(Engine<double>{c});
+  c.laws = {{0.0, 0.0, 0}};
+  EXPECT_THROW(Engine<double>{c}, UnsupportedScene);
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic
+
+#include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/scene/reader.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+// The seed's scenes themselves (1003 discs, shaking and sliding walls, friction, TC):
+// the kinetic invariants after every event of a stretch taken once the poured discs
+// have landed on the shaking floor, checked on exact trajectories at the check time;
+// and the clock keeps moving (no stall).
+class SeedSceneInvariants : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SeedSceneInvariants, HoldAfterEveryEventOnTheShakingFloor) {
+  const auto s = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/" + GetParam());
+  ASSERT_TRUE(s) << s.error().format();
+  Engine<double> engine(engine_config(s.value()));
+  ASSERT_EQ(engine.run(0.6, 5'000'000), StopReason::until_reached) << engine.error();  // landed, shaking
+  const CheckedRun r = run_checking_invariants(engine, 300);
+  EXPECT_EQ(r.stop, StopReason::max_events) << engine.error();
+  EXPECT_EQ(r.checked, 300);
+  EXPECT_LE(r.worst_overlap, 1e-12);
+  EXPECT_LE(engine.max_overlap(), 1e-12);
+  EXPECT_GT(engine.counts().disc_wall, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Physics, SeedSceneInvariants,
+                         ::testing::Values("seed-vertical.json", "seed-horizontal.json", "seed-shear.json",
+                                           "seed-grid.json"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(5, n.size() - 10);
+                         });
 
 }  // namespace
 }  // namespace kinetri::kinetic

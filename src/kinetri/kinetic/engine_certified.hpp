@@ -237,7 +237,7 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
                                {d.p.y - d.r, d.v.y, g_.y * half},
                                {height_ - d.r - d.p.y, -d.v.y, -g_.y * half}};
     for (std::uint32_t k = 0; k < 4; ++k) {
-      if (amp_[k] == 0) {
+      if (amp_[k] == 0 || omega_[k] == 0) {  // A = 0 or f = 0: a static wall (the scene format's rule)
         const Failure f = certified::static_wall(cd, k, config_.width, config_.height, g_);
         if (f.outcome == Outcome::uncertain) uncertain = true;
         if (f.outcome != Outcome::root) continue;
@@ -252,15 +252,19 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
       }
       const double toward = k % 2 == 0 ? 1.0 : -1.0;
       std::optional<double> t;
-      if (omega_[k] == 0) {
-        t = wall_contact_time(gaps[k][0] - toward * wall_offset(k, now_), gaps[k][1], gaps[k][2]);
-      } else {
-        const double theta = omega_[k] * now_ + phase_[k];
-        const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
-                                         omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
-        const physics::WallSearch<double> found = physics::first_wall_contact(g, wall_horizon_);
-        t = found.contact;
-        if (!t && found.searched_to < recheck) recheck = found.searched_to;
+      const double theta = omega_[k] * now_ + phase_[k];
+      const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
+                                       omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
+      const physics::WallSearch<double> found = physics::first_wall_contact(g, wall_horizon_);
+      t = found.contact;
+      if (!t && found.searched_to < recheck) {
+        if (!(now_ < now_ + found.searched_to)) {
+          // As the plain engine: a search that cannot move the clock would recheck for ever.
+          error_ = "the contact search of disc " + std::to_string(i) + " with the " + kWallNames[k] +
+                   " wall made no progress at t = " + std::to_string(now_) + " (certified mode)";
+          wall_search_stuck_ = true;
+        }
+        recheck = found.searched_to;
       }
       if (t && *t < moving_t) {
         moving_t = *t;
@@ -335,7 +339,7 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event_from(std::u
       for (std::uint32_t k = 0; k < 4; ++k) {
         std::optional<ExactTime> t;
         ExactTime from = t0;
-        if (amp_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, from);
+        if (amp_[k] == 0 || omega_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, from);
         else if (moving_wall_[i].wall == k && moving_wall_[i].time < std::numeric_limits<double>::infinity())
           t = ExactTime::point(Rational(moving_wall_[i].time) - now);
         if (t && (!best || polynomial::compare(*t, best->time) < 0)) best = ExactEvent{EventKind::disc_wall, k, *t};
@@ -396,7 +400,7 @@ polynomial::ExactTime* Engine<T>::event_time_exact() {
       } else if (p.kind == EventKind::disc_disc) {
         t = certified::exact_contact(certified::exact_moving(p.mi, r_[p.i], now, gx, gy),
                                      certified::exact_moving(p.mj, r_[p.j], now, gx, gy), from);
-      } else if (amp_[p.data] == 0) {
+      } else if (amp_[p.data] == 0 || omega_[p.data] == 0) {
         t = certified::exact_static_wall(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), p.data, config_.width,
                                          config_.height, gx, gy, from);
       } else {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ostream>
 #include <limits>
@@ -26,6 +27,19 @@ namespace kinetri::kinetic {
 using triangulation::HalfEdge;
 using triangulation::kInfinite;
 using triangulation::VertexId;
+
+inline constexpr const char* kWallNames[4] = {"left", "right", "bottom", "top"};
+
+namespace detail {
+/// x as a C99 hex float (exact, for reproducers in messages).
+template <class T>
+std::string hexfloat(const T& x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", number::NumberTraits<T>::to_double(x));
+  return buf;
+}
+}  // namespace detail
+using detail::hexfloat;
 
 namespace detail {
 template <class T>
@@ -78,6 +92,35 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     throw UnsupportedScene(
         "inelastic impacts under gravity with tc = 0: a resting disc would make infinitely many impacts "
         "in finite time (inelastic collapse); give the TC model a duration tc > 0");
+  // A resting contact with a wall (touching, no normal velocity, pushed into it by
+  // gravity) needs a contact force, which event-driven hard discs do not have: the
+  // impact would exchange nothing and recur at the same instant for ever. So would a
+  // disc stopped dead on a floor by e = 0.
+  if (model_.gravity) {
+    for (std::size_t i = 0; i < config.discs.size(); ++i) {
+      const DiscInit& d = config.discs[i];
+      const double off[4] = {config.walls[0].normal.displacement_at(0), config.walls[1].normal.displacement_at(0),
+                             config.walls[2].normal.displacement_at(0), config.walls[3].normal.displacement_at(0)};
+      const bool rest[4] = {
+          d.x - d.r == off[0] && d.vx == 0 && config.gx < 0 && !config.walls[0].normal.active(),
+          d.x + d.r == config.width + off[1] && d.vx == 0 && config.gx > 0 && !config.walls[1].normal.active(),
+          d.y - d.r == off[2] && d.vy == 0 && config.gy < 0 && !config.walls[2].normal.active(),
+          d.y + d.r == config.height + off[3] && d.vy == 0 && config.gy > 0 && !config.walls[3].normal.active()};
+      for (int k = 0; k < 4; ++k)
+        if (rest[k])
+          throw UnsupportedScene("disc " + std::to_string(i) + " starts at rest on the " + kWallNames[k] +
+                                 " wall, pushed into it by gravity: a resting contact, which event-driven hard "
+                                 "discs cannot hold (start it a little above, e.g. 1e-6 m, or give it a velocity)");
+    }
+    for (std::uint32_t k = 0; k < 4; ++k)
+      for (const DiscInit& d : config.discs) {
+        const std::size_t at = static_cast<std::size_t>(d.material) * materials_ + config.walls[k].material;
+        if (!config.laws.empty() && at < config.laws.size() && config.laws[at].e == 0)
+          throw UnsupportedScene(std::string("restitution 0 between a disc and the ") + kWallNames[k] +
+                                 " wall under gravity: a disc stopped dead on a wall stays in a resting contact, "
+                                 "which event-driven hard discs cannot hold; use e > 0");
+      }
+  }
   g_ = {Traits::from_double(config.gx), Traits::from_double(config.gy)};
   width_ = Traits::from_double(config.width);
   height_ = Traits::from_double(config.height);
@@ -246,7 +289,8 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
 
 template <class T>
 T Engine<T>::wall_offset(std::uint32_t k, const T& t) const {
-  if (number::sign_of(amp_[k]) == Sign::zero) return T(0);
+  // An oscillation with A = 0 or f = 0 is no motion, whatever its phase (the scene format's rule).
+  if (number::sign_of(amp_[k]) == Sign::zero || number::sign_of(omega_[k]) == Sign::zero) return T(0);
   return amp_[k] * detail::sin_of(T(omega_[k] * t + phase_[k]));
 }
 
@@ -280,18 +324,35 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
   for (std::uint32_t k = 0; k < 4; ++k) {
     const T toward = k % 2 == 0 ? T(1) : T(-1);  // +offset closes the left/bottom gap
     std::optional<T> t;
-    if (number::sign_of(amp_[k]) == Sign::zero) {
+    if (number::sign_of(amp_[k]) == Sign::zero || number::sign_of(omega_[k]) == Sign::zero) {
       t = wall_contact_time(gaps[k][0], gaps[k][1], gaps[k][2]);
-    } else if (number::sign_of(omega_[k]) == Sign::zero) {
-      t = wall_contact_time(T(gaps[k][0] - toward * wall_offset(k, now_)), gaps[k][1], gaps[k][2]);
     } else {
       const T theta = omega_[k] * now_ + phase_[k];
       const T s = detail::sin_of(theta), c = detail::cos_of(theta);
       const physics::WallGap<T> g{gaps[k][0], gaps[k][1], gaps[k][2], amp_[k], omega_[k], toward * s, toward * c};
+      // While the disc's free flight stays beyond the wall's reach A no contact can
+      // happen (a closed form, ~30 ns): recheck then instead of searching now, since
+      // most discs have another event before they get there.
+      // (A bound too small to move the clock, now + clear == now, would recheck for ever.)
+      const T clear = physics::no_wall_contact_before(g);
+      if (now_ < T(now_ + clear)) {
+        if (!(clear == std::numeric_limits<T>::infinity()) && (!recheck || clear < *recheck)) recheck = clear;
+        continue;
+      }
       const physics::WallSearch<T> found = physics::first_wall_contact(g, wall_horizon_);
       t = found.contact;
-      if (!t && !(found.searched_to == std::numeric_limits<T>::infinity()) && (!recheck || found.searched_to < *recheck))
-        recheck = found.searched_to;
+      if (!t && !(found.searched_to == std::numeric_limits<T>::infinity())) {
+        if (!(now_ < T(now_ + found.searched_to))) {
+          error_ = "the contact search of disc " + std::to_string(i) + " with the " + kWallNames[k] +
+                   " wall made no progress at t = " + std::to_string(Traits::to_double(now_)) + " (gap " +
+                   hexfloat(g.c0) + " + " + hexfloat(g.c1) + " t + " + hexfloat(g.c2) + " t^2 - " + hexfloat(g.amplitude) +
+                   " sin(" + hexfloat(g.omega) + " t + phi), sin phi " + hexfloat(g.sin_phase) + ", cos phi " +
+                   hexfloat(g.cos_phase) + "; searched to " + hexfloat(found.searched_to) + ")";
+          wall_search_stuck_ = true;
+        } else if (!recheck || found.searched_to < *recheck) {
+          recheck = found.searched_to;
+        }
+      }
     }
     if (t && (!best || *t < *best)) {
       best = t;
@@ -486,7 +547,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   if (certified_) return step_certified(until, observer);
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
-  while (!queue_.empty() && !(until < queue_.top().time) &&
+  while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
          ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
           (queue_.top().kind == EventKind::disc_wall && queue_.top().data == kWallRecheck))) {
     const Event<T> r = queue_.top();
@@ -496,7 +557,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
     if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
     else schedule_wall(r.slot - wall_slot0_);
   }
-  if (queue_.empty() || until < queue_.top().time) return false;
+  if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
   if (same_time_events_ > 1000 + 100 * motion_.size()) {
