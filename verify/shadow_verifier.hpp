@@ -15,7 +15,11 @@
 //    against CGAL's regular triangulation on the exact positions, the contact-edge
 //    property, exact overlaps, and the energy balance from the exact state.
 // Rechecks are processed one at a time through EngineInspector::process_recheck, so each
-// is checked at its own time. Moving walls: their contact times are not algebraic; they
+// is checked at its own time. Certified mode (EngineConfig::certified) chooses the exact
+// earliest event, not the queue's top: EngineInspector::certified_choose processes its
+// rechecks one at a time and names the event step() applies next, which is checked as the
+// pop; a queued time is the lower end of the engine's enclosure, and an edge keeps the
+// "after turning valid" semantics the engine records for it (certified_just_flipped). Moving walls: their contact times are not algebraic; they
 // are not checked (wall_times.moving_unchecked; a certified enclosure is the walls
 // branch's verify/wall_roots_certified, not yet available).
 #pragma once

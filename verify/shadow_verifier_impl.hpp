@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/polynomial/certificates.hpp"
@@ -123,7 +125,7 @@ struct ShadowVerifier<T>::State {
           "enclosures are the walls branch's verify/wall_roots_certified, not yet available); overlaps "
           "with moving walls are not checked either";
     rep.discs = n;
-    rep.number = Traits::name();
+    rep.number = e.certified() ? "certified" : Traits::name();
     refresh_now();
     e0 = exact_energy();
     d0 = to_dyadic(Insp::dissipated(e));
@@ -359,10 +361,18 @@ struct ShadowVerifier<T>::State {
     const Input input = snapshot(s, just_flipped);
     Claim claim;
     bool moving_wall = false;
+    T queued_time = queue.contains(s) ? queue.at(s).time : T(0);
     if (queue.contains(s)) {
       const kinetic::Event<T>& ev = queue.at(s);
-      claim.t = to_dyadic(ev.time);
-      claim.unit = ulps(ev.time, 1, 1.0);
+      if constexpr (std::is_same_v<T, double>) {
+        // Certified mode queues the lower end of an enclosure [lo, hi]; lo == now with
+        // hi > now is an event just after now (its lower end clamped to the clock), not
+        // "fails now": it is checked as the next double.
+        if (engine.certified() && !Insp::is_recheck(ev) && ev.time == now_t && engine.certified_upper(s) > now_t)
+          queued_time = std::nextafter(now_t, std::numeric_limits<double>::infinity());
+      }
+      claim.t = to_dyadic(queued_time);
+      claim.unit = ulps(queued_time, 1, 1.0);
       claim.kind = ev.kind;
       claim.data = ev.data;
       claim.type = Insp::is_recheck(ev) ? Claim::Type::recheck : Claim::Type::event;
@@ -384,8 +394,8 @@ struct ShadowVerifier<T>::State {
         for (std::size_t i = 0; i < ac.size(); ++i)
           if (ac[i].kind == claim.kind && (claim.kind != EventKind::disc_wall || ac[i].data == claim.data))
             q = static_cast<int>(i);
-      const bool zero = claim.type != Claim::Type::none && queue.at(s).time == now_t;
-      const Ae sq = claim.type == Claim::Type::none ? Ae(0.0) : to_ae(queue.at(s).time) - to_ae(now_t);
+      const bool zero = claim.type != Claim::Type::none && queued_time == now_t;
+      const Ae sq = claim.type == Claim::Type::none ? Ae(0.0) : to_ae(queued_time) - to_ae(now_t);
       const int type = claim.type == Claim::Type::none ? 0 : claim.type == Claim::Type::event ? 1 : 2;
       const FilterOutcome f = filter_slot(ac, type, q, sq, zero);
       if (f.decided) {
@@ -680,7 +690,12 @@ struct ShadowVerifier<T>::State {
     all.insert(all.end(), dependent.begin(), dependent.end());
     std::sort(all.begin(), all.end());
     all.erase(std::unique(all.begin(), all.end()), all.end());
-    for (std::uint32_t s : all) verify_slot(s, s == flipped);
+    for (std::uint32_t s : all) {
+      // Certified mode keeps each slot's semantics (an edge created by a flip stays "after
+      // turning valid" through its rechecks): the engine's flag is the one to check.
+      const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
+      verify_slot(s, engine.certified() && live ? engine.certified_just_flipped(s) : s == flipped);
+    }
   }
 
   // --- state checks every K events ---
@@ -750,7 +765,32 @@ struct ShadowVerifier<T>::State {
       }
       if (processed >= max_events) break;
       event_index = engine.counts().total + 1;
-      if (Insp::recheck_due(engine, until_t)) {
+      std::uint32_t chosen = kinetic::EventQueue<T>::kAbsent;
+      if (engine.certified()) {
+        // Certified mode chooses the exact earliest event, which need not be the top:
+        // rechecks (and tentative bounds inside the top's enclosure) are processed one at
+        // a time and checked at their own time, then the choice is checked as a pop.
+        if (hook && last_hooked != event_index) {
+          last_hooked = event_index;
+          hook(engine, FaultPhase::before_step, event_index);
+        }
+        log.clear();
+        Insp::set_log(engine, &log);
+        const int r = Insp::certified_choose(engine, until_t, chosen);
+        Insp::set_log(engine, nullptr);
+        if (r == 1) {
+          ++rep.rechecks_checked;
+          refresh_now();
+          verify_after({}, kinetic::EventQueue<T>::kAbsent);
+          continue;
+        }
+        if (r == 0) {
+          stop = !engine.error().empty()          ? kinetic::StopReason::error
+                 : Insp::queue(engine).empty()    ? kinetic::StopReason::no_more_events
+                                                  : kinetic::StopReason::until_reached;
+          break;
+        }
+      } else if (Insp::recheck_due(engine, until_t)) {
         const std::uint32_t slot = Insp::queue(engine).top().slot;
         log.clear();
         Insp::set_log(engine, &log);
@@ -761,17 +801,17 @@ struct ShadowVerifier<T>::State {
         verify_after({slot}, kinetic::EventQueue<T>::kAbsent);
         continue;
       }
-      if (hook && last_hooked != event_index) {
+      if (!engine.certified() && hook && last_hooked != event_index) {
         last_hooked = event_index;
         hook(engine, FaultPhase::before_step, event_index);
         continue;  // the queue may have changed: look at its top again
       }
       const kinetic::EventQueue<T>& queue = Insp::queue(engine);
-      if (queue.empty() || until_t < queue.top().time) {
+      if (!engine.certified() && (queue.empty() || until_t < queue.top().time)) {
         stop = queue.empty() ? kinetic::StopReason::no_more_events : kinetic::StopReason::until_reached;
         break;
       }
-      const kinetic::Event<T> ev = queue.top();
+      const kinetic::Event<T> ev = engine.certified() ? queue.at(chosen) : queue.top();
       VertexId a = 0, b = 0, pa = 0, pb = 0;
       const triangulation::Tds& tds = engine.tds();
       if (ev.kind == EventKind::flip || ev.kind == EventKind::hull) {
@@ -798,7 +838,10 @@ struct ShadowVerifier<T>::State {
       if (ok && hook) hook(engine, FaultPhase::after_step, event_index);
       Insp::set_log(engine, nullptr);
       if (!ok) {
-        stop = engine.error().empty() ? kinetic::StopReason::no_more_events : kinetic::StopReason::error;
+        // (Certified mode: the chosen event exactly after `until`.)
+        stop = !engine.error().empty() ? kinetic::StopReason::error
+               : engine.certified()    ? kinetic::StopReason::until_reached
+                                       : kinetic::StopReason::no_more_events;
         break;
       }
       ++processed;

@@ -1,5 +1,5 @@
 // kinetri verify, trade and extremes from the command line: exit codes, the report's
-// fields, reproduction commands that reproduce, the unavailable certified mode, and bad
+// fields, reproduction commands that reproduce, certified mode, and bad
 // input named clearly.
 #include <gtest/gtest.h>
 
@@ -79,12 +79,17 @@ TEST(VerifyCommand, BrokenInvariantExitsOneAndItsCommandReproducesIt) {
   fs::remove(again);
 }
 
-TEST(VerifyCommand, CertifiedIsNotAvailableYetAndUnknownNamesAreBadInput) {
+TEST(VerifyCommand, CertifiedIsAcceptedAndUnknownNamesAreBadInput) {
   const std::string scene = "'" + (kData / "scenes" / "ring.json").string() + "'";
-  const auto c =
-      testing::run_kinetri("verify " + scene + " --max-events 10 --number certified --report /dev/null");
-  EXPECT_EQ(c.exit_code, 2);
-  EXPECT_NE(c.err.find("certified: not available yet"), std::string::npos) << c.err;
+  const fs::path report = temp("verify-certified.json");
+  const auto c = testing::run_kinetri("verify " + scene + " --max-events 200 --number certified --report '" +
+                                      report.string() + "'");
+  // Accepted (exit 0 clean, 1 broken; whether it is clean is certified_verify_test's).
+  EXPECT_TRUE(c.exit_code == 0 || c.exit_code == 1) << c.out << c.err;
+  const nlohmann::json j = read_json(report);
+  EXPECT_EQ(j["number"], "certified");
+  EXPECT_EQ(j["events_checked"], 200) << j.dump();
+  fs::remove(report);
   const auto u =
       testing::run_kinetri("verify " + scene + " --max-events 10 --number float64 --report /dev/null");
   EXPECT_EQ(u.exit_code, 2);
@@ -106,8 +111,8 @@ TEST(TradeCommand, TableJsonAndPlot) {
   ASSERT_EQ(j["rows"].size(), 4u);
   EXPECT_EQ(j["rows"][0]["number"], "double");
   EXPECT_EQ(j["rows"][0]["slowdown_vs_double"], 1.0);
-  EXPECT_EQ(j["rows"][1]["status"], "unavailable");
-  for (int i : {0, 2, 3}) {
+  EXPECT_EQ(j["rows"][1]["number"], "certified");
+  for (int i : {0, 1, 2, 3}) {
     const auto& row = j["rows"][i];
     EXPECT_EQ(row["status"], "ok") << row.dump();
     for (const char* key : {"events_per_second", "wrong_signs", "order_inversions", "max_root_error",
@@ -138,7 +143,8 @@ TEST(ExtremesCommand, CasesByTypePassedOrBroken) {
     const std::string status = c["runs"][0]["status"];
     EXPECT_TRUE(status == "passed" || status == "broken") << status;
     EXPECT_EQ(c["runs"][0]["broken"].empty(), status == "passed");
-    EXPECT_EQ(c["runs"][1]["status"], "unavailable");
+    const std::string certified = c["runs"][1]["status"];
+    EXPECT_TRUE(certified == "passed" || certified == "broken") << c["runs"][1].dump();
   }
   const auto bad = testing::run_kinetri("extremes --dir /nonexistent-kinetri-dir");
   EXPECT_EQ(bad.exit_code, 2);

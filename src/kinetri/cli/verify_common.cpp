@@ -21,19 +21,13 @@ CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
   spec.options.worst = c.worst;
   spec.options.command = c.command;
   try {
-    const kinetic::EngineConfig config = kinetic::engine_config(s);
+    kinetic::EngineConfig config = kinetic::engine_config(s);
+    // "certified" runs the double engine in certified mode (docs/certified.md).
+    config.certified = is_certified_number(c.number);
     const auto r = with_number_type(c.number, [&]<class T>() { return verify::verify_run<T>(config, spec); });
     if (!r) {
-      if (c.number == "certified") {
-        out.status = CaseResult::Status::unavailable;
-        out.message =
-            "certified: not available yet (certified mode is being built; it is accepted here as soon as the "
-            "number dispatch knows it)";
-      } else {
-        out.status = CaseResult::Status::unknown_number;
-        out.message =
-            "unknown number type '" + c.number + "' (known: " + kNumberNames + "; certified: not yet)";
-      }
+      out.status = CaseResult::Status::unknown_number;
+      out.message = "unknown number type '" + c.number + "' (known: " + kNumberNames + ")";
       return out;
     }
     out.report = *r;

@@ -1,6 +1,6 @@
 // Shared by kinetri verify, trade and extremes: one verification run of a scene on a
-// named number type, through the common number dispatch (number_dispatch.hpp), and the
-// handling of names the dispatch does not know yet ("certified").
+// named number type, through the common number dispatch (number_dispatch.hpp); "certified"
+// is the double engine in certified mode.
 #pragma once
 
 #include <cstdint>

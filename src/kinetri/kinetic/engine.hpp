@@ -215,6 +215,10 @@ class Engine {
   void schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
   void schedule_wall_certified(std::uint32_t i);
   bool step_certified(const T& until, const EventObserver<T>& observer);
+  /// The certified pop without applying anything: 0 nothing to do by `until` (or an
+  /// error), 1 one recheck was processed (or one tentative bound solved; the state changed,
+  /// look again), 2 `chosen` holds the slot whose event step_certified applies next.
+  int choose_certified(const T& until, std::uint32_t& chosen);
   /// moving(v) and its error bound, from one cache (certified mode).
   const certified::CertDisc& cmoving(triangulation::VertexId v) const;
   /// Schedules slot's event at the relative enclosure (lo, hi) of now_ (lo == hi == 0: now);

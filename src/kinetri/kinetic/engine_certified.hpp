@@ -508,14 +508,13 @@ int Engine<T>::exact_order(std::uint32_t x, std::uint32_t y) {
 }
 
 template <class T>
-bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer) {
+int Engine<T>::choose_certified(const T& until, std::uint32_t& chosen_out) {
   if constexpr (std::is_same_v<T, double>) {
-    if (!exact_cache_.empty()) exact_cache_.clear();
-    for (;;) {
-      if (!error_.empty() || queue_.empty()) return false;
+    {
+      if (!error_.empty() || queue_.empty()) return 0;
       const Event<T> top = queue_.top();
       // Every event's exact time is >= every lower end, so nothing happens before top.time.
-      if (until < top.time) return false;
+      if (until < top.time) return 0;
       const bool flip_recheck = top.kind == EventKind::flip && top.data != 0;
       const bool wall_recheck = top.kind == EventKind::disc_wall && top.data == kWallRecheck;
       if (flip_recheck || wall_recheck) {
@@ -528,7 +527,7 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
         // the same answer from any later time, since no failure came before).
         if (flip_recheck) schedule_edge_certified(top.slot, (flags_[top.slot] & kJustFlipped) != 0, top.data - 1);
         else schedule_wall(top.slot - wall_slot0_);
-        continue;
+        return 1;
       }
       // Events that may come before top: those whose lower end is <= top's upper end.
       candidates_.clear();
@@ -561,13 +560,13 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
             break;
           }
         }
-        if (restart) continue;
+        if (restart) return 1;
         for (const std::uint32_t c : candidates_) {
           const Event<T>& ce = queue_.at(c);
           if (ce.kind == EventKind::disc_wall && ce.data == kWallRecheck) {
             // A moving-wall search that ran out at ce.time: first if no later than top.
             polynomial::ExactTime* tt = exact_time(top.slot);
-            if (!tt) return false;
+            if (!tt) return 0;
             if (polynomial::compare(*tt, number::Rational(ce.time) - number::Rational(now_)) >= 0) {
               now_ = std::max(now_, ce.time);
               ++stamp_;
@@ -586,11 +585,31 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
             continue;
           }
           const int o = exact_order(chosen, c);
-          if (!error_.empty()) return false;
+          if (!error_.empty()) return 0;
           if (o > 0 || (o == 0 && (ce.kind < be.kind || (ce.kind == be.kind && ce.slot < be.slot)))) chosen = c;
         }
-        if (restart) continue;
+        if (restart) return 1;
       }
+      chosen_out = chosen;
+      return 2;
+    }
+  } else {
+    (void)until, (void)chosen_out;
+    return 0;
+  }
+}
+
+template <class T>
+bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer) {
+  if constexpr (std::is_same_v<T, double>) {
+    if (!exact_cache_.empty()) exact_cache_.clear();
+    std::uint32_t chosen = 0;
+    for (;;) {
+      const int r = choose_certified(until, chosen);
+      if (r == 0) return false;
+      if (r == 2) break;
+    }
+    {
       Event<T> e = queue_.at(chosen);
       if (upper_[chosen] - e.time > certified::kTightening * std::max(1.0, std::fabs(upper_[chosen]))) {
         // A wide enclosure (an ill-conditioned root, or the semi-static bound's slack):

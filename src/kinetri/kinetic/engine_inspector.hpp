@@ -71,6 +71,12 @@ struct EngineInspector {
     else
       e.schedule_wall(r.slot - e.wall_slot0_);
   }
+  /// Certified mode (Engine::choose_certified): rechecks are processed, and the event the
+  /// next step() applies is chosen, one at a time (0 nothing by until, 1 a recheck, 2
+  /// `chosen`); step() then applies that very event.
+  static int certified_choose(E& e, const T& until, std::uint32_t& chosen) {
+    return e.choose_certified(until, chosen);
+  }
   /// The queue's change log (EventQueue::set_log); nullptr stops logging.
   static void set_log(E& e, std::vector<std::uint32_t>* log) { e.queue_.set_log(log); }
 

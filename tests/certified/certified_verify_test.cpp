@@ -1,0 +1,78 @@
+// Certified mode under the shadow verifier (kinetri verify --number certified): on every
+// shipped scene and every extreme case, the decisions the verifier checks exactly (signs
+// at now, the order of events, the triangulation against CGAL, the contact-edge property,
+// overlaps) are all right. The default run affords a few hundred events per file;
+// KINETRI_LONG=1 runs 5000.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "kinetri/kinetic/engine.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/scene/reader.hpp"
+#include "verify/shadow_verifier.hpp"
+
+namespace kinetri {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kData = fs::path(KINETRI_SOURCE_DIR) / "data";
+
+std::vector<fs::path> scene_files() {
+  std::vector<fs::path> out;
+  for (const char* dir : {"scenes", "extremes"})
+    for (const auto& f : fs::directory_iterator(kData / dir))
+      if (f.path().extension() == ".json") out.push_back(f.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
+  const bool long_run = std::getenv("KINETRI_LONG") != nullptr;
+  const std::uint64_t events = long_run ? 5000 : 150;
+  const std::vector<fs::path> files = scene_files();
+  ASSERT_GE(files.size(), 20u);  // data/scenes and data/extremes
+  for (const fs::path& file : files) {
+    const std::string name = file.parent_path().filename().string() + "/" + file.filename().string();
+    auto scene = scene::read_scene(file);
+    ASSERT_TRUE(scene) << name << ": " << scene.error().format();
+    kinetic::EngineConfig config = kinetic::engine_config(scene.value());
+    config.certified = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    kinetic::Engine<double> engine(config);
+    verify::VerifyOptions o;
+    o.oracle_every = 50;
+    o.command = "kinetri verify " + name + " --number certified";
+    verify::ShadowVerifier<double> v(engine, o);
+    v.run(std::numeric_limits<double>::infinity(), events);
+    const verify::VerifyReport r = v.report();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string broken;
+    for (const std::string& b : r.broken()) broken += " " + b;
+    std::cout << "[certified verify] " << name << ": " << r.events_checked << " events, " << r.rechecks_checked
+              << " rechecks, " << r.slots_checked << " slots, " << r.oracle_checks << " state checks, "
+              << r.kernel_solves << " kernel solves, flip error " << r.flip_roots.max_rel_error
+              << ", contact error " << r.collision_times.max_rel_error << ", moving walls unchecked "
+              << r.wall_moving_unchecked << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
+    EXPECT_EQ(r.number, "certified") << name;
+    EXPECT_TRUE(r.engine_error.empty()) << name << ": " << r.engine_error;
+    EXPECT_EQ(r.predicates.wrong_sign, 0u) << name;
+    EXPECT_EQ(r.order_inversions, 0u) << name;
+    EXPECT_EQ(r.oracle_mismatches, 0u) << name;
+    EXPECT_EQ(r.contact_edge_violations, 0u) << name;
+    EXPECT_EQ(r.overlaps, 0u) << name;
+    EXPECT_GE(r.oracle_checks, 1u) << name;
+    if (!r.worst.empty() && !broken.empty())
+      std::cout << "  first: " << r.worst.front().what << " (event " << r.worst.front().event << ")\n";
+  }
+}
+
+}  // namespace
+}  // namespace kinetri
