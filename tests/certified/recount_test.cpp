@@ -86,10 +86,22 @@ EngineConfig from_file(const std::string& path) {
 }
 
 TEST(CertifiedRecount, ShippedScenes) {
+  // The recount models static walls only (its wall holders are polynomial): the seed
+  // scenes' shaken walls are outside it (certified_verify_test covers those scenes).
+  int recounted = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(KINETRI_SOURCE_DIR) + "/data/scenes")) {
     if (entry.path().extension() != ".json") continue;
-    expect_certified_exact(entry.path().filename().string(), from_file(entry.path().string()), events_for(150));
+    const EngineConfig c = from_file(entry.path().string());
+    bool moving = false;
+    for (const auto& w : c.walls) moving = moving || w.normal.active();
+    if (moving) {
+      std::cout << "[recount] " << entry.path().filename().string() << ": moving walls, outside the recount\n";
+      continue;
+    }
+    ++recounted;
+    expect_certified_exact(entry.path().filename().string(), c, events_for(150));
   }
+  EXPECT_GE(recounted, 4);  // default, gas-1024, grid, ring
 }
 
 /// An exactly cocircular k x k grid (binary spacing and radius: every cell's four discs
