@@ -255,6 +255,13 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
       const double theta = omega_[k] * now_ + phase_[k];
       const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
                                        omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
+      // As the plain engine: while the free flight stays beyond the wall's reach no contact
+      // can happen (a closed form); recheck then instead of searching now.
+      const double clear = physics::no_wall_contact_before(g);
+      if (now_ < now_ + clear) {
+        if (clear < recheck) recheck = clear;
+        continue;
+      }
       const physics::WallSearch<double> found = physics::first_wall_contact(g, wall_horizon_);
       t = found.contact;
       if (!t && found.searched_to < recheck) {
