@@ -492,7 +492,8 @@ template <class T>
 Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, const Resume* resume) {
   using Traits = number::NumberTraits<T>;
   const auto t0 = std::chrono::steady_clock::now();
-  const kinetic::EngineConfig config = kinetic::engine_config(s);
+  kinetic::EngineConfig config = kinetic::engine_config(s);
+  config.certified = is_certified_number(opt.number);
   kinetic::Engine<T> engine(config);
   // The pressure sums are not part of checkpoint format 1: a resumed run does not measure it.
   const std::string pressure_na = resume ? "the run was resumed from a checkpoint, which does not hold the pressure sums"
@@ -598,7 +599,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(engine.event_hash()));
   nlohmann::json j;
   j["scene"] = opt.scene;
-  j["number"] = Traits::name();
+  j["number"] = config.certified ? opt.number : Traits::name();
   if (opt.seed) j["seed"] = *opt.seed;
   j["discs"] = engine.size();
   j["sim_time"] = Traits::to_double(engine.now());
@@ -648,9 +649,15 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   j["filter"] = {{"power_calls", fs.power_calls}, {"power_exact", fs.power_exact},
                  {"orient_calls", fs.orient_calls}, {"orient_exact", fs.orient_exact}};
   j["pressure"] = pressure_summary(meter ? &*meter : nullptr, engine, config, opt, pressure_na);
+  if (config.certified) {
+    const kinetic::CertifiedStats& cs = engine.certified_stats();
+    j["certified"] = {{"filtered", cs.filtered}, {"exact_slots", cs.exact_slots}, {"close_calls", cs.close_calls},
+                      {"exact_orders", cs.exact_orders}, {"known_ties", cs.known_ties},
+                      {"tightened", cs.tightened}, {"uncertified_walls", cs.uncertified_walls}};
+  }
   if (!engine.error().empty()) j["error"] = engine.error();
   if (!opt.quiet) {
-    std::cout << "kinetri run " << opt.scene << " (" << Traits::name() << ", " << engine.size() << " discs)\n"
+    std::cout << "kinetri run " << opt.scene << " (" << j["number"].get<std::string>() << ", " << engine.size() << " discs)\n"
               << "  simulated " << j["sim_time"].get<double>() << " s in " << wall << " s wall ("
               << stop_name(stop) << ")\n"
               << "  events " << c.total << ": flip " << c.flip << ", hull " << c.hull << ", disc-disc "
@@ -734,6 +741,12 @@ void add_run(CLI::App& app, int& exit_code) {
     if (opt->checkpoint_every && !(std::isfinite(*opt->checkpoint_every) && *opt->checkpoint_every >= 0)) {
       std::cerr << "kinetri run: --checkpoint-every must be a finite number of seconds >= 0 (got "
                 << *opt->checkpoint_every << ")\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    if (opt->checkpoint_every && opt->number == "certified") {
+      std::cerr << "kinetri run: --checkpoint-every cannot be combined with --number certified yet (certified "
+                   "mode's schedule state is not in the checkpoint format)\n";
       exit_code = kExitBadInput;
       return;
     }

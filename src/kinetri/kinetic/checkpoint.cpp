@@ -179,6 +179,9 @@ number::Mpfr Reader::num<number::Mpfr>() {
 template <class T>
 std::string CheckpointAccess<T>::save(const Engine<T>& e) {
   using Traits = number::NumberTraits<T>;
+  // Certified mode keeps per-slot proofs, exact events and caches that this format does
+  // not hold: a resume would not be bit for bit, so it is refused rather than wrong.
+  if (e.certified_) throw CheckpointError("certified mode's schedule state is not in checkpoint format 2");
   Writer w;
   // The type tag: name (with the MPFR precision) and the bytes of one number.
   w.str(Traits::name());

@@ -15,6 +15,10 @@ template <class T>
 void Engine<T>::check_periodic_config() {
   image_ = {T(0), T(0)};
   if (!config_.periodic_x && !config_.periodic_y) return;
+  if (config_.certified)
+    throw UnsupportedScene("certified mode does not support periodic boundaries yet (its exact schedule does not "
+                           "know the torus's periodic images); run the periodic scene in double, long-double, "
+                           "float128 or mpfr-BITS");
   if (config_.periodic_x != config_.periodic_y)
     throw UnsupportedScene(std::string("periodic in ") + (config_.periodic_x ? "x" : "y") +
                            " only (a cylinder) is not supported yet: make the scene periodic in both x and "

@@ -1,0 +1,349 @@
+// Error bounds of the engine's certificates and their exact counterparts (certified.hpp).
+// The bounds follow docs/certified.md, section "Coefficient bounds": inputs are the discs'
+// computed states at now, each within DiscError of the exact state; every bound is a sum
+// of nonnegative terms computed in double and multiplied by kUp.
+#include "kinetri/kinetic/certified.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "kinetri/kinetic/certificates.hpp"
+
+namespace kinetri::kinetic::certified {
+
+using number::Rational;
+using polynomial::certified::kTiny;
+using polynomial::certified::kUp;
+
+namespace {
+
+constexpr double u = polynomial::certified::kUnit;
+
+double dv_of(const DiscError& e) { return std::max(e.dvx, e.dvy); }
+
+}  // namespace
+
+DiscError disc_error(const Motion<double>& m, double t, const Vec2<double>& g) {
+  // position_at: dt = t - t_ref, x + vx dt + gx (dt dt / 2): at most six roundings on a
+  // path, relative to |x| + |vx dt| + |gx| dt^2 / 2 (7u covers gamma_6 and the rounding of
+  // dt in the terms themselves). velocity_at: vx + gx dt, exact when gx = 0.
+  const double dt = t - m.t_ref;
+  if (dt == 0) return {};
+  const double half = dt * dt / 2;
+  const double px = std::fabs(m.x) + std::fabs(m.vx * dt) + std::fabs(g.x * half);
+  const double py = std::fabs(m.y) + std::fabs(m.vy * dt) + std::fabs(g.y * half);
+  DiscError e;
+  e.dp = kUp * 7 * u * std::max(px, py);
+  e.dvx = g.x == 0 ? 0 : kUp * 4 * u * (std::fabs(m.vx) + std::fabs(g.x * dt));
+  e.dvy = g.y == 0 ? 0 : kUp * 4 * u * (std::fabs(m.vy) + std::fabs(g.y * dt));
+  return e;
+}
+
+namespace {
+
+/// Coefficients of 2 L(t)^2 + W L(t), L(t) = (P + V t)^2: the majorant of one product
+/// X_i(t) Y_j(t) Z_k(t) of the power determinant (Z = X^2 + Y^2 - W + 2(XU + YV) t +
+/// (U^2 + V^2) t^2 is majorized by 2 L(t) + W).
+void power_majorant(double P, double V, double W, double m[5]) {
+  const double a = P * P, b = P * V, c = V * V;
+  m[0] = a * (2 * a + W);
+  m[1] = 2 * b * (4 * a + W);
+  m[2] = c * (12 * a + W);
+  m[3] = 8 * b * c;
+  m[4] = 2 * c * c;
+}
+
+}  // namespace
+
+namespace {
+Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc);
+
+/// Lowers the degree of a certificate whose high coefficients are exactly zero, both
+/// computed (every contribution has a factor that is exactly 0) and exact; keeps it when a
+/// computed coefficient above the claimed degree is not 0 (then nothing is claimed).
+void lower_degree(Ball& b, int n) {
+  for (int k = n + 1; k <= b.n; ++k)
+    if (b.c[k] != 0) return;
+  for (int k = n + 1; k <= b.n; ++k) b.e[k] = 0;
+  b.n = n;
+}
+}  // namespace
+
+std::optional<Ball> power_ball_comoving(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr,
+                                        const CertDisc& cs) {
+  // Co-moving discs (free fall from rest, a rigid cluster): with one of them as the
+  // reference row s, their rows have no velocity at all, exactly, and a product
+  // X_a(t) Y_b(t) Z_c(t) has degree [a moves] + [b moves] + 2 [c moves]: with k moving rows
+  // the certificate has degree 0, 2, 3 or 4 (k = 0 .. 3). The power determinant alternates
+  // under permutations, so a reordering only changes its sign.
+  const CertDisc* d[4] = {&cp, &cq, &cr, &cs};
+  int best = 3, best_count = 0;
+  for (int i = 0; i < 4; ++i) {
+    int count = 0;
+    for (int j = 0; j < 4; ++j) count += j != i && comoving(*d[i], *d[j]);
+    if (count > best_count) {
+      best = i;
+      best_count = count;
+    }
+  }
+  if (best_count == 0) return std::nullopt;
+  // Move disc `best` to the reference position: the transposition (best, 3) flips the sign.
+  std::swap(d[best], d[3]);
+  Ball b = power_ball(*d[0], *d[1], *d[2], *d[3]);
+  if (best != 3) b = polynomial::certified::negated(b);
+  static constexpr int degree_for_moving[4] = {0, 2, 3, 4};
+  lower_degree(b, degree_for_moving[3 - best_count]);
+  return b;
+}
+
+Ball orient_ball(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
+  // As power_ball: orient(a, b, c) relative to a; a row co-moving with the reference has no
+  // velocity, and the degree is the number of moving rows. Transpositions flip the sign.
+  const CertDisc* d[3] = {&ca, &cb, &cc};
+  int best = -1, best_count = 0;
+  for (int i = 0; i < 3; ++i) {
+    int count = 0;
+    for (int j = 0; j < 3; ++j) count += j != i && d[i]->m.v.x == d[j]->m.v.x && d[i]->m.v.y == d[j]->m.v.y &&
+                                         comoving(*d[i], *d[j]);
+    if (count > best_count) {
+      best = i;
+      best_count = count;
+    }
+  }
+  if (best < 0) return orient_ball_rows(ca, cb, cc);
+  std::swap(d[best], d[0]);
+  Ball b = orient_ball_rows(*d[0], *d[1], *d[2]);
+  if (best != 0) b = polynomial::certified::negated(b);
+  lower_degree(b, 2 - best_count);
+  return b;
+}
+
+Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, const CertDisc& cs) {
+  const MovingDisc<double>& s = cs.m;
+  Ball out;
+  out.n = 4;
+  {
+    // The operations of polynomial::power_polynomial in the same order (the rounding
+    // analysis is that of its longest path: 11 roundings), negated.
+    struct Row {
+      double x, u, y, v, z0, z1, z2;
+    };
+    const auto row = [&](const MovingDisc<double>& d) {
+      Row o{d.p.x - s.p.x, d.v.x - s.v.x, d.p.y - s.p.y, d.v.y - s.v.y, 0, 0, 0};
+      o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
+      o.z1 = 2 * (o.x * o.u + o.y * o.v);
+      o.z2 = o.u * o.u + o.v * o.v;
+      return o;
+    };
+    const Row a = row(cp.m), b = row(cq.m), c = row(cr.m);
+    double d[5] = {0, 0, 0, 0, 0};
+    const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
+      const double m0 = j.y * k.z0 - k.y * j.z0;
+      const double m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
+      const double m2 = j.y * k.z2 + j.v * k.z1 - k.y * j.z2 - k.v * j.z1;
+      const double m3 = j.v * k.z2 - k.v * j.z2;
+      const double t[5] = {i.x * m0, i.x * m1 + i.u * m0, i.x * m2 + i.u * m1, i.x * m3 + i.u * m2, i.u * m3};
+      for (int n = 0; n < 5; ++n) d[n] = negate ? d[n] - t[n] : d[n] + t[n];
+    };
+    term(a, b, c, false);
+    term(b, a, c, true);
+    term(c, a, b, false);
+    for (int k = 0; k <= 4; ++k) out.c[k] = -d[k];
+  }
+  // Semi-static majorants over the three rows relative to s (a second pass: fewer live
+  // registers than gathering them above): |X|, |Y| <= P, |U|, |V| <= V, |W| <= W.
+  double P = 0, V = 0, W = 0;
+  for (const MovingDisc<double>* d : {&cp.m, &cq.m, &cr.m}) {
+    P = std::max(P, std::max(std::fabs(d->p.x - s.p.x), std::fabs(d->p.y - s.p.y)));
+    V = std::max(V, std::max(std::fabs(d->v.x - s.v.x), std::fabs(d->v.y - s.v.y)));
+    W = std::max(W, std::fabs((d->r - s.r) * (d->r + s.r)));
+  }
+  const double dp = std::max(std::max(cp.e.dp, cq.e.dp), cr.e.dp) + cs.e.dp;
+  const double dv = std::max(std::max(dv_of(cp.e), dv_of(cq.e)), dv_of(cr.e)) + dv_of(cs.e);
+  // Upper bounds of P + dP, V + dV, W + dW (dP = dp + u P: the subtraction's rounding).
+  const double P1 = kUp * (P * (1 + 2 * u) + dp), V1 = kUp * (V * (1 + 2 * u) + dv), W1 = kUp * W * (1 + 8 * u);
+  double m0[5], m1[5];
+  power_majorant(P, V, W, m0);
+  power_majorant(P1, V1, W1, m1);
+  // Six products, each majorized by power_majorant: the inputs are within dP, dV, dW of
+  // the exact ones, so the exact coefficient is within 6 (m1 - m0) of the value at the
+  // computed inputs, and the rounding adds 6 16u m0. The majorants carry about gamma_6
+  // each and the difference rounds: 6 kUp (m1 (1 + 64u) - m0) covers all of it.
+  constexpr double k1 = 6 * kUp * (1 + 64 * u), k0 = 6 * kUp;
+  for (int k = 0; k <= 4; ++k) out.e[k] = k1 * m1[k] - k0 * m0[k];
+  return out;
+}
+
+namespace {
+
+Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
+  const MovingDisc<double>&a = ca.m, &b = cb.m, &c = cc.m;
+  const polynomial::Polynomial<double> o = orient_certificate(a, b, c);
+  Ball out;
+  out.n = 2;
+  for (int k = 0; k <= 2; ++k) out.c[k] = o[k];
+  const double P = std::max(std::max(std::fabs(b.p.x - a.p.x), std::fabs(b.p.y - a.p.y)),
+                            std::max(std::fabs(c.p.x - a.p.x), std::fabs(c.p.y - a.p.y)));
+  const double V = std::max(std::max(std::fabs(b.v.x - a.v.x), std::fabs(b.v.y - a.v.y)),
+                            std::max(std::fabs(c.v.x - a.v.x), std::fabs(c.v.y - a.v.y)));
+  const double dp = std::max(cb.e.dp, cc.e.dp) + ca.e.dp;
+  const double dv = std::max(dv_of(cb.e), dv_of(cc.e)) + dv_of(ca.e);
+  const double P1 = kUp * (P * (1 + 2 * u) + dp), V1 = kUp * (V * (1 + 2 * u) + dv);
+  // Two products of (P + V t)^2; three roundings on the longest path.
+  const double m0[3] = {2 * P * P, 4 * P * V, 2 * V * V}, m1[3] = {2 * P1 * P1, 4 * P1 * V1, 2 * V1 * V1};
+  for (int k = 0; k <= 2; ++k) out.e[k] = kUp * ((m1[k] - m0[k]) + 20 * u * m1[k]);
+  return out;
+}
+
+}  // namespace
+
+Failure contact(const CertDisc& ca, const CertDisc& cb) {
+  // Co-moving discs: relative velocity exactly 0, so b = 0 and the pair is "receding" (no
+  // event), exactly.
+  if (comoving(ca, cb)) return {Outcome::none};
+  const MovingDisc<double>&a = ca.m, &b = cb.m;
+  const DiscError &ea = ca.e, &eb = cb.e;
+  // The same operations as polynomial::collision_time, each with its bound.
+  const double dx = a.p.x - b.p.x, dy = a.p.y - b.p.y, dvx = a.v.x - b.v.x, dvy = a.v.y - b.v.y;
+  const double sigma = a.r + b.r;
+  const double P = std::max(std::fabs(dx), std::fabs(dy)), V = std::max(std::fabs(dvx), std::fabs(dvy));
+  const double dP = kUp * (ea.dp + eb.dp + u * P), dV = kUp * (dv_of(ea) + dv_of(eb) + u * V);
+  const double bb = dx * dvx + dy * dvy;
+  const double eb_ = kUp * (6 * u * P * V + 2 * (dP * V + P * dV + dP * dV));
+  // b >= 0: receding. An exactly zero relative velocity (V = dV = 0) is exact.
+  if (bb >= eb_ && (eb_ > kTiny || (V == 0 && dV == 0))) return {Outcome::none};
+  if (!(-bb > eb_ + kTiny)) return {};
+  const double c = dx * dx + dy * dy - sigma * sigma;
+  const double ec = kUp * (8 * u * P * P + 7 * u * sigma * sigma + 2 * dP * (2 * P + dP));
+  if (c <= -(ec + kTiny)) return {Outcome::root, 0, 0};  // approaching and touching: now
+  if (!(c > ec + kTiny)) return {};
+  const double aa = dvx * dvx + dvy * dvy;
+  const double ea_ = kUp * (6 * u * V * V + 2 * dV * (2 * V + dV));
+  const double disc = bb * bb - aa * c;
+  const double ed = kUp * ((2 * std::fabs(bb) + eb_) * eb_ + ea_ * std::fabs(c) + (std::fabs(aa) + ea_) * ec +
+                           3 * u * (bb * bb + std::fabs(aa * c)));
+  if (disc < -(ed + kTiny)) return {Outcome::none};  // missing
+  if (!(disc > ed + kTiny)) return {};                // grazing, within the bound
+  const double t = c / (-bb + std::sqrt(disc));
+  // The contact polynomial c + 2b t + a t^2: c > 0, and certain signs + at lo, - at hi
+  // put its smaller root in (lo, hi) (a quadratic has no room for two more). Horner's
+  // rounding on a quadratic: gamma_4 times the sum on absolute values (5u kept).
+  const double b2 = 2 * bb, eb2 = 2 * eb_, abb = std::fabs(b2), aaa = std::fabs(aa), ac = std::fabs(c);
+  const auto value = [&](double x) { return c + x * (b2 + x * aa); };
+  const auto bound = [&](double x) {
+    return kUp * (ec + x * (eb2 + x * ea_) + 5 * u * (ac + x * (abb + x * aaa))) + kTiny;
+  };
+  const double slope = std::fabs(b2 + 2 * aa * t);
+  double delta = std::max(t * 0x1p-50, slope > 0 ? 2 * bound(t) / slope : 0.0);
+  for (int attempt = 0; attempt < 4; ++attempt, delta *= 16) {
+    const double lo = t - delta, hi = t + delta;
+    if (!(lo > 0) || !std::isfinite(hi)) return {};
+    if (value(lo) > bound(lo) && -value(hi) > bound(hi)) return {Outcome::root, lo, hi};
+  }
+  return {};
+}
+
+Failure static_wall(const CertDisc& cd, std::uint32_t wall, double width, double height, const Vec2<double>& g) {
+  const MovingDisc<double>& d = cd.m;
+  const DiscError& e = cd.e;
+  // The plain engine's gap c0 + c1 t + c2 t^2 (schedule_wall), same operations.
+  const bool x_axis = wall < 2;
+  const double p = x_axis ? d.p.x : d.p.y, v = x_axis ? d.v.x : d.v.y, ga = x_axis ? g.x : g.y;
+  const double dvel = x_axis ? e.dvx : e.dvy;
+  double c0, c1, c2, e0;
+  if (wall % 2 == 0) {
+    c0 = p - d.r;
+    c1 = v;
+    c2 = ga * 0.5;
+    e0 = kUp * (e.dp + u * std::fabs(c0));
+  } else {
+    const double far = (x_axis ? width : height) - d.r;
+    c0 = far - p;
+    c1 = -v;
+    c2 = -ga * 0.5;
+    e0 = kUp * (e.dp + u * (std::fabs(far) + std::fabs(c0)));
+  }
+  if (!(c0 > e0 + kTiny)) return {};  // touching or overlapping: the exact path decides
+  if (c2 == 0) {
+    // No gravity along this axis: the velocity is exact (dvel = 0) and the gap linear.
+    if (dvel != 0) return {};
+    if (c1 >= 0) return {Outcome::none};
+    const double lo = (c0 - e0) / -c1 * (1 - 0x1p-50), hi = (c0 + e0) / -c1 * (1 + 0x1p-50);
+    if (!(lo > 0) || !std::isfinite(hi)) return {};
+    return {Outcome::root, lo, hi};
+  }
+  Ball gap;
+  gap.n = 2;
+  gap.c[0] = c0;
+  gap.c[1] = c1;
+  gap.c[2] = c2;
+  gap.e[0] = e0;
+  gap.e[1] = dvel;
+  return polynomial::certified::first_failure(gap);
+}
+
+double no_root_before(const Ball& p) { return polynomial::certified::positive_until(p); }
+
+polynomial::MovingDisc<Rational> exact_moving(const Motion<double>& m, double r, const Rational& t, const Rational& gx,
+                                              const Rational& gy) {
+  const Rational dt = t - Rational(m.t_ref);
+  const Rational half = dt * dt / 2;
+  const Rational vx(m.vx), vy(m.vy);
+  return {Rational(m.x) + vx * dt + gx * half, Rational(m.y) + vy * dt + gy * half, vx + gx * dt, vy + gy * dt,
+          Rational(r)};
+}
+
+std::optional<polynomial::ExactTime> exact_contact(const polynomial::MovingDisc<Rational>& a,
+                                                   const polynomial::MovingDisc<Rational>& b, polynomial::ExactTime& t0) {
+  using polynomial::ExactTime;
+  const Rational dvx = a.vx - b.vx, dvy = a.vy - b.vy;
+  const Rational dx = a.x - b.x, dy = a.y - b.y;
+  const Rational sigma = a.r + b.r;
+  const Rational aa = dvx * dvx + dvy * dvy;
+  // The gap |dx + dv t|^2 - sigma^2 and its half slope (dx + dv t).dv, at t0.
+  const polynomial::RationalPolynomial gap{dx * dx + dy * dy - sigma * sigma, 2 * (dx * dvx + dy * dvy), aa};
+  const polynomial::RationalPolynomial slope{dx * dvx + dy * dvy, aa};
+  if (polynomial::exact_sign_at(slope, t0) != Sign::negative) return std::nullopt;  // receding
+  if (polynomial::exact_sign_at(gap, t0) != Sign::positive) return t0;  // approaching and touching: now
+  const Rational b0 = dx * dvx + dy * dvy;
+  const Rational disc = b0 * b0 - aa * gap[0];  // invariant under a shift of time
+  if (disc < 0) return std::nullopt;
+  const Rational vertex = -b0 / aa;  // the minimum of the gap, after t0
+  if (disc == 0) return ExactTime::point(vertex);  // a graze: its touching time
+  // The smaller root: the gap is > 0 at t0's upper end (no root of it in t0's interval
+  // after exact_sign_at) and < 0 at the vertex.
+  ExactTime t;
+  t.is_point = false;
+  t.lo = t0.hi;
+  t.hi = vertex;
+  t.s = gap;
+  return t;
+}
+
+std::optional<polynomial::ExactTime> exact_static_wall(const polynomial::MovingDisc<Rational>& d, std::uint32_t wall,
+                                                       double width, double height, const Rational& gx,
+                                                       const Rational& gy, polynomial::ExactTime& t0) {
+  using polynomial::ExactTime;
+  const bool x_axis = wall < 2;
+  const Rational& p = x_axis ? d.x : d.y;
+  const Rational& v = x_axis ? d.vx : d.vy;
+  const Rational half_g = (x_axis ? gx : gy) / 2;
+  polynomial::RationalPolynomial gap;
+  if (wall % 2 == 0) gap = polynomial::RationalPolynomial{p - d.r, v, half_g};
+  else gap = polynomial::RationalPolynomial{Rational(x_axis ? width : height) - d.r - p, -v, -half_g};
+  const polynomial::RationalPolynomial slope = gap.derivative();
+  const Sign s0 = polynomial::exact_sign_at(gap, t0);
+  if (number::sign_of(half_g) == Sign::zero && s0 == Sign::positive) {
+    // Linear: closing iff the (constant) slope is negative; its root is rational.
+    if (!(gap[1] < 0)) return std::nullopt;
+    return ExactTime::point(gap[0] / -gap[1]);
+  }
+  if (s0 == Sign::positive) return polynomial::exact_failure_after(gap, t0, false);
+  // Touching or overlapping: approaching collides now, else the first failure after the
+  // gap turns positive.
+  if (polynomial::exact_sign_after(slope, t0) == Sign::negative) return t0;
+  return polynomial::exact_failure_after(gap, t0, true);
+}
+
+}  // namespace kinetri::kinetic::certified
