@@ -1,4 +1,4 @@
-// Fuzz target: triangulation updates. The bytes decode into 3..40 discs (grids, rings of
+// Fuzz target: triangulation updates. The bytes decode into 3..24 discs (grids, rings of
 // exactly cocircular centres, duplicate centres, exactly touching 3-4-5 pairs, nudged
 // near-touching pairs, collinear runs, radius ratios up to 65280, units 2^-32..2^8),
 // the overlapping ones skipped or shrunk (decided exactly), plus velocities, gravity and
@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "fuzz/cgal_fast_oracle.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/scene/exact_checks.hpp"
@@ -47,9 +48,16 @@ std::string show(const std::vector<Disc<double>>& d) {
   return s + "]";
 }
 
+// Caps that keep an input small and an execution ~1 ms (docs/fuzzing.md): small cases are
+// where degeneracies are dense, and a night's campaign needs ~1000 executions per second.
+// 24 discs still hold a 4x4 grid, a 24-disc ring and every decoder kind; 16 operations
+// reach a few dozen events.
+constexpr int kMaxDiscs = 24;
+constexpr std::size_t kMaxOps = 16;
+
 Input decode(Bytes& in) {
   Input out;
-  const int n = in.range(3, 40);
+  const int n = in.range(3, kMaxDiscs);
   const double unit = std::ldexp(1.0, in.range(-20, 20) - 12);  // coordinates are multiples
   const int r_grid = in.range(1, 64);   // shared radius (units) of grid discs: cocircular cells
   const int r_ring = in.range(1, 48);   // shared radius of ring discs
@@ -181,7 +189,7 @@ void check_static(const std::vector<Disc<double>>& discs, const std::vector<Vert
   const triangulation::StaticGeometry g(discs);
   Tds tds;
   const BuildResult built = sweep ? triangulation::build_sweep(tds, g) : triangulation::build_incremental(tds, g, order);
-  const verify::OracleTriangulation cgal = verify::cgal_regular_triangulation(discs);
+  const verify::OracleTriangulation cgal = cgal_oracle(discs);  // Epeck's answer (cgal_fast_oracle.hpp)
   const std::string ctx = std::string(what) + " on " + show(discs);
   if (sweep && !built.ok) {
     // The sweep has no way to hide a disc: it must fail exactly when some disc is
@@ -219,6 +227,12 @@ void check_touching_edges(const std::vector<Disc<double>>& discs, const Tds& tds
     for (std::uint32_t j = i + 1; j < discs.size(); ++j) {
       const auto& a = discs[i];
       const auto& b = discs[j];
+      // Not touching for certain when the double values differ by far more than their
+      // rounding (each of d2 and s2 is within 4 ulps of its exact value; no overflow or
+      // underflow in the checked range); else the rationals decide.
+      const double fx = a.x - b.x, fy = a.y - b.y, fs = a.r + b.r;
+      const double d2 = fx * fx + fy * fy, s2 = fs * fs;
+      if (std::isfinite(d2 + s2) && d2 + s2 > 0x1p-900 && std::fabs(d2 - s2) > 0x1p-40 * (d2 + s2)) continue;
       const Rational dx = verify::to_rational(a.x) - verify::to_rational(b.x);
       const Rational dy = verify::to_rational(a.y) - verify::to_rational(b.y);
       const Rational s = verify::to_rational(a.r) + verify::to_rational(b.r);
@@ -370,9 +384,9 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
     }
   }
 
-  // Kinetic operations: the rest of the bytes, two per operation, at most 24.
+  // Kinetic operations: the rest of the bytes, two per operation, at most kMaxOps.
   std::vector<std::uint8_t> ops;
-  while (!in.empty() && ops.size() < 48) ops.push_back(in.u8());
+  while (!in.empty() && ops.size() < 2 * kMaxOps) ops.push_back(in.u8());
   if (!(what & 4)) check_engine(input, ops);
   return 0;
 }

@@ -18,7 +18,7 @@ def i8(v): return v & 255
 
 # --- fuzz_triangulation_updates: header n, unit exponent, r_grid, r_ring, vscale ---
 def tri(n, unit_exp, r_grid, r_ring, vs, discs, box=0, phys=0, what=3, ops=()):
-    b = [(n - 3) % 38, unit_exp + 20, r_grid - 1, r_ring - 1, vs]
+    b = [(n - 3) % 22, unit_exp + 20, r_grid - 1, r_ring - 1, vs]
     for kind, payload, (vx, vy) in discs:
         b += [kind] + payload + [i8(vx), i8(vy)]
     return b + [box, phys, what] + list(ops)
