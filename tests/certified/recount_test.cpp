@@ -98,6 +98,10 @@ TEST(CertifiedRecount, ShippedScenes) {
       std::cout << "[recount] " << entry.path().filename().string() << ": moving walls, outside the recount\n";
       continue;
     }
+    if (c.periodic_x || c.periodic_y) {  // certified mode refuses the torus (certified_verify_test checks that)
+      std::cout << "[recount] " << entry.path().filename().string() << ": periodic, refused by certified mode\n";
+      continue;
+    }
     ++recounted;
     expect_certified_exact(entry.path().filename().string(), c, events_for(150));
   }

@@ -548,8 +548,8 @@ int Engine<T>::choose_certified(const T& until, std::uint32_t& chosen_out) {
           scratch_.pop_back();
           if (bound < heap[i].time) continue;
           if (heap[i].slot != top.slot) candidates_.push_back(heap[i].slot);
-          if (2 * i + 1 < heap.size()) scratch_.push_back(2 * i + 1);
-          if (2 * i + 2 < heap.size()) scratch_.push_back(2 * i + 2);
+          for (std::uint32_t k = 1; k <= EventQueue<T>::kArity; ++k)
+            if (EventQueue<T>::kArity * i + k < heap.size()) scratch_.push_back(EventQueue<T>::kArity * i + k);
         }
       }
       std::uint32_t chosen = top.slot;

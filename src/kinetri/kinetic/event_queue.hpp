@@ -47,8 +47,9 @@ class EventQueue {
   const Event<T>& at(std::uint32_t slot) const { return heap_[pos_[slot]]; }
 
   /// The heap itself (read only): heap()[0] is the top, and an event's children
-  /// (2i + 1, 2i + 2) are never earlier than it.
+  /// (kArity i + 1 ... kArity i + kArity) are never earlier than it.
   const std::vector<Event<T>>& heap() const { return heap_; }
+  static constexpr std::uint32_t kArity = 4;
 
   /// Observers (the verifier) may ask for the slots every set and erase touches.
   void set_log(std::vector<std::uint32_t>* log) { log_ = log; }
@@ -102,7 +103,6 @@ class EventQueue {
   // one or two cache lines, which matters once the heap outgrows the cache (N = 1e5).
   // Sifts move a hole rather than swapping, writing each moved event and its position once.
   // Any heap gives the same top: the order is total (no two queued events share a slot).
-  static constexpr std::uint32_t kArity = 4;
 
   /// Places e at hole i or above it.
   template <class E>
