@@ -1,6 +1,7 @@
 // The kinetri command's subcommands. Each cmd_*.cpp registers one subcommand on the CLI11
 // app and returns the callback's exit code through `exit_code`. Exit codes: 0 success,
-// 1 an invariant broke (verify), 2 bad input (scene file, flag, checkpoint).
+// 1 an invariant broke (verify), 2 bad input (scene file, flag, checkpoint), 3 a run
+// stopped by SIGINT or SIGTERM after writing its checkpoint (cmd_run.cpp, kExitInterrupted).
 #pragma once
 
 #include <CLI/CLI.hpp>
