@@ -336,7 +336,8 @@ class Engine {
   Moving image_of(triangulation::VertexId v, const triangulation::Cell& c) const;
   Vec2<T> cell_shift(const triangulation::Cell& c) const;
   void schedule_periodic_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
-  bool apply_periodic_flip(triangulation::HalfEdge h);
+  /// Whether flipping h would duplicate an edge of the torus (same discs, same offset).
+  bool periodic_diagonal_exists(triangulation::HalfEdge h) const;
   bool periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> periodic_contact_edge_violations(
       double tolerance, const std::optional<T>& t) const;

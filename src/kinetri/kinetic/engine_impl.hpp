@@ -425,15 +425,19 @@ HalfEdge Engine<T>::resolve_hull_event(HalfEdge h) const {
 
 template <class T>
 bool Engine<T>::apply_flip(HalfEdge h) {
-  if (periodic_) return apply_periodic_flip(h);
   using triangulation::next;
   using triangulation::prev;
   const HalfEdge g = tds_.twin(h);
   // The new diagonal must not exist yet; it can only when the arithmetic has ordered
   // events inconsistently. Stop with a message rather than corrupt the structure.
   const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
-  bool exists = pa == pb;
-  tds_.for_each_outgoing(pa, [&](HalfEdge k) { exists = exists || tds_.target(k) == pb; });
+  bool exists = false;
+  if (periodic_) {
+    exists = periodic_diagonal_exists(h);
+  } else {
+    exists = pa == pb;
+    tds_.for_each_outgoing(pa, [&](HalfEdge k) { exists = exists || tds_.target(k) == pb; });
+  }
   if (exists) {
     error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
              std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
@@ -447,7 +451,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     queue_.erase(k);
     queue_.erase(tds_.twin(k));
   }
-  const HalfEdge diagonal = tds_.flip(h);
+  const HalfEdge diagonal = periodic_ ? triangulation::flip_periodic(tds_, cells_, h) : tds_.flip(h);
   // The new diagonal's certificate is the old one negated: it just became valid.
   schedule(diagonal, true);
   schedule(h, false);

@@ -97,40 +97,18 @@ void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint3
 }
 
 template <class T>
-bool Engine<T>::apply_periodic_flip(HalfEdge h) {
-  using triangulation::next;
-  using triangulation::prev;
-  const HalfEdge g = tds_.twin(h);
+bool Engine<T>::periodic_diagonal_exists(HalfEdge h) const {
   triangulation::Cell q[4];
   triangulation::quad_cells(tds_, cells_, h, q);
-  // The new diagonal a -> b (offset q[3] - q[2]) must not exist yet; another edge between
-  // the same two discs with another offset is a different edge on the torus.
-  const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
+  // The new diagonal a -> b (offset q[3] - q[2]); another edge between the same two discs
+  // with another offset is a different edge on the torus.
+  const VertexId pa = tds_.apex(h), pb = tds_.apex(tds_.twin(h));
   const triangulation::Cell diag = q[3] - q[2];
   bool exists = pa == pb && diag == triangulation::Cell{0, 0};
   tds_.for_each_outgoing(pa, [&](HalfEdge k) {
     exists = exists || (tds_.target(k) == pb && triangulation::edge_offset(cells_, k) == diag);
   });
-  if (exists) {
-    error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
-             std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
-             ": its other diagonal is already an edge (" + Traits::name() + " ordered two events wrongly)";
-    return false;
-  }
-  const HalfEdge around[4] = {next(h), prev(h), next(g), prev(g)};
-  queue_.erase(h);
-  queue_.erase(g);
-  for (HalfEdge k : around) {
-    queue_.erase(k);
-    queue_.erase(tds_.twin(k));
-  }
-  const HalfEdge diagonal = triangulation::flip_periodic(tds_, cells_, h);
-  schedule_edge(diagonal, true);
-  schedule_edge(h, false);
-  schedule_edge(g, false);
-  schedule_edge(around[0], false);
-  schedule_edge(around[2], false);
-  return true;
+  return exists;
 }
 
 template <class T>

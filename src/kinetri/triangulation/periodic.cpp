@@ -29,25 +29,29 @@ R face_area2(const Tds& tds, const Corners& c, const std::vector<RDisc>& d, Face
   return (b.x - a.x) * (e.y - a.y) - (b.y - a.y) * (e.x - a.x);
 }
 
-/// The power test of h's quadrilateral: positive iff b (across h) is in conflict with h's face.
-Sign edge_power(const Tds& tds, const Corners& c, const std::vector<RDisc>& d, HalfEdge h, const R& lx,
-                const R& ly) {
+/// The images of h's quadrilateral u, w, a, b (origin, target, apex, apex across) in the
+/// lattice cells its corners give.
+void quad_images(const Tds& tds, const Corners& c, const std::vector<RDisc>& d, HalfEdge h, const R& lx,
+                 const R& ly, RDisc p[4]) {
   Cell q[4];
   quad_cells(tds, c, h, q);
   const VertexId v[4] = {tds.origin(h), tds.target(h), tds.apex(h), tds.apex(tds.twin(h))};
-  RDisc p[4];
   for (int i = 0; i < 4; ++i) p[i] = image(d[v[i]], q[i], lx, ly);
+}
+
+/// The power test of h's quadrilateral: positive iff b (across h) is in conflict with h's face.
+Sign edge_power(const Tds& tds, const Corners& c, const std::vector<RDisc>& d, HalfEdge h, const R& lx,
+                const R& ly) {
+  RDisc p[4];
+  quad_images(tds, c, d, h, lx, ly, p);
   return geometry::power_test(p[0], p[1], p[2], p[3]);
 }
 
 /// Whether both faces after flipping h are strictly counterclockwise.
 bool flippable(const Tds& tds, const Corners& c, const std::vector<RDisc>& d, HalfEdge h, const R& lx,
                const R& ly) {
-  Cell q[4];
-  quad_cells(tds, c, h, q);
-  const VertexId v[4] = {tds.origin(h), tds.target(h), tds.apex(h), tds.apex(tds.twin(h))};
   RDisc p[4];
-  for (int i = 0; i < 4; ++i) p[i] = image(d[v[i]], q[i], lx, ly);
+  quad_images(tds, c, d, h, lx, ly, p);
   // New faces (b, w, a) and (a, u, b).
   return geometry::orient2d(p[3], p[1], p[2]) == Sign::positive &&
          geometry::orient2d(p[2], p[0], p[3]) == Sign::positive;
