@@ -13,6 +13,7 @@
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/polynomial/certificates.hpp"
 #include "verify/filter.hpp"
+#include "verify/periodic_checks.hpp"
 #include "verify/shadow_verifier.hpp"
 #include "verify/slot_check.hpp"
 #include "verify/state_checks.hpp"
@@ -43,6 +44,7 @@ struct SlotInput {
   kinetic::Motion<T> m[4];
   T r[4];
   T now;
+  triangulation::Cell cell[4];  // periodic: each disc's image, in periods (exact shifts)
 };
 
 /// What is kept of a live slot beyond its enclosure: the input (exact components are
@@ -109,6 +111,7 @@ struct ShadowVerifier<T>::State {
   bool oracle_due = false;
   double seconds = 0;
   std::uint64_t since_oracle = 0;
+  triangulation::Cell flip_diagonal;  // periodic: the offset of the diagonal the popped flip makes
 
   State(kinetic::Engine<T>& e, const VerifyOptions& o) : engine(e), opt(o), worst(o.worst) {
     const std::size_t n = e.size();
@@ -194,6 +197,25 @@ struct ShadowVerifier<T>::State {
            s < tds.twin(s);
   }
   bool is_wall_slot(std::uint32_t s) const { return s >= Insp::wall_slot0(engine); }
+  /// Whether the slot holds a certificate (on the torus the wall slots hold none).
+  bool slot_live(std::uint32_t s) const {
+    return is_wall_slot(s) ? !engine.periodic() : !Insp::triangulated(engine) || edge_slot_live(s);
+  }
+
+  /// For findings on the torus: " (across the seam: ...)" when the slot's certificate
+  /// reads a shifted image, naming the images' cells (u's is 0); else empty.
+  std::string across(std::uint32_t s) const {
+    if (!engine.periodic() || is_wall_slot(s) || !edge_slot_live(s)) return "";
+    triangulation::Cell q[4];
+    triangulation::quad_cells(engine.tds(), engine.corner_cells(), s, q);
+    if (q[1] == triangulation::Cell{} && q[2] == triangulation::Cell{} && q[3] == triangulation::Cell{})
+      return "";
+    std::ostringstream out;
+    out << " (across the seam: images in cells";
+    for (int k = 1; k < 4; ++k) out << " (" << q[k].x << ", " << q[k].y << ")";
+    out << ")";
+    return out.str();
+  }
 
   /// The discs a slot's certificates read (for findings).
   std::vector<std::uint32_t> slot_discs(std::uint32_t s) const {
@@ -242,6 +264,8 @@ struct ShadowVerifier<T>::State {
       } else {
         in.type = Input::Type::power;
         for (VertexId v : {u, w, a, b}) put(v);
+        // On the torus the certificate is the walled one on the quadrilateral's images.
+        if (engine.periodic()) triangulation::quad_cells(tds, engine.corner_cells(), s, in.cell);
       }
     }
     const auto& motions = Insp::motions(engine);
@@ -268,6 +292,10 @@ struct ShadowVerifier<T>::State {
       const N vx = conv(m.vx), vy = conv(m.vy);
       d[k] = {conv(m.x) + vx * dt + gxh * dt * dt, conv(m.y) + vy * dt + gyh * dt * dt,
               vx + N(2.0) * gxh * dt, vy + N(2.0) * gyh * dt, conv(in.r[k])};
+      // The image the engine shifts to (image_of), shifted exactly here: the engine's
+      // rounding of p + c L is part of what is checked.
+      if (in.cell[k].x != 0) d[k].x = d[k].x + conv(T(in.cell[k].x)) * conv(Insp::width(engine));
+      if (in.cell[k].y != 0) d[k].y = d[k].y + conv(T(in.cell[k].y)) * conv(Insp::height(engine));
     }
     std::vector<C> out;
     const auto want = [&](int i) { return only < 0 || only == i; };
@@ -344,7 +372,7 @@ struct ShadowVerifier<T>::State {
 
   void verify_slot(std::uint32_t s, bool just_flipped) {
     const kinetic::EventQueue<T>& queue = Insp::queue(engine);
-    const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
+    const bool live = slot_live(s);
     if (!live) {
       // A slot that holds no certificate (a dead face, a non-canonical half-edge) must hold
       // no event either.
@@ -437,8 +465,8 @@ struct ShadowVerifier<T>::State {
     if (v.wrong_signs > 0) {
       rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
       find(claim.type == Claim::Type::none ? "none" : kinetic::to_string(claim.kind), slot_discs(s),
-           "wrong predicate sign (the queue's 'fails now' decision against the exact sign)", v.wrong_signs,
-           true);
+           "wrong predicate sign (the queue's 'fails now' decision against the exact sign)" + across(s),
+           v.wrong_signs, true);
     }
     if (v.used_kernel) ++rep.kernel_solves;
     if (v.root_checked && !moving_wall) {
@@ -449,7 +477,7 @@ struct ShadowVerifier<T>::State {
     if (v.missed_class >= 0) {
       ++stats(v.missed_class).missed;
       find(shadow_detail::class_name(v.missed_class), slot_discs(s),
-           "missed: a root before the recheck time (the no-root bound is false)", 1, true);
+           "missed: a root before the recheck time (the no-root bound is false)" + across(s), 1, true);
     }
     if (v.spurious_class >= 0) {
       ++stats(v.spurious_class).spurious;
@@ -546,7 +574,8 @@ struct ShadowVerifier<T>::State {
       st.max_rel_error = std::max(st.max_rel_error, e.error);
       if (e.error > worst.error_threshold())
         find(kinetic::to_string(ev.kind), slot_discs(s),
-             std::string("root error of a ") + kinetic::to_string(ev.kind) + " time (relative, upper bound)",
+             std::string("root error of a ") + kinetic::to_string(ev.kind) + " time (relative, upper bound)" +
+                 across(s),
              e.error, false);
     }
     if (!e.live) {
@@ -567,8 +596,9 @@ struct ShadowVerifier<T>::State {
           ++st.checked;
           st.max_rel_error = std::max(st.max_rel_error, err);
           find(kinetic::to_string(ev.kind), slot_discs(s),
-               "popped at a time other than the one checked when it was scheduled (relative error)", err,
-               false);
+               "popped at a time other than the one checked when it was scheduled (relative error)" +
+                   across(s),
+               err, false);
         }
       } else {
         // The popped component's own exact time.
@@ -584,7 +614,7 @@ struct ShadowVerifier<T>::State {
         if (!own.finite()) {
           ++stats(kind_class(ev.kind)).spurious;
           find(kinetic::to_string(ev.kind), slot_discs(s),
-               "spurious: popped an event that exactly never happens", 1, true);
+               "spurious: popped an event that exactly never happens" + across(s), 1, true);
         } else {
           const auto [blo, bhi] = own.bounds();
           ref.lo = blo;
@@ -596,8 +626,9 @@ struct ShadowVerifier<T>::State {
             ++st.checked;
             st.max_rel_error = std::max(st.max_rel_error, err);
             find(kinetic::to_string(ev.kind), slot_discs(s),
-                 "popped at a time other than the one checked when it was scheduled (relative error)", err,
-                 false);
+                 "popped at a time other than the one checked when it was scheduled (relative error)" +
+                     across(s),
+                 err, false);
           }
         }
       }
@@ -626,13 +657,13 @@ struct ShadowVerifier<T>::State {
         ++rep.order_inversions;
         find(kinetic::to_string(ev.kind), who,
              std::string("order inversion: a queued ") + kinetic::to_string(x.kind) +
-                 " event is exactly earlier than the event popped",
+                 " event is exactly earlier than the event popped" + across(o),
              1, true);
       } else {
         ++stats(kind_class(x.kind)).missed;
         find(kinetic::to_string(x.kind), who,
              std::string("missed: a ") + kinetic::to_string(x.kind) +
-                 " event the engine did not schedule is exactly earlier than the event popped",
+                 " event the engine did not schedule is exactly earlier than the event popped" + across(o),
              1, true);
       }
     }
@@ -648,7 +679,10 @@ struct ShadowVerifier<T>::State {
     if (ev.kind == EventKind::flip || ev.kind == EventKind::hull) {
       HalfEdge hab = triangulation::kNoEdge;
       tds.for_each_outgoing(pa, [&](HalfEdge h) {
-        if (tds.target(h) == pb) hab = h;
+        // On the torus two edges may join pa and pb: the new one has the flip's offset.
+        if (tds.target(h) == pb &&
+            (!engine.periodic() || triangulation::edge_offset(engine.corner_cells(), h) == flip_diagonal))
+          hab = h;
       });
       if (hab == triangulation::kNoEdge) return;
       flipped = es(hab);
@@ -671,6 +705,7 @@ struct ShadowVerifier<T>::State {
         if (pairs[s].first == i || pairs[s].second == i || pairs[s].first == j || pairs[s].second == j)
           out.push_back(s);
     }
+    if (engine.periodic()) return;  // no walls
     out.push_back(w0 + i);
     out.push_back(w0 + j);
   }
@@ -693,7 +728,7 @@ struct ShadowVerifier<T>::State {
     for (std::uint32_t s : all) {
       // Certified mode keeps each slot's semantics (an edge created by a flip stays "after
       // turning valid" through its rechecks): the engine's flag is the one to check.
-      const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
+      const bool live = slot_live(s);
       verify_slot(s, engine.certified() && live ? engine.certified_just_flipped(s) : s == flipped);
     }
   }
@@ -704,7 +739,8 @@ struct ShadowVerifier<T>::State {
     if (!(now_t < tc)) return false;  // events at the same time are pending: check later
     ++rep.oracle_checks;
     const std::vector<RationalDisc> dq = engine.discs_exact(tc);
-    if (Insp::triangulated(engine)) {
+    if (engine.periodic()) periodic_state_check(dq);
+    if (Insp::triangulated(engine) && !engine.periodic()) {
       if (!engine.triangulation_is_valid(nullptr, tc)) {
         ++rep.oracle_mismatches;
         find("oracle", {}, "the triangulation is not valid and regular halfway to the next event (exact)", 1,
@@ -723,7 +759,8 @@ struct ShadowVerifier<T>::State {
         find("contact_edge", {cv[k].first, cv[k].second},
              "discs within the contact tolerance are not an edge", 1, true);
     }
-    const auto ov = exact_overlaps(dq, config_width(), config_height(), static_wall);
+    const auto ov = engine.periodic() ? std::vector<std::pair<std::uint32_t, std::uint32_t>>()
+                                      : exact_overlaps(dq, config_width(), config_height(), static_wall);
     rep.overlaps += ov.size();
     for (std::size_t k = 0; k < ov.size() && k < 3; ++k)
       find("overlap", {ov[k].first, ov[k].second}, "exact overlap (second index >= 0xFFFFFFF0: a wall)", 1,
@@ -736,6 +773,15 @@ struct ShadowVerifier<T>::State {
     const double err = scale > 0 ? std::fabs(gap.to_double()) / scale : std::fabs(gap.to_double());
     rep.energy_balance_error = std::max(rep.energy_balance_error, err);
     return true;
+  }
+  /// The whole-state checks on the torus (verify/periodic_checks.hpp).
+  void periodic_state_check(const std::vector<RationalDisc>& dq) {
+    const PeriodicStateCheck c = check_periodic_state(engine.tds(), engine.corner_cells(), dq, config_width(),
+                                                      config_height(), opt.contact_tolerance);
+    rep.oracle_mismatches += c.oracle_mismatches;
+    rep.contact_edge_violations += c.contact_edge_violations;
+    rep.overlaps += c.overlaps;
+    for (const PeriodicStateCheck::Item& x : c.named) find(x.kind, x.discs, x.what, 1, true);
   }
   double config_width() const { return Insp::config(engine).width; }
   double config_height() const { return Insp::config(engine).height; }
@@ -820,6 +866,11 @@ struct ShadowVerifier<T>::State {
         b = tds.target(f);
         pa = tds.apex(f);
         pb = tds.apex(tds.twin(f));
+        if (engine.periodic()) {
+          triangulation::Cell q[4];
+          triangulation::quad_cells(tds, engine.corner_cells(), f, q);
+          flip_diagonal = q[3] - q[2];  // the new diagonal pa -> pb
+        }
       } else if (ev.kind == EventKind::disc_disc) {
         if (Insp::triangulated(engine)) {
           a = tds.origin(ev.slot);

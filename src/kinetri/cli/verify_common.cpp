@@ -22,13 +22,9 @@ CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
   spec.options.command = c.command;
   try {
     kinetic::EngineConfig config = kinetic::engine_config(s);
-    if (config.periodic_x || config.periodic_y) {
-      out.status = CaseResult::Status::unsupported;
-      out.message = "periodic boundaries: the verifier does not know the torus's periodic images yet "
-                    "(kinetri run checks the invariants on the torus exactly; docs/periodic.md)";
-      return out;
-    }
-    // "certified" runs the double engine in certified mode (docs/certified.md).
+    // "certified" runs the double engine in certified mode (docs/certified.md); periodic
+    // scenes are verified on the torus's images (verify/periodic_checks.hpp), except in
+    // certified mode, which the engine refuses on the torus (UnsupportedScene, below).
     config.certified = is_certified_number(c.number);
     const auto r = with_number_type(c.number, [&]<class T>() { return verify::verify_run<T>(config, spec); });
     if (!r) {

@@ -1,0 +1,341 @@
+// The shadow verifier on the flat torus (docs/verifier.md, "Periodic boundaries"): clean
+// periodic runs hold every invariant (on every number type, and the shipped periodic
+// scenes), the whole-state checks agree with brute force over every image, and faults
+// planted across the seam are found and named as across it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "kinetic/engine_scenes.hpp"
+#include "kinetri/kinetic/engine_inspector.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/scene/reader.hpp"
+#include "verify/periodic_checks.hpp"
+#include "verify/shadow_verifier.hpp"
+
+namespace kinetri::verify {
+namespace {
+
+using kinetic::Engine;
+using kinetic::EngineConfig;
+using kinetic::Event;
+using kinetic::EventKind;
+using triangulation::Cell;
+using Insp = kinetic::EngineInspector<double>;
+constexpr double kForever = std::numeric_limits<double>::infinity();
+
+/// A jittered lattice gas made periodic (as tests/kinetic/periodic_test.cpp): shifted by
+/// half a lattice cell and wrapped, so discs straddle the seams at t = 0.
+EngineConfig periodic_gas(int n, double r_min, double r_max, std::uint64_t seed) {
+  EngineConfig c = kinetic::testing::lattice_gas(n, 1.0, r_min, r_max, 1.0, seed);
+  c.periodic_x = c.periodic_y = true;
+  const double shift = 0.5 / std::ceil(std::sqrt(static_cast<double>(n)));
+  double px = 0, py = 0, m = 0;
+  for (kinetic::DiscInit& d : c.discs) {
+    d.x = std::fmod(d.x + shift, 1.0);
+    d.y = std::fmod(d.y + shift, 1.0);
+    px += d.mass * d.vx, py += d.mass * d.vy, m += d.mass;
+  }
+  for (kinetic::DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
+  return c;
+}
+
+VerifyOptions options(std::uint64_t oracle_every) {
+  VerifyOptions o;
+  o.oracle_every = oracle_every;
+  o.command = "kinetri verify test";
+  return o;
+}
+
+template <class T = double>
+VerifyReport verify(const EngineConfig& c, std::uint64_t events, std::uint64_t oracle_every,
+                    const FaultHook<T>& hook = {}) {
+  Engine<T> engine(c);
+  ShadowVerifier<T> v(engine, options(oracle_every));
+  if (hook) v.set_fault_hook(hook);
+  v.run(kForever, events);
+  return v.report();
+}
+
+std::string broken_list(const VerifyReport& r) {
+  std::string s;
+  for (const auto& b : r.broken()) s += b + " ";
+  for (const auto& f : r.worst)
+    if (f.violation) s += "\n  event " + std::to_string(f.event) + " " + f.kind + ": " + f.what;
+  return s;
+}
+
+/// Whether slot h's certificate reads a shifted image (the engine's image_of).
+bool across_seam(const Engine<double>& e, triangulation::HalfEdge h) {
+  Cell q[4];
+  triangulation::quad_cells(e.tds(), e.corner_cells(), h, q);
+  return !(q[1] == Cell{}) || !(q[2] == Cell{}) || !(q[3] == Cell{});
+}
+
+/// The earliest queued event that is not a recheck, of one kind.
+std::optional<Event<double>> earliest_real(const Engine<double>& e, EventKind kind) {
+  const auto& q = Insp::queue(e);
+  std::optional<Event<double>> best;
+  for (std::uint32_t s = 0; s < q.slots(); ++s) {
+    if (!q.contains(s) || Insp::is_recheck(q.at(s)) || q.at(s).kind != kind) continue;
+    if (!best || kinetic::EventQueue<double>::less(q.at(s), *best)) best = q.at(s);
+  }
+  return best;
+}
+
+struct SeamEvents {
+  std::uint64_t flips = 0, collisions = 0;
+};
+/// The seam events of a plain run (the verified run is the same run: same event hash).
+SeamEvents seam_events(const EngineConfig& c, std::uint64_t events, std::uint64_t* hash) {
+  SeamEvents s;
+  Engine<double> plain(c);
+  plain.run(kForever, events, [&](const Engine<double>& e, const Event<double>& ev) {
+    if (ev.kind == EventKind::disc_disc && !(triangulation::edge_offset(e.corner_cells(), ev.slot) == Cell{}))
+      ++s.collisions;
+    // After the flip the slot holds one of the new faces' edges; its cells changed too, so
+    // count flips whose discs straddle (wrapped) or whose new quadrilateral is shifted.
+    if (ev.kind == EventKind::flip && across_seam(e, ev.slot)) ++s.flips;
+  });
+  *hash = plain.event_hash();
+  return s;
+}
+
+bool names(const VerifyReport& r, std::uint64_t event, const std::string& what, const std::string& also) {
+  for (const Finding& f : r.worst)
+    if (f.violation && (event == 0 || f.event == event) && f.what.find(what) != std::string::npos &&
+        f.what.find(also) != std::string::npos)
+      return true;
+  return false;
+}
+
+TEST(PeriodicVerifier, CleanTorusGasHoldsEveryInvariantAndChangesNothing) {
+  const EngineConfig c = periodic_gas(64, 0.02, 0.045, 3);
+  std::uint64_t plain_hash = 0;
+  const SeamEvents seam = seam_events(c, 3000, &plain_hash);
+  EXPECT_GT(seam.collisions, 20u);
+  EXPECT_GT(seam.flips, 20u);
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options(100));
+  v.run(kForever, 3000);
+  const VerifyReport r = v.report();
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_EQ(engine.event_hash(), plain_hash) << "the verifier changed the simulation";
+  EXPECT_EQ(r.events_checked, 3000u);
+  EXPECT_GT(r.predicates.checked, 10000u);
+  EXPECT_GT(r.flip_roots.checked, 100u);
+  EXPECT_GT(r.collision_times.checked, 300u);
+  EXPECT_EQ(r.wall_times.checked, 0u);
+  EXPECT_GE(r.oracle_checks, 30u);
+  EXPECT_LT(r.flip_roots.max_rel_error, 1e-8);
+  EXPECT_LT(r.collision_times.max_rel_error, 1e-10);
+  EXPECT_LT(r.energy_balance_error, 1e-12);
+}
+
+TEST(PeriodicVerifier, EveryNumberTypeIsVerifiedOnTheTorus) {
+  const EngineConfig c = periodic_gas(36, 0.04, 0.06, 5);
+  const VerifyReport rd = verify<double>(c, 600, 100);
+  EXPECT_TRUE(rd.broken().empty()) << broken_list(rd);
+  const VerifyReport rl = verify<long double>(c, 600, 100);
+  EXPECT_TRUE(rl.broken().empty()) << broken_list(rl);
+  const VerifyReport rq = verify<number::Float128>(c, 300, 100);
+  EXPECT_TRUE(rq.broken().empty()) << broken_list(rq);
+  number::set_mpfr_bits(200);
+  const VerifyReport rm = verify<number::Mpfr>(c, 300, 100);
+  EXPECT_TRUE(rm.broken().empty()) << broken_list(rm);
+  // Each type's roots are good to about its own precision, across the seam as inside.
+  EXPECT_LT(rl.collision_times.max_rel_error, 1e-15);
+  EXPECT_LT(rq.collision_times.max_rel_error, 1e-28);
+  EXPECT_LT(rm.collision_times.max_rel_error, 1e-40);
+  EXPECT_LT(rm.collision_times.max_rel_error, rd.collision_times.max_rel_error);
+}
+
+TEST(PeriodicVerifier, ShippedPeriodicScenesAreClean) {
+  for (const char* name : {"periodic-gas-1024.json", "periodic-gas-1024-phi0.3.json"}) {
+    const auto scene =
+        scene::read_scene(std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "scenes" / name);
+    ASSERT_TRUE(scene) << name << ": " << scene.error().format();
+    const VerifyReport r = verify(kinetic::engine_config(scene.value()), 1500, 500);
+    EXPECT_TRUE(r.broken().empty()) << name << broken_list(r);
+    EXPECT_EQ(r.events_checked, 1500u) << name;
+    EXPECT_GE(r.oracle_checks, 3u) << name;
+  }
+}
+
+TEST(PeriodicChecks, OracleAgreesWithTheTorusAndSeesTheSeam) {
+  Engine<double> e(periodic_gas(49, 0.03, 0.05, 7));
+  e.run(kForever, 2000);  // discs drift out of the box: positions are unwrapped
+  const auto d = e.discs_exact(e.check_time());
+  const PeriodicOracleComparison cmp = compare_with_cgal_periodic(e.tds(), e.corner_cells(), d, 1.0, 1.0);
+  EXPECT_TRUE(cmp.mismatched.empty());
+  EXPECT_TRUE(cmp.missing.empty());
+  EXPECT_TRUE(cmp.hidden.empty());
+  EXPECT_EQ(cmp.cgal_edges, 3u * 49u);  // the central stars triangulate the torus
+  EXPECT_GT(cmp.seam_edges, 5u);
+  // One flip turns an edge illegal: CGAL lacks the new diagonal and has the old one.
+  triangulation::Tds tds = e.tds();
+  triangulation::Corners cells = e.corner_cells();
+  triangulation::HalfEdge across = triangulation::kNoEdge;
+  tds.for_each_edge([&](triangulation::HalfEdge h) {
+    if (across != triangulation::kNoEdge) return;
+    Cell q[4];
+    triangulation::quad_cells(tds, cells, h, q);
+    if (!(q[1] == Cell{}) || !(q[3] == Cell{})) across = h;
+  });
+  ASSERT_NE(across, triangulation::kNoEdge);
+  triangulation::flip_periodic(tds, cells, across);
+  const PeriodicOracleComparison bad = compare_with_cgal_periodic(tds, cells, d, 1.0, 1.0);
+  EXPECT_EQ(bad.mismatched.size() + bad.degenerate_differences, 1u);
+  EXPECT_EQ(bad.missing.size(), bad.mismatched.size());
+}
+
+TEST(PeriodicChecks, NearPairsAgreeWithBruteForceOverEveryImage) {
+  Engine<double> e(periodic_gas(49, 0.03, 0.05, 9));
+  e.run(kForever, 3000);
+  const auto d = e.discs_exact(e.check_time());
+  // A tolerance so wide that many pairs at every image are "near" and most are not edges.
+  const double tol = 0.6;
+  const PeriodicPairCheck got = check_periodic_pairs(e.tds(), e.corner_cells(), d, 1.0, 1.0, tol);
+  const WrappedDiscs w = wrap_exact(d, number::Rational(1), number::Rational(1));
+  const std::vector<PeriodicEdge> el = torus_edges(e.tds(), e.corner_cells(), w);
+  const std::set<PeriodicEdge> edges(el.begin(), el.end());
+  std::set<PeriodicEdge> near, violations;
+  using R = number::Rational;
+  for (std::uint32_t i = 0; i < d.size(); ++i)
+    for (std::uint32_t j = i; j < d.size(); ++j)
+      for (int ox = -2; ox <= 2; ++ox)
+        for (int oy = -2; oy <= 2; ++oy) {
+          const PeriodicEdge k = normalized_edge(i, j, Cell{ox, oy});
+          if (i == j && (ox == 0 && oy == 0)) continue;
+          const R dx = w.canonical[j].x + R(ox) - w.canonical[i].x;
+          const R dy = w.canonical[j].y + R(oy) - w.canonical[i].y;
+          const R reach = (d[i].r + d[j].r) * (R(1) + R(tol));
+          if (dx * dx + dy * dy > reach * reach) continue;
+          near.insert(k);
+          if (!edges.count(k)) violations.insert(k);
+        }
+  EXPECT_EQ(got.near_pairs, near.size());
+  EXPECT_EQ(std::set<PeriodicEdge>(got.contact_violations.begin(), got.contact_violations.end()), violations);
+  EXPECT_EQ(got.contact_violations.size(), violations.size()) << "a pair reported twice";
+  EXPECT_GT(got.near_pairs_across, 10u);
+  EXPECT_TRUE(got.overlaps.empty());
+  // At the real tolerance the state is clean.
+  const PeriodicPairCheck clean = check_periodic_pairs(e.tds(), e.corner_cells(), d, 1.0, 1.0, 1e-9);
+  EXPECT_TRUE(clean.contact_violations.empty());
+}
+
+// --- faults planted across the seam ---
+
+TEST(PeriodicVerifierFaults, SeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam) {
+  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 11);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event < 200 || planted) return;
+    // A valid edge across the seam (a recheck pending: its certificate is positive) is
+    // made to fail now, as if the power test on the shifted images had come out negative.
+    const auto& q = Insp::queue(e);
+    for (std::uint32_t s = 0; s < q.slots() && !planted; ++s)
+      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0 && across_seam(e, s)) {
+        Insp::set_event(e, {e.now(), EventKind::flip, s, 0});
+        planted = event;
+      }
+  };
+  const VerifyReport r = verify(c, 500, 100, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.predicates.wrong_sign, 1u);
+  EXPECT_TRUE(names(r, planted, "wrong predicate sign", "across the seam")) << broken_list(r);
+}
+
+TEST(PeriodicVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
+  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 13);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event < 100 || planted) return;
+    // The next event, once it is a collision across the seam, moves later by 1e-4 of its
+    // distance from now.
+    const auto first = earliest_real(e, EventKind::disc_disc);
+    const auto flip = earliest_real(e, EventKind::flip);
+    if (!first || (flip && flip->time < first->time)) return;
+    if (triangulation::edge_offset(e.corner_cells(), first->slot) == Cell{}) return;
+    ASSERT_TRUE(Insp::set_event_time(e, first->slot, e.now() + (first->time - e.now()) * (1 + 1e-4)));
+    planted = event;
+  };
+  const VerifyReport r = verify(c, 1500, 500, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GT(r.collision_times.max_rel_error, 1e-9);
+  bool named = false;
+  for (const Finding& f : r.worst)
+    named = named || (f.event == planted + 1 && f.value > 1e-9 &&
+                      f.what.find("across the seam") != std::string::npos);
+  EXPECT_TRUE(named) << "the moved seam collision is not among the worst";
+}
+
+TEST(PeriodicVerifierFaults, SeamCollisionSwappedWithAFlipIsAnOrderInversion) {
+  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 17);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event < 100 || planted) return;
+    const auto first = earliest_real(e, EventKind::disc_disc);
+    if (!first || triangulation::edge_offset(e.corner_cells(), first->slot) == Cell{}) return;
+    // The next seam collision trades times with the next flip after it.
+    const auto& q = Insp::queue(e);
+    std::optional<Event<double>> later;
+    for (std::uint32_t s = 0; s < q.slots(); ++s) {
+      if (!q.contains(s) || Insp::is_recheck(q.at(s)) || q.at(s).kind != EventKind::flip) continue;
+      if (!(first->time < q.at(s).time)) continue;
+      if (!later || q.at(s).time < later->time) later = q.at(s);
+    }
+    if (later && Insp::swap_event_times(e, first->slot, later->slot)) planted = event;
+  };
+  const VerifyReport r = verify(c, 1500, 500, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.order_inversions, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "order inversion", "across the seam")) << broken_list(r);
+}
+
+TEST(PeriodicVerifierFaults, SkippedSeamFlipIsMissedAndTheOracleSeesIt) {
+  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 19);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event < 100 || planted) return;
+    const auto flip = earliest_real(e, EventKind::flip);
+    if (flip && across_seam(e, flip->slot) && Insp::erase_event(e, flip->slot)) planted = event;
+  };
+  const VerifyReport r = verify(c, 600, 20, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "missed", "across the seam")) << broken_list(r);
+  EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "torus triangulation is not valid", "")) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "3 x 3 periodic copies", "")) << broken_list(r);
+}
+
+TEST(PeriodicVerifierFaults, SkippedSeamCollisionIsAnOverlapAcrossTheSeam) {
+  const EngineConfig c = periodic_gas(36, 0.04, 0.06, 23);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event < 100 || planted) return;
+    // The next collision, once it joins two discs whose nearest images lie on either side
+    // of the box's edge, is dropped: they pass into each other across the seam.
+    const auto first = earliest_real(e, EventKind::disc_disc);
+    if (!first) return;
+    const auto d = e.discs_exact();
+    const WrappedDiscs w = wrap_exact(d, number::Rational(1), number::Rational(1));
+    const auto u = e.tds().origin(first->slot), v = e.tds().target(first->slot);
+    const Cell o = triangulation::edge_offset(e.corner_cells(), first->slot) + w.cell[v] - w.cell[u];
+    if (o == Cell{}) return;
+    if (Insp::erase_event(e, first->slot)) planted = event;
+  };
+  const VerifyReport r = verify(c, 400, 1, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.collision_times.missed, 1u) << broken_list(r);
+  EXPECT_GE(r.overlaps, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "exact overlap", "across the seam")) << broken_list(r);
+}
+
+}  // namespace
+}  // namespace kinetri::verify

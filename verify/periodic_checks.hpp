@@ -1,0 +1,104 @@
+// The shadow verifier's whole-state checks on the flat torus (periodic in x and y;
+// docs/periodic.md, docs/verifier.md), on exact (rational) positions, independent of the
+// engine's own exact checks:
+//  * the oracle: CGAL has no 2-D periodic regular triangulation, so the planar
+//    Regular_triangulation_2 (Epeck, built from the rationals exactly) of the 3 x 3
+//    copies of the discs, each wrapped exactly into [0, Lx) x [0, Ly) and shifted exactly
+//    by the periods, stands in for it. Its edges with an endpoint in the central copy,
+//    written as (disc, disc, lattice offset), are compared with the torus Tds's edges
+//    mapped to the same canonical images. Why this is sound: a face of the periodic
+//    regular triangulation has an empty power circle in the whole periodic point set,
+//    hence in the finite 3 x 3 subset, so every true face at a central copy whose corners
+//    lie in the copies is a face of CGAL's triangulation; the true star of a central
+//    copy is a closed umbrella of such faces, so CGAL's star there is exactly the true
+//    one (up to co-power-circular quadrilaterals, which have two valid diagonals and are
+//    exempted both ways, decided exactly). An edge longer than a period (offset outside
+//    -1..1 after wrapping) cannot be checked this way and is reported as a mismatch.
+//  * near pairs, over every periodic image: exact overlaps (negative gap) and the
+//    contact-edge property (pairs within tol (r1 + r2) of touching must be an edge with
+//    that very offset), found by a periodic bin grid on double approximations with a
+//    generous margin, decided in rationals.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kinetri/triangulation/periodic.hpp"
+#include "verify/state_checks.hpp"
+
+namespace kinetri::verify {
+
+/// An edge of the torus: disc j's image at lattice offset o (in periods) relative to disc
+/// i, normalized so that i < j, or i == j and o lexicographically positive.
+struct PeriodicEdge {
+  std::uint32_t i = 0, j = 0;
+  triangulation::Cell o;
+  friend bool operator==(const PeriodicEdge&, const PeriodicEdge&) = default;
+  friend bool operator<(const PeriodicEdge& a, const PeriodicEdge& b) {
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    if (a.o.x != b.o.x) return a.o.x < b.o.x;
+    return a.o.y < b.o.y;
+  }
+};
+PeriodicEdge normalized_edge(std::uint32_t i, std::uint32_t j, triangulation::Cell o);
+
+/// Discs wrapped exactly: unwrapped[v] = canonical[v] + cell[v] * (Lx, Ly), canonical
+/// centres in [0, Lx) x [0, Ly).
+struct WrappedDiscs {
+  std::vector<RationalDisc> canonical;
+  std::vector<triangulation::Cell> cell;
+};
+WrappedDiscs wrap_exact(const std::vector<RationalDisc>& unwrapped, const number::Rational& lx,
+                        const number::Rational& ly);
+
+/// The torus Tds's edges in canonical offsets (between the wrapped images), sorted.
+std::vector<PeriodicEdge> torus_edges(const triangulation::Tds& tds, const triangulation::Corners& corners,
+                                      const WrappedDiscs& w);
+
+struct PeriodicOracleComparison {
+  /// Edges of ours CGAL's 3 x 3 triangulation lacks (quadrilateral not co-power-circular).
+  std::vector<PeriodicEdge> mismatched;
+  /// Edges of CGAL's at a central copy we lack (quadrilateral not co-power-circular).
+  std::vector<PeriodicEdge> missing;
+  std::uint64_t degenerate_differences = 0;  // differing diagonals of co-power-circular quadrilaterals
+  std::vector<std::uint32_t> hidden;         // discs whose central copy CGAL hides
+  std::uint64_t cgal_edges = 0;              // CGAL's edges at central copies (3N when nothing is hidden)
+  std::uint64_t seam_edges = 0;              // of ours, those across the seam (nonzero canonical offset)
+};
+PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& tds,
+                                                    const triangulation::Corners& corners,
+                                                    const std::vector<RationalDisc>& unwrapped, double lx,
+                                                    double ly);
+
+struct PeriodicPairCheck {
+  std::vector<PeriodicEdge> overlaps;          // exact gap < 0 at that image
+  std::vector<PeriodicEdge> contact_violations;  // within the tolerance at that image, not that edge
+  std::uint64_t near_pairs = 0;                // pairs within the tolerance (all images)
+  std::uint64_t near_pairs_across = 0;         // of those, across the seam (nonzero canonical offset)
+};
+PeriodicPairCheck check_periodic_pairs(const triangulation::Tds& tds, const triangulation::Corners& corners,
+                                       const std::vector<RationalDisc>& unwrapped, double lx, double ly,
+                                       double contact_tolerance);
+
+/// All of the above at one time, as the shadow verifier counts them: the exact validity
+/// of the torus triangulation (triangulation::periodic_is_valid) and the oracle are
+/// oracle mismatches; the first few of each kind are named (report findings).
+struct PeriodicStateCheck {
+  std::uint64_t oracle_mismatches = 0, contact_edge_violations = 0, overlaps = 0;
+  struct Item {
+    std::string kind;  // "oracle", "contact_edge", "overlap"
+    std::vector<std::uint32_t> discs;
+    std::string what;
+  };
+  std::vector<Item> named;
+  PeriodicOracleComparison oracle;
+  PeriodicPairCheck pairs;
+};
+PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const triangulation::Corners& corners,
+                                        const std::vector<RationalDisc>& unwrapped, double lx, double ly,
+                                        double contact_tolerance);
+
+}  // namespace kinetri::verify
