@@ -46,8 +46,6 @@ IntervalShadow::IntervalShadow(const kinetic::Engine<double>& e, unsigned bits) 
   report_.bits = number::set_mpfr_bits(bits);
   using In = kinetic::EngineInspector<double>;
   config_ = In::config(e);
-  if (config_.periodic_x || config_.periodic_y)
-    throw std::invalid_argument("periodic boundaries: the interval shadow does not follow periodic images yet");
   materials_ = std::max<std::uint32_t>(1, config_.materials);
   friction_ = e.model().friction;
   tc_ = e.model().tc;
@@ -87,9 +85,12 @@ void IntervalShadow::observe(const kinetic::Engine<double>& e, const kinetic::Ev
   now_ = ev.time;
   if (ev.kind == kinetic::EventKind::disc_disc) {
     std::uint32_t i, j;
+    triangulation::Cell cell;
     if (In::triangulated(e)) {
       i = e.tds().origin(ev.slot);
       j = e.tds().target(ev.slot);
+      // A collision changes no edge: the slot still holds the image the engine collided with.
+      if (e.periodic()) cell = triangulation::edge_offset(e.corner_cells(), ev.slot);
     } else {
       i = In::pairs(e)[ev.slot].first;
       j = In::pairs(e)[ev.slot].second;
@@ -97,7 +98,7 @@ void IntervalShadow::observe(const kinetic::Engine<double>& e, const kinetic::Ev
     kind_ = "disc_disc";
     discs_ = {i, j};
     try {
-      if (disc_disc(i, j, ev.time)) ++report_.impacts;
+      if (disc_disc(i, j, ev.time, cell)) ++report_.impacts;
     } catch (const UncertainSign&) {
       horizon("a sign in the impact of discs " + std::to_string(i) + " and " + std::to_string(j) + " is undetermined");
     }
@@ -159,9 +160,13 @@ std::optional<IntervalShadow::LawI> IntervalShadow::law(std::uint32_t i, std::ui
   return LawI{I(l.e), I(l.mu), I(l.beta0)};
 }
 
-bool IntervalShadow::disc_disc(std::uint32_t i, std::uint32_t j, double t) {
+bool IntervalShadow::disc_disc(std::uint32_t i, std::uint32_t j, double t, const triangulation::Cell& cell) {
   const I T0(t);
-  const Vec2<I> pi = s_[i].motion.position_at(T0, g_), pj = s_[j].motion.position_at(T0, g_);
+  const Vec2<I> shift{I(cell.x) * width_, I(cell.y) * height_};  // encloses j's image shift c L
+  const Vec2<I> pi = s_[i].motion.position_at(T0, g_);
+  Vec2<I> pj = s_[j].motion.position_at(T0, g_);
+  pj.x += shift.x;
+  pj.y += shift.y;
   const Vec2<I> vi = s_[i].motion.velocity_at(T0, g_), vj = s_[j].motion.velocity_at(T0, g_);
   // Relative motion is linear (same gravity): |d0 + u s| = R, s the time after the double
   // time t. The entering root s = c / (-b + sqrt(b^2 - a c)) has no cancellation when
@@ -189,7 +194,7 @@ bool IntervalShadow::disc_disc(std::uint32_t i, std::uint32_t j, double t) {
   const I zero(0);
   const physics::Body<I> b1{{A.vx, A.vy}, friction_ ? s_[i].w : zero, m_[i], r_[i]};
   const physics::Body<I> b2{{B.vx, B.vy}, friction_ ? s_[j].w : zero, m_[j], r_[j]};
-  const Vec2<I> d{A.x - B.x, A.y - B.y};
+  const Vec2<I> d{A.x - (B.x + shift.x), A.y - (B.y + shift.y)};
   const I approach = (A.vx - B.vx) * d.x + (A.vy - B.vy) * d.y;
   if (!certainly_negative(approach)) {
     horizon("whether discs " + std::to_string(i) + " and " + std::to_string(j) + " approach at contact is undetermined");

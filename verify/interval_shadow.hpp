@@ -14,6 +14,9 @@
 // run's in kind, not just by rounding. Intervals overestimate (each impact re-references
 // a disc at an uncertain time), so the horizon is a rigorous lower bound.
 //
+// On the torus (periodic boundaries) a collision is with the partner's image the engine
+// used (the edge's lattice offset), shifted exactly by the periods in intervals.
+//
 // Scope (docs/verifier.md): static walls and walls sliding along themselves; a wall
 // moving along its normal ends the shadow (its contact root is not enclosed here). The
 // shadow trusts the double run's set of impacts; that no certificate root was missed is
@@ -102,7 +105,8 @@ class IntervalShadow {
     I e, mu, beta0;
   };
 
-  bool disc_disc(std::uint32_t i, std::uint32_t j, double t);
+  /// `cell`: the lattice cell of j's image relative to i (periodic boundaries), else 0.
+  bool disc_disc(std::uint32_t i, std::uint32_t j, double t, const triangulation::Cell& cell);
   bool disc_wall(std::uint32_t i, std::uint32_t k, double t);
   /// Checks the time enclosure against disc i's last impact (order) and against the double
   /// time (outside), and records it.

@@ -60,7 +60,6 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Bad{"BitsBelowDouble", "'" + kScenes + "ring.json' --bits 40", "--bits must be in [53, 100000]"},
                       Bad{"NegativeUntil", "'" + kScenes + "ring.json' --until -1", "--until must be >= 0"},
                       Bad{"NoSamples", "'" + kScenes + "ring.json' --samples 0", "--samples must be in"},
-                      Bad{"Periodic", "'" + kScenes + "periodic-gas-1024.json'", "periodic boundaries"},
                       Bad{"BadScene", "'" + std::string(KINETRI_SOURCE_DIR) + "/data/bad/negative_radius.json'",
                           "negative_radius.json: discs[1].r: radius must be positive"}),
     [](const auto& info) { return std::string(info.param.name); });

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -14,6 +15,7 @@
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "verify/interval_shadow.hpp"
 #include "verify/periodic_checks.hpp"
 #include "verify/shadow_verifier.hpp"
 
@@ -335,6 +337,38 @@ TEST(PeriodicVerifierFaults, SkippedSeamCollisionIsAnOverlapAcrossTheSeam) {
   EXPECT_GE(r.collision_times.missed, 1u) << broken_list(r);
   EXPECT_GE(r.overlaps, 1u) << broken_list(r);
   EXPECT_TRUE(names(r, 0, "exact overlap", "across the seam")) << broken_list(r);
+}
+
+// --- the interval shadow (kinetri horizon) on the torus ---
+
+TEST(PeriodicHorizon, FollowsCollisionsAcrossTheSeamAndMoreBitsGoFurther) {
+  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 29);
+  HorizonRunSpec spec;
+  spec.max_events = 400000;
+  spec.bits = 53;
+  const HorizonReport r53 = horizon_run(c, spec);
+  spec.bits = 113;
+  const HorizonReport r113 = horizon_run(c, spec);
+  ASSERT_TRUE(r53.reached) << "no horizon in " << r53.events << " events";
+  ASSERT_TRUE(r113.reached) << "no horizon in " << r113.events << " events";
+  std::printf("periodic horizon: 53 bits t = %g s after %llu impacts (%s); 113 bits t = %g s, %llu impacts\n",
+              r53.horizon_time, static_cast<unsigned long long>(r53.impacts), r53.horizon_reason.c_str(),
+              r113.horizon_time, static_cast<unsigned long long>(r113.impacts));
+  EXPECT_GT(r113.horizon_time, r53.horizon_time);
+  EXPECT_GT(r113.impacts, r53.impacts);
+  // Every collision before the horizon was recomputed, those across the seam included
+  // (on the partner's shifted image: on the raw positions they would not even touch).
+  std::uint64_t collisions = 0, across = 0;
+  Engine<double> plain(c);
+  plain.run(kForever, r53.horizon_event - 1, [&](const Engine<double>& e, const Event<double>& ev) {
+    if (ev.kind != EventKind::disc_disc) return;
+    ++collisions;
+    if (!(triangulation::edge_offset(e.corner_cells(), ev.slot) == Cell{})) ++across;
+  });
+  EXPECT_EQ(r53.impacts, collisions);
+  EXPECT_GT(across, 5u);
+  // The double run stays within (its own rounding of) the enclosures of the exact times.
+  EXPECT_LE(r53.worst_outside, 1e-12);
 }
 
 }  // namespace
