@@ -200,7 +200,7 @@ TEST(PeriodicChecks, NearPairsAgreeWithBruteForceOverEveryImage) {
   e.run(kForever, 3000);
   const auto d = e.discs_exact(e.check_time());
   // A tolerance so wide that many pairs at every image are "near" and most are not edges.
-  const double tol = 0.6;
+  const double tol = 1.0;
   const PeriodicPairCheck got = check_periodic_pairs(e.tds(), e.corner_cells(), d, 1.0, 1.0, tol);
   const WrappedDiscs w = wrap_exact(d, number::Rational(1), number::Rational(1));
   const std::vector<PeriodicEdge> el = torus_edges(e.tds(), e.corner_cells(), w);
@@ -302,12 +302,26 @@ TEST(PeriodicVerifierFaults, SeamCollisionSwappedWithAFlipIsAnOrderInversion) {
 TEST(PeriodicVerifierFaults, SkippedSeamFlipIsMissedAndTheOracleSeesIt) {
   const EngineConfig c = periodic_gas(49, 0.03, 0.05, 19);
   std::uint64_t planted = 0;
+  std::uint32_t slot = 0;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
-    if (phase != FaultPhase::before_step || event < 100 || planted) return;
-    const auto flip = earliest_real(e, EventKind::flip);
-    if (flip && across_seam(e, flip->slot) && Insp::erase_event(e, flip->slot)) planted = event;
+    if (phase != FaultPhase::before_step || event < 100) return;
+    if (!planted) {
+      const auto flip = earliest_real(e, EventKind::flip);
+      if (flip && across_seam(e, flip->slot) && Insp::erase_event(e, flip->slot)) {
+        planted = event;
+        slot = flip->slot;
+      }
+      return;
+    }
+    // The engine repairs a late flip as soon as another event reschedules the edge (its
+    // certificate is negative then, so it flips at once): keep skipping it for a while,
+    // so that the illegal edge lives through state checks.
+    const auto& q = Insp::queue(e);
+    if (event < planted + 40 && q.contains(slot) && q.at(slot).kind == EventKind::flip &&
+        !Insp::is_recheck(q.at(slot)))
+      Insp::erase_event(e, slot);
   };
-  const VerifyReport r = verify(c, 600, 20, hook);
+  const VerifyReport r = verify(c, 600, 5, hook);
   ASSERT_GT(planted, 0u);
   EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
   EXPECT_TRUE(names(r, 0, "missed", "across the seam")) << broken_list(r);
