@@ -85,27 +85,49 @@ std::vector<PeriodicEdge> torus_edges(const triangulation::Tds& tds, const trian
   return out;
 }
 
-PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& tds,
-                                                    const triangulation::Corners& corners,
-                                                    const std::vector<RationalDisc>& unwrapped, double lx,
-                                                    double ly) {
-  PeriodicOracleComparison out;
-  const Rational rlx(lx), rly(ly);
-  const WrappedDiscs w = wrap_exact(unwrapped, rlx, rly);
-  const std::uint32_t n = static_cast<std::uint32_t>(unwrapped.size());
-  const auto copy = [&](std::uint32_t index) {
-    return shifted(w.canonical[index % n], copy_cell(index / n), rlx, rly);
-  };
+namespace {
 
-  // The 3 x 3 copies, exactly, inserted in Hilbert order (each located from the last).
+/// CGAL's stars of the central copies: the regular triangulation of the copies in the
+/// 3 x 3 that lie in the region [-mx, Lx + mx] x [-my, Ly + my] (all of them when `full`),
+/// its edges at central copies (each with its quadrilateral), the central copies it hides,
+/// and how many faces at central copies it could not certify as faces of the periodic
+/// regular triangulation (an infinite face, or a power circle reaching out of the region).
+struct CgalStars {
+  std::map<PeriodicEdge, std::array<std::uint32_t, 4>> edges;
+  std::vector<std::uint32_t> hidden;
+  std::uint64_t uncertified = 0, points = 0;
+};
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+CgalStars cgal_stars(const WrappedDiscs& w, const Rational& rlx, const Rational& rly, double mx, double my,
+                     bool full) {
+  CgalStars out;
+  const std::uint32_t n = static_cast<std::uint32_t>(w.canonical.size());
+  const double lx = rlx.convert_to<double>(), ly = rly.convert_to<double>();
+  // The region the copies must fill: every periodic image in it is one of the 3 x 3
+  // copies (margins at most a period), and every one of those is inserted (doubles with a
+  // slack far above their rounding decide, generously).
+  const Rational lo_x = full ? -rlx : Rational(-mx), hi_x = full ? Rational(2) * rlx : rlx + Rational(mx);
+  const Rational lo_y = full ? -rly : Rational(-my), hi_y = full ? Rational(2) * rly : rly + Rational(my);
+  const double sx = 1e-9 * lx, sy = 1e-9 * ly;
+  std::vector<std::uint32_t> global;  // the copy index k n + v of each inserted point
+  std::vector<RationalDisc> exact;
   std::vector<Epeck::Weighted_point_2> points;
-  points.reserve(kCopies * n);
+  Rational w_max(0);
   for (std::uint32_t k = 0; k < kCopies; ++k)
     for (std::uint32_t v = 0; v < n; ++v) {
-      const RationalDisc d = copy(k * n + v);
+      const RationalDisc d = shifted(w.canonical[v], copy_cell(k), rlx, rly);
+      if (k != kCentral && !full) {
+        const double x = d.x.convert_to<double>(), y = d.y.convert_to<double>();
+        if (x < -mx - sx || x > lx + mx + sx || y < -my - sy || y > ly + my + sy) continue;
+      }
       const Epeck::FT r = ft(d.r);
+      global.push_back(k * n + v);
+      exact.push_back(d);
       points.emplace_back(Epeck::Point_2(ft(d.x), ft(d.y)), r * r);
+      w_max = std::max(w_max, d.r * d.r);
     }
+  out.points = points.size();
   struct Approx {
     const std::vector<Epeck::Weighted_point_2>& p;
     std::size_t size() const { return p.size(); }
@@ -121,13 +143,12 @@ PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& td
   }
   // A hidden point's insert returns the vertex that hides it (or a null handle): map the
   // live vertices back to their input index by comparing weighted points exactly.
-  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::unordered_map<Rt::Vertex_handle, std::uint32_t> index;
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) index[v] = kNone;
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const auto v = handles[i];
     if (v == Rt::Vertex_handle() || !index.count(v) || index[v] != kNone || !(v->point() == points[i])) {
-      if (i / n == kCentral) out.hidden.push_back(i % n);
+      if (global[i] / n == kCentral) out.hidden.push_back(global[i] % n);
       continue;
     }
     index[v] = i;
@@ -138,17 +159,88 @@ PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& td
     const auto it = index.find(v);
     return it == index.end() ? kNone : it->second;
   };
+  const auto central = [&](std::uint32_t i) { return i != kNone && global[i] / n == kCentral; };
+
+  // Each face at a central copy is a face of the periodic regular triangulation if no
+  // image has negative power against its power circle (z, rho): an image p of weight
+  // w <= w_max conflicts only if |p - z|^2 < rho + w_max = R^2. Those outside the region
+  // cannot when the disc (z, R) lies inside it; those inside were inserted, and CGAL's
+  // face is regular for them. Decided in rationals.
+  std::set<Rt::Face_handle> seen;
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+    if (!central(id(v))) continue;
+    Rt::Face_circulator fc = rt.incident_faces(v), done = fc;
+    do {
+      const Rt::Face_handle f = fc;
+      if (!seen.insert(f).second) continue;
+      if (rt.is_infinite(f)) {
+        ++out.uncertified;
+        continue;
+      }
+      const RationalDisc& a = exact[id(f->vertex(0))];
+      const RationalDisc& b = exact[id(f->vertex(1))];
+      const RationalDisc& c = exact[id(f->vertex(2))];
+      const Rational ax = 2 * (b.x - a.x), ay = 2 * (b.y - a.y), bx = 2 * (c.x - a.x), by = 2 * (c.y - a.y);
+      const Rational pa = a.x * a.x + a.y * a.y - a.r * a.r;
+      const Rational r1 = b.x * b.x + b.y * b.y - b.r * b.r - pa, r2 = c.x * c.x + c.y * c.y - c.r * c.r - pa;
+      const Rational det = ax * by - ay * bx;
+      if (det == 0) {
+        ++out.uncertified;
+        continue;
+      }
+      const Rational zx = (r1 * by - ay * r2) / det, zy = (ax * r2 - r1 * bx) / det;
+      const Rational R2 = (zx - a.x) * (zx - a.x) + (zy - a.y) * (zy - a.y) - a.r * a.r + w_max;
+      const auto inside = [&](const Rational& z, const Rational& lo, const Rational& hi) {
+        return z - lo >= 0 && hi - z >= 0 && (z - lo) * (z - lo) >= R2 && (hi - z) * (hi - z) >= R2;
+      };
+      if (R2 > 0 && !(inside(zx, lo_x, hi_x) && inside(zy, lo_y, hi_y))) ++out.uncertified;
+    } while (++fc != done);
+  }
 
   // CGAL's edges at central copies, each with its quadrilateral (for the exemption).
-  std::map<PeriodicEdge, std::array<std::uint32_t, 4>> theirs;
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     const Rt::Face_handle f = e->first;
     const int k = e->second;
     const std::uint32_t a = id(f->vertex(Rt::cw(k))), b = id(f->vertex(Rt::ccw(k)));
-    if (a == kNone || b == kNone || (a / n != kCentral && b / n != kCentral)) continue;
-    const PeriodicEdge key = normalized_edge(a % n, b % n, copy_cell(b / n) - copy_cell(a / n));
-    theirs.emplace(key, std::array<std::uint32_t, 4>{a, b, id(f->vertex(k)), id(rt.mirror_vertex(f, k))});
+    if (a == kNone || b == kNone || (!central(a) && !central(b))) continue;
+    const auto g = [&](std::uint32_t i) { return i == kNone ? kNone : global[i]; };
+    const PeriodicEdge key =
+        normalized_edge(g(a) % n, g(b) % n, copy_cell(g(b) / n) - copy_cell(g(a) / n));
+    out.edges.emplace(key, std::array<std::uint32_t, 4>{g(a), g(b), g(id(f->vertex(k))),
+                                                        g(id(rt.mirror_vertex(f, k)))});
   }
+  return out;
+}
+
+}  // namespace
+
+PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& tds,
+                                                    const triangulation::Corners& corners,
+                                                    const std::vector<RationalDisc>& unwrapped, double lx,
+                                                    double ly) {
+  PeriodicOracleComparison out;
+  const Rational rlx(lx), rly(ly);
+  const WrappedDiscs w = wrap_exact(unwrapped, rlx, rly);
+  const std::uint32_t n = static_cast<std::uint32_t>(unwrapped.size());
+  const auto copy = [&](std::uint32_t index) {
+    return shifted(w.canonical[index % n], copy_cell(index / n), rlx, rly);
+  };
+  // First the copies in a band a few spacings wide around the box (a ninth of the work
+  // for 1024 discs); if some face at a central copy cannot be certified from them, all
+  // 3 x 3 copies.
+  double r_max = 0;
+  for (const RationalDisc& d : unwrapped) r_max = std::max(r_max, d.r.convert_to<double>());
+  const double spacing = std::sqrt(lx * ly / std::max<std::uint32_t>(n, 1));
+  CgalStars cgal = cgal_stars(w, rlx, rly, std::min(lx, 4 * spacing + 4 * r_max),
+                              std::min(ly, 4 * spacing + 4 * r_max), false);
+  if (cgal.uncertified > 0) {
+    cgal = cgal_stars(w, rlx, rly, lx, ly, true);
+    out.full_copies = true;
+  }
+  out.copies = cgal.points;
+  out.uncertified = cgal.uncertified;
+  out.hidden = cgal.hidden;
+  const auto& theirs = cgal.edges;
   out.cgal_edges = theirs.size();
 
   const std::vector<PeriodicEdge> ours = torus_edges(tds, corners, w);
@@ -273,8 +365,14 @@ PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const tri
       out.named.push_back({kind, {list[k].i, list[k].j}, "edge" + offset(list[k]) + what});
   };
   out.oracle = compare_with_cgal_periodic(tds, corners, unwrapped, lx, ly);
-  out.oracle_mismatches +=
-      out.oracle.mismatched.size() + out.oracle.missing.size() + out.oracle.hidden.size();
+  out.oracle_mismatches += out.oracle.mismatched.size() + out.oracle.missing.size() +
+                           out.oracle.hidden.size() + out.oracle.uncertified;
+  if (out.oracle.uncertified > 0)
+    out.named.push_back({"oracle", {},
+                         std::to_string(out.oracle.uncertified) +
+                             " faces of CGAL's triangulation of the 3 x 3 periodic copies at the central "
+                             "copy cannot be certified as periodic faces (power circles reach past the "
+                             "copies: the scene is too sparse for this oracle)"});
   name("oracle", out.oracle.mismatched,
        " not in CGAL's regular triangulation of the 3 x 3 periodic copies (exact kernel) and not degenerate");
   name("oracle", out.oracle.missing,

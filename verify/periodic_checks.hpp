@@ -4,16 +4,18 @@
 //  * the oracle: CGAL has no 2-D periodic regular triangulation, so the planar
 //    Regular_triangulation_2 (Epeck, built from the rationals exactly) of the 3 x 3
 //    copies of the discs, each wrapped exactly into [0, Lx) x [0, Ly) and shifted exactly
-//    by the periods, stands in for it. Its edges with an endpoint in the central copy,
-//    written as (disc, disc, lattice offset), are compared with the torus Tds's edges
-//    mapped to the same canonical images. Why this is sound: a face of the periodic
-//    regular triangulation has an empty power circle in the whole periodic point set,
-//    hence in the finite 3 x 3 subset, so every true face at a central copy whose corners
-//    lie in the copies is a face of CGAL's triangulation; the true star of a central
-//    copy is a closed umbrella of such faces, so CGAL's star there is exactly the true
-//    one (up to co-power-circular quadrilaterals, which have two valid diagonals and are
-//    exempted both ways, decided exactly). An edge longer than a period (offset outside
-//    -1..1 after wrapping) cannot be checked this way and is reported as a mismatch.
+//    by the periods, stands in for it: first only the copies in a band a few spacings
+//    wide around the box, all of them if that does not suffice. Its edges with an
+//    endpoint in the central copy, written as (disc, disc, lattice offset), are compared
+//    both ways with the torus Tds's edges mapped to the same canonical images. Why this
+//    is sound: every face of CGAL's at a central copy is certified, exactly, to be a face
+//    of the periodic regular triangulation: its power circle (z, rho) grown to
+//    R^2 = rho + max r^2 lies inside the region whose images were all inserted, so no
+//    image outside can have negative power against it, and those inside do not (CGAL's
+//    face is regular). CGAL's star of a central copy is then the true star on the torus
+//    (up to co-power-circular quadrilaterals, which have two valid diagonals and are
+//    exempted both ways, decided exactly). A face that cannot be certified even from all
+//    3 x 3 copies (a very sparse scene) is reported as a mismatch, never passed.
 //  * near pairs, over every periodic image: exact overlaps (negative gap) and the
 //    contact-edge property (pairs within tol (r1 + r2) of touching must be an edge with
 //    that very offset), found by a periodic bin grid on double approximations with a
@@ -66,6 +68,11 @@ struct PeriodicOracleComparison {
   std::uint64_t degenerate_differences = 0;  // differing diagonals of co-power-circular quadrilaterals
   std::vector<std::uint32_t> hidden;         // discs whose central copy CGAL hides
   std::uint64_t cgal_edges = 0;              // CGAL's edges at central copies (3N when nothing is hidden)
+  std::uint64_t copies = 0;                  // weighted points given to CGAL
+  bool full_copies = false;                  // all 9N (the band around the box did not suffice)
+  /// Faces at central copies not certified as periodic faces even from all 3 x 3 copies
+  /// (a scene too sparse for this oracle): each is an oracle mismatch.
+  std::uint64_t uncertified = 0;
   std::uint64_t seam_edges = 0;              // of ours, those across the seam (nonzero canonical offset)
 };
 PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& tds,

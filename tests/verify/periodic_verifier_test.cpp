@@ -177,7 +177,19 @@ TEST(PeriodicChecks, OracleAgreesWithTheTorusAndSeesTheSeam) {
   EXPECT_TRUE(cmp.missing.empty());
   EXPECT_TRUE(cmp.hidden.empty());
   EXPECT_EQ(cmp.cgal_edges, 3u * 49u);  // the central stars triangulate the torus
+  EXPECT_EQ(cmp.uncertified, 0u);       // every CGAL face at a central copy is a periodic face
   EXPECT_GT(cmp.seam_edges, 5u);
+  // The smallest scenes the engine builds: the band around the box may not do, all 3 x 3
+  // copies do.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Engine<double> small(periodic_gas(16, 0.08, 0.11, seed));
+    small.run(kForever, 300);
+    const auto d16 = small.discs_exact(small.check_time());
+    const PeriodicOracleComparison s = compare_with_cgal_periodic(small.tds(), small.corner_cells(), d16, 1, 1);
+    EXPECT_TRUE(s.mismatched.empty() && s.missing.empty() && s.hidden.empty()) << seed;
+    EXPECT_EQ(s.uncertified, 0u) << seed;
+    EXPECT_EQ(s.cgal_edges, 3u * 16u) << seed;
+  }
   // One flip turns an edge illegal: CGAL lacks the new diagonal and has the old one.
   triangulation::Tds tds = e.tds();
   triangulation::Corners cells = e.corner_cells();
