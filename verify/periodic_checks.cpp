@@ -116,11 +116,13 @@ CgalStars cgal_stars(const WrappedDiscs& w, const Rational& rlx, const Rational&
   Rational w_max(0);
   for (std::uint32_t k = 0; k < kCopies; ++k)
     for (std::uint32_t v = 0; v < n; ++v) {
-      const RationalDisc d = shifted(w.canonical[v], copy_cell(k), rlx, rly);
       if (k != kCentral && !full) {
-        const double x = d.x.convert_to<double>(), y = d.y.convert_to<double>();
+        const Cell c = copy_cell(k);
+        const double x = w.canonical[v].x.convert_to<double>() + c.x * lx;
+        const double y = w.canonical[v].y.convert_to<double>() + c.y * ly;
         if (x < -mx - sx || x > lx + mx + sx || y < -my - sy || y > ly + my + sy) continue;
       }
+      const RationalDisc d = shifted(w.canonical[v], copy_cell(k), rlx, rly);
       const Epeck::FT r = ft(d.r);
       global.push_back(k * n + v);
       exact.push_back(d);
@@ -183,17 +185,21 @@ CgalStars cgal_stars(const WrappedDiscs& w, const Rational& rlx, const Rational&
       const Rational ax = 2 * (b.x - a.x), ay = 2 * (b.y - a.y), bx = 2 * (c.x - a.x), by = 2 * (c.y - a.y);
       const Rational pa = a.x * a.x + a.y * a.y - a.r * a.r;
       const Rational r1 = b.x * b.x + b.y * b.y - b.r * b.r - pa, r2 = c.x * c.x + c.y * c.y - c.r * c.r - pa;
-      const Rational det = ax * by - ay * bx;
-      if (det == 0) {
+      // z = (X, Y) / D, and everything times D^2, without a division (whose gcds dominate).
+      const Rational D = ax * by - ay * bx;
+      if (D == 0) {
         ++out.uncertified;
         continue;
       }
-      const Rational zx = (r1 * by - ay * r2) / det, zy = (ax * r2 - r1 * bx) / det;
-      const Rational R2 = (zx - a.x) * (zx - a.x) + (zy - a.y) * (zy - a.y) - a.r * a.r + w_max;
-      const auto inside = [&](const Rational& z, const Rational& lo, const Rational& hi) {
-        return z - lo >= 0 && hi - z >= 0 && (z - lo) * (z - lo) >= R2 && (hi - z) * (hi - z) >= R2;
+      const Rational X = r1 * by - ay * r2, Y = ax * r2 - r1 * bx;
+      const Rational ex = X - a.x * D, ey = Y - a.y * D;
+      const Rational Q = ex * ex + ey * ey + (w_max - a.r * a.r) * D * D;  // R^2 D^2
+      const int sd = D > 0 ? 1 : -1;
+      const auto inside = [&](const Rational& Z, const Rational& lo, const Rational& hi) {
+        const Rational below = (Z - lo * D) * sd, above = (hi * D - Z) * sd;  // (z - lo) |D|, (hi - z) |D|
+        return below >= 0 && above >= 0 && below * below >= Q && above * above >= Q;
       };
-      if (R2 > 0 && !(inside(zx, lo_x, hi_x) && inside(zy, lo_y, hi_y))) ++out.uncertified;
+      if (Q > 0 && !(inside(X, lo_x, hi_x) && inside(Y, lo_y, hi_y))) ++out.uncertified;
     } while (++fc != done);
   }
 
