@@ -111,6 +111,8 @@ class Engine {
   /// Flip certificates revisited because their no-root bound ran out (not events; the
   /// last of kRechecks revisits solves the certificate exactly).
   std::uint64_t rechecks() const { return rechecks_; }
+  /// Degenerate events repaired by rebuilding the triangulation (degenerate_event.hpp).
+  std::uint64_t degenerate_rebuilds() const { return degenerate_rebuilds_; }
   std::uint64_t event_hash() const { return hash_; }
   /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
   double max_overlap() const { return max_overlap_; }
@@ -234,6 +236,19 @@ class Engine {
   /// The edge a hull event must flip: the event's own, or for an ear the spoke at the
   /// ear's middle vertex.
   triangulation::HalfEdge resolve_hull_event(triangulation::HalfEdge h) const;
+  // Degenerate events (degenerate_event.hpp): a flip that no single flip can repair.
+  /// The exact states (rationals) of the discs' trajectories at now_.
+  std::vector<polynomial::MovingDisc<number::Rational>> exact_states() const;
+  /// The exact time, relative to now_, just after which the event of edge h is repaired
+  /// (false with error_ when certified mode has none).
+  bool degenerate_event_time(triangulation::HalfEdge h, const std::vector<polynomial::MovingDisc<number::Rational>>& d,
+                             polynomial::ExactTime& t);
+  /// Whether flipping interior edge h leaves a new face flat or clockwise just after the event.
+  bool flip_leaves_flat_face(triangulation::HalfEdge h);
+  /// Rebuilds the triangulation just after the event and reschedules every edge; false
+  /// (with error_) if it cannot.
+  bool rebuild_after_degenerate_event(triangulation::HalfEdge h);
+  std::uint64_t degenerate_rebuilds_ = 0;
   void apply_collision(std::uint32_t i, std::uint32_t j);
   void apply_wall(std::uint32_t i, std::uint32_t wall);
   /// The impact law between discs i and j (wall: j = kWallPartner + k), after the TC model.

@@ -438,6 +438,9 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     exists = pa == pb;
     tds_.for_each_outgoing(pa, [&](HalfEdge k) { exists = exists || tds_.target(k) == pb; });
   }
+  // A degenerate event (several certificates vanishing at once, e.g. a disc crossing a
+  // permanently collinear chain): no flip repairs it, rebuild (degenerate_event.hpp).
+  if (!periodic_ && (exists || flip_leaves_flat_face(h))) return error_.empty() && rebuild_after_degenerate_event(h);
   if (exists) {
     error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
              std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
@@ -789,3 +792,4 @@ double Engine<T>::current_max_overlap(const std::optional<T>& t) const {
 
 #include "kinetri/kinetic/periodic_impl.hpp"
 #include "kinetri/kinetic/engine_certified.hpp"
+#include "kinetri/kinetic/degenerate_event.hpp"

@@ -1,0 +1,221 @@
+// Degenerate flip and hull events (fuzzing finding 4, docs/triangulation.md "Degenerate
+// events"): an event at which no single flip is a correct repair, because several
+// certificates vanish at the same instant in a way that needs a non-local change. The
+// case found: three discs exactly collinear for all time (same velocity along their
+// line: their orientation certificate is the zero polynomial) and a fourth crossing
+// their line. At the crossing all centres are collinear and the fan from the crossing
+// disc to the chain "turns over": the edge set stays, every face's orientation reverses.
+// A flip then either duplicates an edge or creates the permanently flat face of the
+// chain. The repair: rebuild the regular triangulation from scratch with predicates
+// decided exactly "just after" the event (the sign of the certificate polynomial's lowest
+// non-vanishing Taylor coefficient at the event's exact time), then reschedule every edge.
+//
+// Detection stays off the common path: a flip that would duplicate an edge (already
+// tested), or an interior flip whose new faces a double filter cannot prove
+// counterclockwise and the exact test finds flat or clockwise just after the event.
+// Member definitions of Engine<T>; included by engine_impl.hpp.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "kinetri/kinetic/engine.hpp"
+#include "kinetri/polynomial/certificates.hpp"
+#include "kinetri/polynomial/sturm.hpp"
+#include "kinetri/triangulation/regular_triangulation.hpp"
+
+namespace kinetri::kinetic {
+
+namespace degenerate {
+
+using ExactDisc = polynomial::MovingDisc<number::Rational>;
+using RationalPolynomial = polynomial::RationalPolynomial;
+
+/// Sign of p just after the time t (relative to the discs' reference time): exact. At the
+/// reference time itself (the common case) the lowest non-vanishing Taylor coefficient
+/// decides; at an algebraic time, Sturm sequences (polynomial::exact_sign_after).
+inline Sign sign_just_after(const RationalPolynomial& p, polynomial::ExactTime& t) {
+  if (p.is_zero()) return Sign::zero;
+  if (t.is_point && number::sign_of(t.lo) == Sign::zero) {
+    for (int k = 0; k <= p.degree(); ++k)
+      if (number::sign_of(p[k]) != Sign::zero) return number::sign_of(p[k]);
+    return Sign::zero;
+  }
+  return polynomial::exact_sign_after(p, t);
+}
+
+/// The triangulation Geometry (regular_triangulation.hpp) of linearly moving discs (their
+/// exact states at one reference time, rationals) decided just after the time t: the
+/// signs are those of the real configuration at t + epsilon for every small enough
+/// epsilon > 0, so they are consistent, and a sign is zero only when its determinant
+/// vanishes identically near t (a permanently degenerate triple or quadruple).
+class JustAfterGeometry {
+ public:
+  JustAfterGeometry(std::vector<ExactDisc> discs, polynomial::ExactTime t) : d_(std::move(discs)), t_(std::move(t)) {
+    approx_.reserve(d_.size());
+    for (const ExactDisc& d : d_) approx_.push_back({d.x.convert_to<double>(), d.y.convert_to<double>()});
+  }
+  std::size_t size() const { return d_.size(); }
+  double x(triangulation::VertexId v) const { return approx_[v].first; }
+  double y(triangulation::VertexId v) const { return approx_[v].second; }
+  bool less_xy(triangulation::VertexId a, triangulation::VertexId b) const {
+    const Sign sx = after(polynomial::relative_x(d_[a], d_[b]));
+    if (sx != Sign::zero) return sx == Sign::negative;
+    return after(polynomial::relative_y(d_[a], d_[b])) == Sign::negative;
+  }
+  Sign orient(triangulation::VertexId a, triangulation::VertexId b, triangulation::VertexId c) const {
+    return after(polynomial::orient_polynomial(d_[a], d_[b], d_[c]));
+  }
+  Sign power(triangulation::VertexId p, triangulation::VertexId q, triangulation::VertexId r,
+             triangulation::VertexId s) const {
+    return after(polynomial::power_polynomial(d_[p], d_[q], d_[r], d_[s]));
+  }
+  /// geometry::power_test_collinear's formula on the moving discs: the axis is x unless
+  /// p and q share their x for all time near t.
+  Sign power_collinear(triangulation::VertexId p, triangulation::VertexId q, triangulation::VertexId t) const {
+    using P = RationalPolynomial;
+    const ExactDisc &dp = d_[p], &dq = d_[q], &dt = d_[t];
+    const bool use_x = !polynomial::relative_x(dp, dq).is_zero();
+    const P pa = use_x ? P::linear(dp.x, dp.vx) : P::linear(dp.y, dp.vy);
+    const P qa = use_x ? P::linear(dq.x, dq.vx) : P::linear(dq.y, dq.vy);
+    const P ta = use_x ? P::linear(dt.x, dt.vx) : P::linear(dt.y, dt.vy);
+    const P dpx = polynomial::relative_x(dp, dt), dpy = polynomial::relative_y(dp, dt);
+    const P dqx = polynomial::relative_x(dq, dt), dqy = polynomial::relative_y(dq, dt);
+    const P dpz = dpx * dpx + dpy * dpy - P::constant((dp.r - dt.r) * (dp.r + dt.r));
+    const P dqz = dqx * dqx + dqy * dqy - P::constant((dq.r - dt.r) * (dq.r + dt.r));
+    const P det = (pa - ta) * dqz - (qa - ta) * dpz;
+    return -(after(det) * after(qa - pa));
+  }
+  Sign sign_after(const RationalPolynomial& p) const { return after(p); }
+
+ private:
+  Sign after(const RationalPolynomial& p) const { return sign_just_after(p, t_); }
+  std::vector<ExactDisc> d_;
+  mutable polynomial::ExactTime t_;  // refined by the Sturm comparisons
+  std::vector<std::pair<double, double>> approx_;
+};
+
+}  // namespace degenerate
+
+template <class T>
+std::vector<degenerate::ExactDisc> Engine<T>::exact_states() const {
+  // The exact trajectories of the state (as discs_exact), at now_: position and velocity.
+  using R = number::Rational;
+  const R at = Traits::to_rational(now_);
+  const R gx = Traits::to_rational(g_.x), gy = Traits::to_rational(g_.y);
+  std::vector<degenerate::ExactDisc> out(motion_.size());
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+    const Motion<T>& m = motion_[i];
+    const R dt = at - Traits::to_rational(m.t_ref);
+    const R vx = Traits::to_rational(m.vx), vy = Traits::to_rational(m.vy);
+    out[i] = {Traits::to_rational(m.x) + vx * dt + gx * dt * dt / R(2),
+              Traits::to_rational(m.y) + vy * dt + gy * dt * dt / R(2), vx + gx * dt, vy + gy * dt,
+              Traits::to_rational(r_[i])};
+  }
+  return out;
+}
+
+template <class T>
+bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::ExactDisc>& d,
+                                      polynomial::ExactTime& t) {
+  using number::Rational;
+  using polynomial::ExactTime;
+  if (certified_) {
+    // Certified mode knows the event's exact time F in [now_, event_upper_].
+    if (event_w_ > 0) {
+      const ExactTime* f = event_time_exact();
+      if (!f) return false;
+      t = *f;
+    } else {
+      t = ExactTime::point(Rational(0));
+    }
+    return true;
+  }
+  // The plain engine applies the event at its rounded time now_. If the exact certificate
+  // has not failed by now_ but fails within a rounding-sized window after it, the event is
+  // that exact failure; otherwise (failed already, or no exact failure near) just after now_.
+  t = ExactTime::point(Rational(0));
+  VertexId v[4];
+  const EventKind kind = edge_certificate(h, v);
+  const polynomial::RationalPolynomial c = kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
+                                                       : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
+  if (c.is_zero()) return true;
+  const std::optional<ExactTime> f = polynomial::exact_failure(c, Rational(0), false);
+  if (!f) return true;
+  const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
+  if (polynomial::enclose(*f, Rational(0)).first <= window) t = *f;
+  return true;
+}
+
+template <class T>
+bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
+  // Interior flips only: a hull or spoke flip creates no finite face other than the one
+  // whose orientation is the event's own (negated) certificate.
+  const HalfEdge g = tds_.twin(h);
+  const VertexId u = tds_.origin(h), w = tds_.target(h), a = tds_.apex(h), b = tds_.apex(g);
+  if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) return false;
+  // The new faces (b, w, a) and (a, u, b) in double from the engine's positions at now_. Each
+  // coordinate is within eps of the exact trajectory's (eps covers the few roundings of
+  // position_at in T and the conversion to double, 2^-46 relative to the magnitudes it adds),
+  // so |det - exact| <= 8 eps (D + eps) + 4u (|l| + |r|), D the largest coordinate
+  // difference; twice that margin proves the face counterclockwise.
+  const auto proven_ccw = [&](VertexId p, VertexId q, VertexId r) {
+    double x[3], y[3], m = 0;
+    const VertexId v[3] = {p, q, r};
+    for (int k = 0; k < 3; ++k) {
+      const Moving s = moving(v[k]);
+      x[k] = Traits::to_double(s.p.x);
+      y[k] = Traits::to_double(s.p.y);
+      const Motion<T>& mo = motion_[v[k]];
+      const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
+      m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
+                          (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
+                          (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt);
+    }
+    const double eps = 0x1p-46 * m;
+    const double l = (x[1] - x[0]) * (y[2] - y[0]), r2 = (y[1] - y[0]) * (x[2] - x[0]);
+    double dmax = 0;
+    for (int k = 1; k < 3; ++k) dmax = std::max({dmax, std::fabs(x[k] - x[0]), std::fabs(y[k] - y[0])});
+    const double bound = 2 * (8 * eps * (dmax * (1 + 0x1p-50) + eps) + 4 * 0x1p-53 * (std::fabs(l) + std::fabs(r2)));
+    const double det = l - r2;
+    return std::isfinite(det) && std::isfinite(bound) && det > bound;
+  };
+  if (proven_ccw(b, w, a) && proven_ccw(a, u, b)) return false;
+  // The filter cannot tell (a nearly flat new face): decide exactly just after the event.
+  const std::vector<degenerate::ExactDisc> d = exact_states();
+  polynomial::ExactTime t;
+  if (!degenerate_event_time(h, d, t)) return false;  // error_ is set; the caller stops
+  degenerate::JustAfterGeometry geometry(d, t);
+  return geometry.orient(b, w, a) != Sign::positive || geometry.orient(a, u, b) != Sign::positive;
+}
+
+template <class T>
+bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
+  std::vector<degenerate::ExactDisc> d = exact_states();
+  polynomial::ExactTime t;
+  if (!degenerate_event_time(h, d, t)) return false;
+  const std::string at = " at t = " + hexfloat(now_) + " (" + std::to_string(Traits::to_double(now_)) + ")";
+  triangulation::Tds rebuilt;
+  const degenerate::JustAfterGeometry geometry(std::move(d), std::move(t));
+  const triangulation::BuildResult built = triangulation::build_incremental(rebuilt, geometry);
+  // Non-overlapping discs are never redundant, and a set that was two-dimensional cannot be
+  // collinear on an open interval of time (its orientations are polynomials); the sphere
+  // triangulation of n discs then has 2n - 2 faces, as the current one does.
+  if (!built.ok || built.dimension != 2 || !built.hidden.empty() || rebuilt.face_capacity() != tds_.face_capacity()) {
+    error_ = "degenerate event" + at + ": rebuilding the triangulation failed (" +
+             (built.ok ? std::string(built.dimension != 2 ? "the discs are collinear" : "a disc is hidden") : built.error) +
+             ")";
+    return false;
+  }
+  for (std::uint32_t s = 0; s < wall_slot0_; ++s) queue_.erase(s);
+  tds_ = std::move(rebuilt);
+  if (certified_) exact_cache_.clear();  // its exact times belong to the old edges
+  ++degenerate_rebuilds_;
+  // Every certificate is now positive just after the event or identically zero; in T's
+  // arithmetic at now_ it may still read negative (the event's own rounding), so each is
+  // sought after it turns valid, as a flip's new diagonal is.
+  tds_.for_each_edge([&](HalfEdge k) { schedule(k, true); });
+  return true;
+}
+
+}  // namespace kinetri::kinetic

@@ -1,0 +1,137 @@
+// Degenerate events (fuzzing finding 4, degenerate_event.hpp): discs exactly collinear
+// for all time (the same velocity along their line) and discs crossing that line. At a
+// crossing every centre is collinear and the triangulation turns over, which no single
+// flip does. After every event the triangulation must be valid and regular (exact
+// predicates at check_time, halfway to the next event) and every touching pair an edge
+// (tolerance 0), for every number type and in certified mode.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "kinetri/kinetic/engine.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+// The reproducer of finding 4 (docs/fuzzing.md): discs 0, 1, 2 on y = x with the same
+// velocity, disc 3 crossing their line at t ~ 6.13.
+EngineConfig finding4() {
+  EngineConfig c;
+  c.width = c.height = 0x1.eaa776bf0c008p-4;
+  c.discs = {{0x1.29cp-4, 0x1.29cp-4, 0x1.e8p-8, 1, -0x1p-13, -0x1p-13},
+             {0x1.66bfffff86p-4, 0x1.66bfffff86p-4, 0x1.30ff0cp-7, 2, -0x1p-13, -0x1p-13},
+             {0x1.b2ffc2feed808p-4, 0x1.b2ffc2feed808p-4, 0x1.7d3d9e00f4p-7, 3, -0x1p-13, -0x1p-13},
+             {0x1.1178cb2376p-4, 0x1.428177b56cp-4, 0x1.f49d3p-11, 1, -0x1.7cp-7, -0x1.84p-7}};
+  return c;
+}
+
+// A chain of `chain` discs on y = x moving along it with velocity (v, v), and crossing
+// discs (x, y, vx, vy); radius 0.02 in a unit box.
+struct Crossing {
+  double x, y, vx, vy;
+};
+EngineConfig chain_scene(int chain, double v, std::initializer_list<Crossing> crossing) {
+  EngineConfig c;
+  for (int k = 0; k < chain; ++k) {
+    const double p = 0.25 + 0.125 * k;
+    c.discs.push_back({p, p, 0.02, 1.0, v, v});
+  }
+  for (const Crossing& d : crossing) c.discs.push_back({d.x, d.y, 0.02, 1.0, d.vx, d.vy});
+  return c;
+}
+
+template <class T>
+struct Outcome {
+  std::uint64_t events = 0, checked = 0, rebuilds = 0;
+  std::string error;
+};
+
+// Runs up to `events` events and checks exactly after each one (skipped only when
+// check_time() == now, as the fuzzer does).
+template <class T>
+Outcome<T> run_checked(const EngineConfig& config, std::uint64_t events, double until) {
+  Engine<T> engine(config);
+  EXPECT_TRUE(engine.has_triangulation());
+  Outcome<T> o;
+  const auto check = [&](const Engine<T>& e, const char* when) {
+    const T t = e.check_time();
+    if (!(t > e.now())) return;
+    ++o.checked;
+    std::ostringstream out;
+    ASSERT_TRUE(e.tds().is_valid(&out)) << when << " event " << o.events << ": " << out.str();
+    ASSERT_TRUE(e.triangulation_is_valid(&out, t))
+        << number::NumberTraits<T>::name() << ", " << when << " event " << o.events << " (t = "
+        << number::NumberTraits<T>::to_double(e.now()) << "): " << out.str();
+    const auto bad = e.contact_edge_violations(0, t);
+    ASSERT_TRUE(bad.empty()) << "touching discs " << bad[0].first << ", " << bad[0].second << " not an edge after event "
+                             << o.events;
+  };
+  check(engine, "before");
+  engine.run(until, events, [&](const Engine<T>& e, const Event<T>&) {
+    ++o.events;
+    check(e, "after");
+  });
+  o.error = engine.error();
+  o.rebuilds = engine.degenerate_rebuilds();
+  return o;
+}
+
+template <class T>
+void expect_clean(const EngineConfig& c, std::uint64_t events, double until, std::uint64_t min_rebuilds = 1) {
+  const Outcome<T> o = run_checked<T>(c, events, until);
+  EXPECT_EQ(o.error, "") << number::NumberTraits<T>::name();
+  EXPECT_GE(o.rebuilds, min_rebuilds) << number::NumberTraits<T>::name() << ": the degenerate path was not taken";
+  EXPECT_GT(o.checked, o.events / 2) << number::NumberTraits<T>::name();
+}
+
+void expect_clean_on_every_type(const EngineConfig& c, std::uint64_t events, double until) {
+  expect_clean<double>(c, events, until);
+  expect_clean<long double>(c, events, until);
+  expect_clean<number::Float128>(c, events, until);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(c, events, until);
+  EngineConfig certified = c;
+  certified.certified = true;
+  expect_clean<double>(certified, events, until);
+}
+
+TEST(DegenerateHull, Finding4FourthDiscCrossesACollinearTriple) {
+  // Before the fix: double stopped with "inconsistent flip of edge 0-inf", mpfr-256 left
+  // the flat face (2, 0, 1).
+  expect_clean_on_every_type(finding4(), 300, 1e9);
+}
+
+TEST(DegenerateHull, DiscCrossesFourCollinearDiscsBetweenTwo) {
+  // Disc 4 crosses y = x at t = 1.5, at (0.45, 0.45), between chain discs 1 and 2 (then
+  // at 0.39 and 0.515).
+  expect_clean_on_every_type(chain_scene(4, 0.01, {{0.3, 0.6, 0.1, -0.1}}), 300, 20);
+}
+
+TEST(DegenerateHull, DiscCrossesTheLineBeyondTheChainsEnd) {
+  // Disc 3 crosses y = x at t = 2, at (0.8, 0.8), beyond chain disc 2 (then at 0.45).
+  expect_clean_on_every_type(chain_scene(3, -0.025, {{0.7, 0.9, 0.05, -0.05}}), 300, 20);
+}
+
+TEST(DegenerateHull, DiscCrossesTheLineBeforeTheChainsStart) {
+  // Disc 3 crosses y = x at t = 1, at (0.15, 0.15), before chain disc 0 (then at 0.3).
+  expect_clean_on_every_type(chain_scene(3, 0.05, {{0.25, 0.05, -0.1, 0.1}}), 300, 20);
+}
+
+TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesAtTheSameInstant) {
+  // Mirror images in y = x, shifted along it: y - x of one is minus the other's, so both
+  // cross at t = 1.5, at (0.34, 0.34) between chain discs 0 and 1 (then at 0.28 and 0.405)
+  // and at (0.7, 0.7) beyond disc 2; five centres are collinear then.
+  expect_clean_on_every_type(chain_scene(3, 0.02, {{0.19, 0.49, 0.1, -0.1}, {0.85, 0.55, -0.1, 0.1}}), 300, 20);
+}
+
+TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideAtTheSameInstant) {
+  // Both start above y = x with the same y - x and the same closing speed, and cross at
+  // t = 1.5, at (0.2825, 0.2825) between chain discs 0 and 1 (then at 0.22 and 0.345) and
+  // at (0.6, 0.6) beyond disc 2.
+  expect_clean_on_every_type(chain_scene(3, -0.02, {{0.1325, 0.4325, 0.1, -0.1}, {0.45, 0.75, 0.1, -0.1}}), 300,
+                             20);
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic
