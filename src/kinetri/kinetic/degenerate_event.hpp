@@ -131,10 +131,11 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
     }
     return true;
   }
+  t = ExactTime::point(Rational(0));
+  if (h == triangulation::kNoEdge) return true;  // an impact: just after now_, where the new motions start
   // The plain engine applies the event at its rounded time now_. If the exact certificate
   // has not failed by now_ but fails within a rounding-sized window after it, the event is
   // that exact failure; otherwise (failed already, or no exact failure near) just after now_.
-  t = ExactTime::point(Rational(0));
   VertexId v[4];
   const EventKind kind = edge_certificate(h, v);
   const polynomial::RationalPolynomial c = kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
@@ -148,38 +149,41 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
 }
 
 template <class T>
+bool Engine<T>::face_proven_ccw(VertexId p, VertexId q, VertexId r) const {
+  // Face (p, q, r) in double from the engine's positions at now_. Each coordinate is within
+  // eps of the exact trajectory's (eps covers the few roundings of position_at in T and the
+  // conversion to double, 2^-46 relative to the magnitudes it adds), so
+  // |det - exact| <= 8 eps (D + eps) + 4u (|l| + |r|), D the largest coordinate difference;
+  // twice that margin proves the face counterclockwise at now_ (and so just after it).
+  double x[3], y[3], m = 0;
+  const VertexId v[3] = {p, q, r};
+  for (int k = 0; k < 3; ++k) {
+    const Moving s = moving(v[k]);
+    x[k] = Traits::to_double(s.p.x);
+    y[k] = Traits::to_double(s.p.y);
+    const Motion<T>& mo = motion_[v[k]];
+    const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
+    m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
+                        (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
+                        (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt);
+  }
+  const double eps = 0x1p-46 * m;
+  const double l = (x[1] - x[0]) * (y[2] - y[0]), r2 = (y[1] - y[0]) * (x[2] - x[0]);
+  double dmax = 0;
+  for (int k = 1; k < 3; ++k) dmax = std::max({dmax, std::fabs(x[k] - x[0]), std::fabs(y[k] - y[0])});
+  const double bound = 2 * (8 * eps * (dmax * (1 + 0x1p-50) + eps) + 4 * 0x1p-53 * (std::fabs(l) + std::fabs(r2)));
+  const double det = l - r2;
+  return std::isfinite(det) && std::isfinite(bound) && det > bound;
+}
+
+template <class T>
 bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
   // Interior flips only: a hull or spoke flip creates no finite face other than the one
   // whose orientation is the event's own (negated) certificate.
   const HalfEdge g = tds_.twin(h);
   const VertexId u = tds_.origin(h), w = tds_.target(h), a = tds_.apex(h), b = tds_.apex(g);
   if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) return false;
-  // The new faces (b, w, a) and (a, u, b) in double from the engine's positions at now_. Each
-  // coordinate is within eps of the exact trajectory's (eps covers the few roundings of
-  // position_at in T and the conversion to double, 2^-46 relative to the magnitudes it adds),
-  // so |det - exact| <= 8 eps (D + eps) + 4u (|l| + |r|), D the largest coordinate
-  // difference; twice that margin proves the face counterclockwise.
-  const auto proven_ccw = [&](VertexId p, VertexId q, VertexId r) {
-    double x[3], y[3], m = 0;
-    const VertexId v[3] = {p, q, r};
-    for (int k = 0; k < 3; ++k) {
-      const Moving s = moving(v[k]);
-      x[k] = Traits::to_double(s.p.x);
-      y[k] = Traits::to_double(s.p.y);
-      const Motion<T>& mo = motion_[v[k]];
-      const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
-      m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
-                          (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
-                          (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt);
-    }
-    const double eps = 0x1p-46 * m;
-    const double l = (x[1] - x[0]) * (y[2] - y[0]), r2 = (y[1] - y[0]) * (x[2] - x[0]);
-    double dmax = 0;
-    for (int k = 1; k < 3; ++k) dmax = std::max({dmax, std::fabs(x[k] - x[0]), std::fabs(y[k] - y[0])});
-    const double bound = 2 * (8 * eps * (dmax * (1 + 0x1p-50) + eps) + 4 * 0x1p-53 * (std::fabs(l) + std::fabs(r2)));
-    const double det = l - r2;
-    return std::isfinite(det) && std::isfinite(bound) && det > bound;
-  };
+  const auto proven_ccw = [&](VertexId p, VertexId q, VertexId r) { return face_proven_ccw(p, q, r); };
   if (proven_ccw(b, w, a) && proven_ccw(a, u, b)) return false;
   // The filter cannot tell (a nearly flat new face): decide exactly just after the event.
   const std::vector<degenerate::ExactDisc> d = exact_states();
@@ -190,12 +194,47 @@ bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
 }
 
 template <class T>
+bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
+  // An impact changes the motions of i and j. A face at them that is flat at that very
+  // instant (e.g. a disc of a collinear chain bounced back onto the chain's line, or the
+  // second wall of a corner undoing the first's transient velocity) may stay flat or turn
+  // clockwise without any certificate failing: no edge certificate reads a face's own
+  // orientation. Decided as for flips, filter first.
+  bool suspect = false;
+  const auto scan = [&](std::uint32_t v) {
+    tds_.for_each_outgoing(v, [&](HalfEdge h) {
+      const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
+      if (!suspect && q != kInfinite && r != kInfinite && !face_proven_ccw(p, q, r)) suspect = true;
+    });
+  };
+  scan(i);
+  if (j != i) scan(j);
+  if (!suspect) return true;
+  const std::vector<degenerate::ExactDisc> d = exact_states();
+  polynomial::ExactTime t;
+  if (!degenerate_event_time(triangulation::kNoEdge, d, t)) return false;
+  degenerate::JustAfterGeometry geometry(d, t);
+  bool flat = false;
+  const auto exact_scan = [&](std::uint32_t v) {
+    tds_.for_each_outgoing(v, [&](HalfEdge h) {
+      const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
+      if (!flat && q != kInfinite && r != kInfinite && geometry.orient(p, q, r) != Sign::positive) flat = true;
+    });
+  };
+  exact_scan(i);
+  if (j != i) exact_scan(j);
+  return !flat || rebuild_after_degenerate_event(triangulation::kNoEdge);
+}
+
+template <class T>
 bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
   std::vector<degenerate::ExactDisc> d = exact_states();
   polynomial::ExactTime t;
   if (!degenerate_event_time(h, d, t)) return false;
   const std::string at = " at t = " + hexfloat(now_) + " (" + std::to_string(Traits::to_double(now_)) + ")";
   triangulation::Tds rebuilt;
+  const polynomial::ExactTime t_event = t;
+  const std::vector<degenerate::ExactDisc> exact = d;
   const degenerate::JustAfterGeometry geometry(std::move(d), std::move(t));
   const triangulation::BuildResult built = triangulation::build_incremental(rebuilt, geometry);
   // Non-overlapping discs are never redundant, and a set that was two-dimensional cannot be
@@ -215,6 +254,39 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
   // arithmetic at now_ it may still read negative (the event's own rounding), so each is
   // sought after it turns valid, as a flip's new diagonal is.
   tds_.for_each_edge([&](HalfEdge k) { schedule(k, true); });
+  if (!certified_) {
+    // The plain engine's certificates at a degenerate instant are rounding noise: one that
+    // reads "fails now" although it is exactly positive just after the event would flip
+    // at once, the flip would find the same degeneracy and rebuild the same triangulation,
+    // for ever. Such an edge gets its exact failure (rounded up), or its contact if earlier.
+    tds_.for_each_edge([&](HalfEdge k) {
+      const HalfEdge slot = edge_slot(k);
+      if (!queue_.contains(slot)) return;
+      const Event<T> ev = queue_.at(slot);
+      if ((ev.kind != EventKind::flip && ev.kind != EventKind::hull) || ev.data != 0 || now_ < ev.time) return;
+      VertexId v[4];
+      const EventKind kind = edge_certificate(slot, v);
+      const polynomial::RationalPolynomial c =
+          kind == EventKind::hull ? polynomial::orient_polynomial(exact[v[0]], exact[v[1]], exact[v[2]])
+                                  : -polynomial::power_polynomial(exact[v[0]], exact[v[1]], exact[v[2]], exact[v[3]]);
+      polynomial::ExactTime from = t_event;
+      const std::optional<polynomial::ExactTime> f =
+          c.is_zero() ? std::nullopt : polynomial::exact_failure_after(c, from, false);
+      std::optional<T> when;
+      if (f) when = T(now_ + Traits::from_double(polynomial::enclose(*f, number::Rational(0)).second));
+      const VertexId u = tds_.origin(slot), w = tds_.target(slot);
+      if (u != kInfinite && w != kInfinite) {
+        const Moving mu = moving(u), mw = moving(w);
+        const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+        if (tc && (!when || T(now_ + *tc) < *when)) {
+          queue_.set({now_ + *tc, EventKind::disc_disc, slot, 0});
+          return;
+        }
+      }
+      if (when) queue_.set({*when, kind, slot, 0});
+      else queue_.erase(slot);
+    });
+  }
   return true;
 }
 

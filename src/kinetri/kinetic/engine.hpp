@@ -245,8 +245,13 @@ class Engine {
                              polynomial::ExactTime& t);
   /// Whether flipping interior edge h leaves a new face flat or clockwise just after the event.
   bool flip_leaves_flat_face(triangulation::HalfEdge h);
+  /// The double filter: face (p, q, r) is certainly counterclockwise at now_.
+  bool face_proven_ccw(triangulation::VertexId p, triangulation::VertexId q, triangulation::VertexId r) const;
+  /// After an impact of i and j: rebuilds if a face at them is flat or clockwise just after
+  /// now_ (false with error_ if that fails).
+  bool repair_faces_after_impact(std::uint32_t i, std::uint32_t j);
   /// Rebuilds the triangulation just after the event and reschedules every edge; false
-  /// (with error_) if it cannot.
+  /// (with error_) if it cannot. h: the edge of a flip or hull event, kNoEdge after an impact.
   bool rebuild_after_degenerate_event(triangulation::HalfEdge h);
   std::uint64_t degenerate_rebuilds_ = 0;
   void apply_collision(std::uint32_t i, std::uint32_t j);

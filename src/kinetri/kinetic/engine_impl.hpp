@@ -621,6 +621,7 @@ bool Engine<T>::apply_event(const Event<T>& e, std::uint32_t& a, std::uint32_t& 
       apply_collision(a, b);
       ++stamp_;
       reschedule_discs(a, b);
+      if (triangulated_ && !periodic_ && !repair_faces_after_impact(a, b)) return false;
       break;
     case EventKind::disc_wall:
       a = e.slot - wall_slot0_;
@@ -629,6 +630,7 @@ bool Engine<T>::apply_event(const Event<T>& e, std::uint32_t& a, std::uint32_t& 
       apply_wall(a, b);
       ++stamp_;
       reschedule_discs(a, a);
+      if (triangulated_ && !periodic_ && !repair_faces_after_impact(a, a)) return false;
       break;
   }
   return true;
