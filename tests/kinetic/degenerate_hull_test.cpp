@@ -1,0 +1,195 @@
+// Degenerate events (fuzzing finding 4, degenerate_event.hpp): discs exactly collinear
+// for all time (the same velocity along their line) and discs crossing that line. At a
+// crossing every centre is collinear and the triangulation turns over, which no single
+// flip does. After every event the triangulation must be valid and regular (exact
+// predicates at check_time, halfway to the next event) and every touching pair an edge
+// (tolerance 0), for every number type and in certified mode.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "kinetri/kinetic/engine.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+// The reproducer of finding 4 (docs/fuzzing.md): discs 0, 1, 2 on y = x with the same
+// velocity, disc 3 crossing their line at t ~ 6.13.
+EngineConfig finding4() {
+  EngineConfig c;
+  c.width = c.height = 0x1.eaa776bf0c008p-4;
+  c.discs = {{0x1.29cp-4, 0x1.29cp-4, 0x1.e8p-8, 1, -0x1p-13, -0x1p-13},
+             {0x1.66bfffff86p-4, 0x1.66bfffff86p-4, 0x1.30ff0cp-7, 2, -0x1p-13, -0x1p-13},
+             {0x1.b2ffc2feed808p-4, 0x1.b2ffc2feed808p-4, 0x1.7d3d9e00f4p-7, 3, -0x1p-13, -0x1p-13},
+             {0x1.1178cb2376p-4, 0x1.428177b56cp-4, 0x1.f49d3p-11, 1, -0x1.7cp-7, -0x1.84p-7}};
+  return c;
+}
+
+// A chain of `chain` discs on y = x moving along it with velocity (v, v), and crossing
+// discs (x, y, vx, vy); radius 0.02 in a unit box.
+struct Crossing {
+  double x, y, vx, vy;
+};
+EngineConfig chain_scene(int chain, double v, std::initializer_list<Crossing> crossing) {
+  EngineConfig c;
+  for (int k = 0; k < chain; ++k) {
+    const double p = 0.25 + 0.125 * k;
+    c.discs.push_back({p, p, 0.02, 1.0, v, v});
+  }
+  for (const Crossing& d : crossing) c.discs.push_back({d.x, d.y, 0.02, 1.0, d.vx, d.vy});
+  return c;
+}
+
+template <class T>
+struct Outcome {
+  std::uint64_t events = 0, checked = 0, rebuilds = 0, violations = 0, longest = 0;
+  std::string error, first;
+};
+
+// Runs up to `events` events and checks exactly after each one (skipped only when
+// check_time() == now, as the fuzzer does). `strict`: every check must pass. Otherwise the
+// fuzzer's rounding policy (docs/fuzzing.md): a floating type may order events that are
+// simultaneous exactly (two discs crossing the chain's line at the same instant) a few
+// ulps apart, so a check between them can fail; such a violation must be repaired within
+// 16 events (the exact types, mpfr-256 and certified mode, run strict).
+template <class T>
+Outcome<T> run_checked(const EngineConfig& config, std::uint64_t events, double until) {
+  Engine<T> engine(config);
+  EXPECT_TRUE(engine.has_triangulation());
+  Outcome<T> o;
+  std::uint64_t run = 0;
+  const auto check = [&](const Engine<T>& e) {
+    const T t = e.check_time();
+    if (!(t > e.now())) return;
+    ++o.checked;
+    std::ostringstream out;
+    bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
+    const auto bad = e.contact_edge_violations(0, t);
+    if (ok && !bad.empty()) {
+      out << "touching discs " << bad[0].first << ", " << bad[0].second << " are not an edge";
+      ok = false;
+    }
+    if (ok) {
+      run = 0;
+      return;
+    }
+    ++o.violations;
+    o.longest = std::max(o.longest, ++run);
+    if (o.first.empty())
+      o.first = "after event " + std::to_string(o.events) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
+                "): " + out.str();
+  };
+  check(engine);
+  engine.run(until, events, [&](const Engine<T>& e, const Event<T>&) {
+    ++o.events;
+    check(e);
+  });
+  o.error = engine.error();
+  o.rebuilds = engine.degenerate_rebuilds();
+  EXPECT_EQ(run, 0u) << "the run ends with an invalid triangulation";
+  return o;
+}
+
+template <class T>
+void expect_clean(const EngineConfig& c, std::uint64_t events, double until, bool strict) {
+  const std::string name = number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
+  const Outcome<T> o = run_checked<T>(c, events, until);
+  EXPECT_EQ(o.error, "") << name;
+  EXPECT_GE(o.rebuilds, 1u) << name << ": the degenerate path was not taken";
+  EXPECT_GT(o.checked, o.events / 2) << name;
+  if (strict) EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
+  else EXPECT_LE(o.longest, 16u) << name << ", first " << o.first;
+  std::printf("[degenerate] %s: %llu events, %llu checked, %llu rebuilds, %llu transient violations\n", name.c_str(),
+              (unsigned long long)o.events, (unsigned long long)o.checked, (unsigned long long)o.rebuilds,
+              (unsigned long long)o.violations);
+}
+
+// Which runs a test makes: the floating types (double, long double, float128; strict or
+// under the rounding policy), mpfr-256 (always strict) and certified mode (strict).
+struct Runs {
+  bool floating = true, strict_floating = true, mpfr = true, certified = true;
+};
+void expect_clean_on(const EngineConfig& c, std::uint64_t events, double until, Runs runs) {
+  if (runs.floating) {
+    expect_clean<double>(c, events, until, runs.strict_floating);
+    expect_clean<long double>(c, events, until, runs.strict_floating);
+    expect_clean<number::Float128>(c, events, until, runs.strict_floating);
+  }
+  if (runs.mpfr) {
+    number::set_mpfr_bits(256);
+    expect_clean<number::Mpfr>(c, events, until, true);
+  }
+  if (runs.certified) {
+    EngineConfig certified = c;
+    certified.certified = true;
+    expect_clean<double>(certified, events, until, true);
+  }
+}
+
+TEST(DegenerateHull, Finding4FourthDiscCrossesACollinearTriple) {
+  // Before the fix: double stopped with "inconsistent flip of edge 0-inf", long double,
+  // float128 and mpfr-256 left the flat face (2, 0, 1).
+  expect_clean_on(finding4(), 300, 1e9, {true, true, true, false});
+}
+
+// Open (docs/fuzzing.md finding 5): certified mode passes the crossing but, at t = 11.8, a
+// collision that moves disc 0 off the chain's line leaves the flat hull vertex 1 reflex
+// until a later event.
+TEST(DegenerateHull, DISABLED_Finding4InCertifiedMode) {
+  expect_clean_on(finding4(), 300, 1e9, {false, true, false, true});
+}
+
+TEST(DegenerateHull, DiscCrossesFourCollinearDiscsBetweenTwo) {
+  // Disc 4 crosses y = x at t = 1.5, at (0.45, 0.45), between chain discs 1 and 2 (then
+  // at 0.39 and 0.515).
+  expect_clean_on(chain_scene(4, 0.01, {{0.3, 0.6, 0.1, -0.1}}), 300, 20, {});
+}
+
+TEST(DegenerateHull, DiscCrossesTheLineBeyondTheChainsEnd) {
+  // Disc 3 crosses y = x at t = 2, at (0.8, 0.8), beyond chain disc 2 (then at 0.45).
+  expect_clean_on(chain_scene(3, -0.025, {{0.7, 0.9, 0.05, -0.05}}), 300, 20, {});
+}
+
+TEST(DegenerateHull, DiscCrossesTheLineBeforeTheChainsStart) {
+  // Disc 3 crosses y = x at t = 1, at (0.15, 0.15), before chain disc 0 (then at 0.3); later
+  // disc 2 bounces out of the top-right corner back along the line (two wall events at one
+  // instant, the first giving a transient velocity off the line).
+  expect_clean_on(chain_scene(3, 0.05, {{0.25, 0.05, -0.1, 0.1}}), 300, 20, {});
+}
+
+// Mirror images in y = x, shifted along it: y - x of one is minus the other's, so both
+// cross at t = 1.5, at (0.34, 0.34) between chain discs 0 and 1 (then at 0.28 and 0.405)
+// and at (0.7, 0.7) beyond disc 2; five centres are collinear then. The floating types
+// compute the two crossings a few ulps apart: the rounding policy.
+EngineConfig opposite_sides() {
+  return chain_scene(3, 0.02, {{0.19, 0.49, 0.1, -0.1}, {0.85, 0.55, -0.1, 0.1}});
+}
+TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesAtTheSameInstant) {
+  expect_clean_on(opposite_sides(), 300, 20, {true, false, true, false});
+}
+// Open (finding 5): certified mode shows face (3, 2, 4) clockwise right after t = 1.5.
+TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromOppositeSidesInCertifiedMode) {
+  expect_clean_on(opposite_sides(), 300, 20, {false, true, false, true});
+}
+
+// Both start above y = x with the same y - x and the same closing speed, and cross at
+// t = 1.5, at (0.2825, 0.2825) between chain discs 0 and 1 (then at 0.22 and 0.345) and at
+// (0.6, 0.6) beyond disc 2.
+EngineConfig same_side() {
+  return chain_scene(3, -0.02, {{0.1325, 0.4325, 0.1, -0.1}, {0.45, 0.75, 0.1, -0.1}});
+}
+TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideAtTheSameInstant) {
+  expect_clean_on(same_side(), 300, 20, {false, true, true, true});
+}
+// Open (finding 5): double and float128 rebuild over and over at t = 11.1 (every disc on
+// the line again; a flip found degenerate, the same triangulation rebuilt) until the run's
+// 300 events are spent at one instant.
+TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromTheSameSideInFloatingTypes) {
+  expect_clean_on(same_side(), 300, 20, {true, false, false, false});
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic
