@@ -68,21 +68,12 @@ class EventQueue {
     }
   }
 
-  /// Removes the event of slot, if any.
-  void erase(std::uint32_t slot) {
+  /// Removes the event of slot, if any. The test for an absent slot is inline: most
+  /// erases find none (the engine clears a twin slot at every reschedule, 20 an event).
+  [[gnu::always_inline]] void erase(std::uint32_t slot) {
     if (log_) log_->push_back(slot);
     const std::uint32_t i = pos_[slot];
-    if (i == kAbsent) return;
-    pos_[slot] = kAbsent;
-    const std::uint32_t last = static_cast<std::uint32_t>(heap_.size() - 1);
-    if (i != last) {
-      Event<T> moved = std::move(heap_[last]);
-      heap_.pop_back();
-      if (i > 0 && less(moved, heap_[(i - 1) / kArity])) sift_up(i, std::move(moved));
-      else sift_down(i, std::move(moved));
-    } else {
-      heap_.pop_back();
-    }
+    if (i != kAbsent) erase_at(slot, i);
   }
 
   void clear() {
@@ -99,6 +90,19 @@ class EventQueue {
   }
 
  private:
+  [[gnu::noinline]] void erase_at(std::uint32_t slot, std::uint32_t i) {
+    pos_[slot] = kAbsent;
+    const std::uint32_t last = static_cast<std::uint32_t>(heap_.size() - 1);
+    if (i != last) {
+      Event<T> moved = std::move(heap_[last]);
+      heap_.pop_back();
+      if (i > 0 && less(moved, heap_[(i - 1) / kArity])) sift_up(i, std::move(moved));
+      else sift_down(i, std::move(moved));
+    } else {
+      heap_.pop_back();
+    }
+  }
+
   // A 4-ary heap: half the levels of a binary one, and the four children of a node share
   // one or two cache lines, which matters once the heap outgrows the cache (N = 1e5).
   // Sifts move a hole rather than swapping, writing each moved event and its position once.

@@ -507,11 +507,11 @@ std::optional<T> collision_time(const T& dx, const T& dy, const T& dvx, const T&
   return T(c / (-b + number::NumberTraits<T>::sqrt(disc)));
 }
 
+// collision_time is not extern: a dozen operations, called about 15 times an event by the
+// engine, which inlines it.
 #define KINETRI_POLYNOMIAL_ROOTS_EXTERN(T)                                                 \
   extern template std::optional<T> first_failure<T>(const Polynomial<T>&, const T&,        \
-                                                    const std::optional<T>&);              \
-  extern template std::optional<T> collision_time<T>(const T&, const T&, const T&,         \
-                                                     const T&, const T&);
+                                                    const std::optional<T>&);
 KINETRI_POLYNOMIAL_ROOTS_EXTERN(double)
 KINETRI_POLYNOMIAL_ROOTS_EXTERN(long double)
 KINETRI_POLYNOMIAL_ROOTS_EXTERN(number::Float128)
