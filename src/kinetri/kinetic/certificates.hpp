@@ -25,6 +25,41 @@ polynomial::Polynomial<T> power_certificate(const MovingDisc<T>& p, const Moving
   return polynomial::power_polynomial(as_moving(p), as_moving(q), as_moving(r), as_moving(s));
 }
 
+/// -power_certificate(p, q, r, s), the flip certificate of an interior edge (valid while
+/// positive), bit for bit: the same operations as polynomial::power_polynomial in the same
+/// order, read straight from the engine's discs. The engine computes about 15 of these an
+/// event, and converting the four discs to polynomial::MovingDisc copies (and the call)
+/// cost an eighth of the arithmetic (tests/kinetic/flip_certificate_test.cpp compares the
+/// two bit for bit for every T).
+template <class T>
+polynomial::Polynomial<T> flip_certificate(const MovingDisc<T>& p, const MovingDisc<T>& q, const MovingDisc<T>& r,
+                                           const MovingDisc<T>& s) {
+  struct Row {
+    T x, u, y, v, z0, z1, z2;
+  };
+  const auto row = [&s](const MovingDisc<T>& d) {
+    Row o{d.p.x - s.p.x, d.v.x - s.v.x, d.p.y - s.p.y, d.v.y - s.v.y, T(0), T(0), T(0)};
+    o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
+    o.z1 = T(2) * (o.x * o.u + o.y * o.v);
+    o.z2 = o.u * o.u + o.v * o.v;
+    return o;
+  };
+  const Row a = row(p), b = row(q), c = row(r);
+  T d[5] = {T(0), T(0), T(0), T(0), T(0)};
+  const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
+    const T m0 = j.y * k.z0 - k.y * j.z0;
+    const T m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
+    const T m2 = j.y * k.z2 + j.v * k.z1 - k.y * j.z2 - k.v * j.z1;
+    const T m3 = j.v * k.z2 - k.v * j.z2;
+    const T t[5] = {i.x * m0, i.x * m1 + i.u * m0, i.x * m2 + i.u * m1, i.x * m3 + i.u * m2, i.u * m3};
+    for (int n = 0; n < 5; ++n) d[n] = negate ? T(d[n] - t[n]) : T(d[n] + t[n]);
+  };
+  term(a, b, c, false);
+  term(b, a, c, true);
+  term(c, a, b, false);
+  return -polynomial::Polynomial<T>{d[0], d[1], d[2], d[3], d[4]};
+}
+
 template <class T>
 polynomial::Polynomial<T> orient_certificate(const MovingDisc<T>& a, const MovingDisc<T>& b,
                                              const MovingDisc<T>& c) {
@@ -68,8 +103,9 @@ double no_root_before(const polynomial::Polynomial<T>& c) {
   const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
   double bound = std::numeric_limits<double>::infinity();
   // The least of the four roots; the cube root (a libm call, the slowest step here) last,
-  // and skipped when its argument exceeds twice bound^3: its root is then above 1.25
-  // bound, far beyond rounding, so the minimum is the same double either way.
+  // and skipped when its argument exceeds 1.0001 bound^3: its root is then above
+  // 1.00003 bound, far beyond the rounding of bound^3 (3 ulps), of cbrt (1 ulp) and the
+  // factor 1 - 2^-40, so the minimum is the same double either way.
   for (int k : {1, 2, 4}) {
     if (neg[k] == 0) continue;
     const double x = c0 / (4.0 * m * neg[k]);
@@ -78,7 +114,7 @@ double no_root_before(const polynomial::Polynomial<T>& c) {
   }
   if (neg[3] != 0) {
     const double x = c0 / (4.0 * m * neg[3]);
-    if (!(x > 2 * (bound * bound * bound))) bound = std::min(bound, std::cbrt(x) * (1 - 0x1p-40));
+    if (!(x > 1.0001 * (bound * bound * bound))) bound = std::min(bound, std::cbrt(x) * (1 - 0x1p-40));
   }
   // Each term is below c0 / (4m) at `bound`, so q(bound) >= 3 c0 / 4. Double it while q
   // stays above c0 / 4 (a margin far beyond the rounding of these few operations).

@@ -244,6 +244,16 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 template <class T>
 void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
+  // moving(v) by reference into its cache, always inlined: GCC inlines neither moving()
+  // nor a plain lambda here, and a call plus a returned copy per disc cost more than the
+  // lookup (about 30 lookups an event, most of them hits).
+  const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving& {
+    if (cache_stamp_[v] != stamp_) {
+      cache_[v] = {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
+      cache_stamp_[v] = stamp_;
+    }
+    return cache_[v];
+  };
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
   queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
@@ -260,21 +270,22 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
     kind = EventKind::hull;
     const VertexId x = u == kInfinite ? w : u;
     const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
-    t_cert = first_failure_time(orient_certificate(moving(p), moving(x), moving(q)), just_flipped);
+    t_cert = first_failure_time(orient_certificate(mv(p), mv(x), mv(q)), just_flipped);
   } else {
-    const Moving mu = moving(u), mw = moving(w);
+    const Moving& mu = mv(u);
+    const Moving& mw = mv(w);
     t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
     if (a == kInfinite || b == kInfinite) {
       // A hull edge: its finite face must stay counterclockwise.
       kind = EventKind::hull;
-      t_cert = b == kInfinite ? first_failure_time(orient_certificate(mu, mw, moving(a)), just_flipped)
-                              : first_failure_time(orient_certificate(mw, mu, moving(b)), just_flipped);
+      t_cert = b == kInfinite ? first_failure_time(orient_certificate(mu, mw, mv(a)), just_flipped)
+                              : first_failure_time(orient_certificate(mw, mu, mv(b)), just_flipped);
     } else {
       // An interior edge stays legal while b is outside the power circle of (u, w, a).
       // Most such certificates are replaced (a disc of the four collides) long before
       // they fail, so the failure time is first bounded cheaply: a recheck at a time
       // before which it cannot fail; the exact solve runs only if it survives.
-      const polynomial::Polynomial<T> c = -power_certificate(mu, mw, moving(a), moving(b));
+      const polynomial::Polynomial<T> c = flip_certificate(mu, mw, mv(a), mv(b));
       const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
       if (bound > 0) {
         tentative = true;
@@ -383,7 +394,33 @@ void Engine<T>::collect_edges(std::uint32_t i) {
 
 template <class T>
 void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
-  if (triangulated_) {
+  if (triangulated_ && !certified_ && !periodic_) {
+    // Each edge once, without sorting: the edges at i and those opposite i in its faces
+    // are all distinct (i's link is a cycle of distinct vertices), and so are j's. The
+    // two sets share the edges that contain i and, for the two faces (i, j, x), the
+    // edges j-x (opposite i there, and at j): j's side skips both kinds. The order of
+    // the calls changes the heap's layout only, never its top (the queue's order is
+    // total), so the event sequence is the one of sorted order. (A duplicate would only
+    // schedule an edge twice, to the same event; none is ever missed.)
+    touched_.clear();
+    VertexId x1 = kInfinite, x2 = kInfinite;  // the apexes of edge ij, when j != i
+    tds_.for_each_outgoing(i, [&](HalfEdge h) {
+      const HalfEdge k = triangulation::next(h);
+      touched_.push_back(edge_slot(h));
+      touched_.push_back(edge_slot(k));
+      if (tds_.origin(k) == j) x1 = tds_.target(k);
+      else if (tds_.target(k) == j) x2 = tds_.origin(k);
+    });
+    if (j != i) {
+      tds_.for_each_outgoing(j, [&](HalfEdge h) {
+        const HalfEdge k = triangulation::next(h);
+        const VertexId x = tds_.origin(k), y = tds_.target(k);
+        if (x != i && x != x1 && x != x2) touched_.push_back(edge_slot(h));
+        if (x != i && y != i) touched_.push_back(edge_slot(k));
+      });
+    }
+    for (HalfEdge h : touched_) schedule_edge(h, false);
+  } else if (triangulated_) {
     touched_.clear();
     collect_edges(i);
     if (j != i) collect_edges(j);
