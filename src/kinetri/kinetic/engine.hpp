@@ -188,12 +188,21 @@ class Engine {
   /// far a disc reaches past a wall.
   double current_max_overlap(const std::optional<T>& t = {}) const;
 
-  /// Periodic boundaries in x and y (docs/periodic.md): positions are unwrapped (continuous
-  /// trajectories), the triangulation lives on the torus with a lattice cell per face corner.
+  /// Periodic boundaries in x, y or both (docs/periodic.md): positions are unwrapped
+  /// (continuous trajectories), the triangulation lives on the torus with a lattice cell per
+  /// face corner. Periodic in one direction only (a cylinder), the walled direction's period
+  /// is padded (period_x / period_y below) so that the walls keep every disc away from its
+  /// images there.
   bool periodic() const { return periodic_; }
+  bool periodic_x() const { return config_.periodic_x; }
+  bool periodic_y() const { return config_.periodic_y; }
+  /// The torus's periods: the box on the torus; on a cylinder the walled direction's is the
+  /// box plus the padding (docs/periodic.md). Without periodic boundaries, the box.
+  const T& period_x() const { return period_x_; }
+  const T& period_y() const { return period_y_; }
   const triangulation::Corners& corner_cells() const { return cells_; }
-  /// Position of disc i at now wrapped into the box [0, width) x [0, height) (for display;
-  /// the unwrapped position() without periodic boundaries).
+  /// Position of disc i at now wrapped into the box [0, width) x [0, height) along its
+  /// periodic directions (for display; the unwrapped position() without periodic boundaries).
   Vec2<T> wrapped_position(std::uint32_t i) const;
   const T& box_width() const { return width_; }
   const T& box_height() const { return height_; }
@@ -331,6 +340,14 @@ class Engine {
   bool periodic_ = false;
   triangulation::Corners cells_;
   Vec2<T> image_;
+  T period_x_, period_y_;            // the torus's periods (cell_shift, image_of)
+  double period_xd_ = 0, period_yd_ = 0;  // the same, as the doubles they were made from
+  // A cylinder: the padded (walled) direction, {0, 1} when periodic in x only, {1, 0} in y
+  // only, {0, 0} otherwise. An edge whose offset has a component along it crosses the
+  // padded seam, where the walls keep its discs at least 2 r_max beyond contact.
+  triangulation::Cell padded_{0, 0};
+  // The walls that exist, [wall_k0_, wall_k1_) of left, right, bottom, top (schedule_wall).
+  std::uint32_t wall_k0_ = 0, wall_k1_ = 4;
   void check_periodic_config();
   void build_periodic_triangulation();
   Moving image_of(triangulation::VertexId v, const triangulation::Cell& c) const;

@@ -125,6 +125,8 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   g_ = {Traits::from_double(config.gx), Traits::from_double(config.gy)};
   width_ = Traits::from_double(config.width);
   height_ = Traits::from_double(config.height);
+  period_x_ = Traits::from_double(period_xd_);
+  period_y_ = Traits::from_double(period_yd_);
   e_ = Traits::from_double(config.restitution);
   tc_ = Traits::from_double(model_.tc);
   dissipated_ = T(0);
@@ -312,7 +314,7 @@ Vec2<T> Engine<T>::wall_velocity(std::uint32_t k, const T& t) const {
 
 template <class T>
 void Engine<T>::schedule_wall(std::uint32_t i) {
-  if (periodic_) return;  // no walls
+  if (wall_k0_ == wall_k1_) return;  // no walls (the torus)
   if (certified_) return schedule_wall_certified(i);
   const Moving d = moving(i);
   // Gap to each wall's rest line as a quadratic in the time since now, c0 + c1 t + c2 t^2;
@@ -328,7 +330,7 @@ void Engine<T>::schedule_wall(std::uint32_t i) {
   std::optional<T> best;
   std::uint32_t best_wall = 0;
   std::optional<T> recheck;  // a moving-wall search that ran out before finding a contact
-  for (std::uint32_t k = 0; k < 4; ++k) {
+  for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {  // the walls that exist (a cylinder has two)
     const T toward = k % 2 == 0 ? T(1) : T(-1);  // +offset closes the left/bottom gap
     std::optional<T> t;
     if (number::sign_of(amp_[k]) == Sign::zero || number::sign_of(omega_[k]) == Sign::zero) {

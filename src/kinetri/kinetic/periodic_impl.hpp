@@ -1,7 +1,8 @@
-// Engine<T> members for periodic boundaries (docs/periodic.md), included at the end of
-// engine_impl.hpp. The engine's hooks are one-line dispatches: the triangulation lives on
-// the torus (triangulation/periodic.hpp), every certificate is the walled engine's own,
-// applied to the discs' images shifted by their corner cells times the periods.
+// Engine<T> members for periodic boundaries in x, y or both (docs/periodic.md), included
+// at the end of engine_impl.hpp. The engine's hooks are one-line dispatches: the
+// triangulation lives on the torus (triangulation/periodic.hpp; a cylinder's walled
+// direction padded), every certificate is the walled engine's own, applied to the discs'
+// images shifted by their corner cells times the periods.
 #pragma once
 
 #include <cmath>
@@ -14,25 +15,56 @@ namespace kinetri::kinetic {
 template <class T>
 void Engine<T>::check_periodic_config() {
   image_ = {T(0), T(0)};
+  period_xd_ = config_.width;
+  period_yd_ = config_.height;
   if (!config_.periodic_x && !config_.periodic_y) return;
+  const bool cylinder = config_.periodic_x != config_.periodic_y;
+  const char* axis = config_.periodic_x ? "x" : "y";  // a cylinder's periodic direction
   if (config_.certified)
     throw UnsupportedScene("certified mode does not support periodic boundaries yet (its exact schedule does not "
                            "know the torus's periodic images); run the periodic scene in double, long-double, "
                            "float128 or mpfr-BITS");
-  if (config_.periodic_x != config_.periodic_y)
-    throw UnsupportedScene(std::string("periodic in ") + (config_.periodic_x ? "x" : "y") +
-                           " only (a cylinder) is not supported yet: make the scene periodic in both x and "
-                           "y, or in neither");
-  if (config_.gx != 0 || config_.gy != 0)
-    throw UnsupportedScene("gravity in a periodic direction: the discs would fall for ever (unbounded "
-                           "energy); periodic scenes have no gravity");
-  for (std::uint32_t k = 0; k < 4; ++k)
-    if (config_.walls[k].normal.active() || config_.walls[k].tangential.active())
-      throw UnsupportedScene(std::string("the ") + kWallNames[k] +
-                             " wall oscillates, but a periodic scene has no walls");
   if (config_.detection != EngineConfig::Detection::triangulation)
     throw UnsupportedScene("all-pairs detection does not know periodic images: use the triangulation");
+  // Gravity along a periodic direction: the discs would fall for ever (unbounded energy).
+  // Along a cylinder's walled direction it is a floor and a ceiling, as in the walled box.
+  if ((config_.periodic_x && config_.gx != 0) || (config_.periodic_y && config_.gy != 0))
+    throw UnsupportedScene(std::string("gravity along a periodic direction: the discs would fall for ever "
+                                       "(unbounded energy); ") +
+                           (cylinder ? std::string("gravity must be along the walled direction (") +
+                                           (config_.periodic_x ? "y" : "x") + ")"
+                                     : std::string("a scene periodic in x and y has no gravity")));
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const bool periodic_wall = k < 2 ? config_.periodic_x : config_.periodic_y;
+    if (periodic_wall && (config_.walls[k].normal.active() || config_.walls[k].tangential.active()))
+      throw UnsupportedScene(std::string("the ") + kWallNames[k] + " wall oscillates, but the scene is periodic in " +
+                             (k < 2 ? "x" : "y") + ": there is no " + kWallNames[k] + " wall");
+  }
   periodic_ = true;
+  if (!cylinder) {
+    wall_k0_ = wall_k1_ = 0;  // no walls
+    return;
+  }
+  // The cylinder (docs/periodic.md): the torus construction with the walled direction's
+  // period padded by pad = 2 r_max + A_lo + A_hi (the walls' normal amplitudes). The walls
+  // keep every centre within [r - A_lo, size + A_hi - r], so across the padded seam two
+  // discs stay at least pad - A_lo - A_hi = 2 r_max beyond contact: those edges are never
+  // contacts, only flips. The pad is checked exactly (its sum is rounded).
+  const std::uint32_t lo = config_.periodic_x ? 2 : 0, hi = lo + 1;
+  wall_k0_ = lo;
+  wall_k1_ = hi + 1;
+  padded_ = config_.periodic_x ? triangulation::Cell{0, 1} : triangulation::Cell{1, 0};
+  double r_max = 0;
+  for (const DiscInit& d : config_.discs) r_max = std::max(r_max, d.r);
+  const double a_lo = config_.walls[lo].normal.active() ? std::fabs(config_.walls[lo].normal.amplitude) : 0.0;
+  const double a_hi = config_.walls[hi].normal.active() ? std::fabs(config_.walls[hi].normal.amplitude) : 0.0;
+  const double size = config_.periodic_x ? config_.height : config_.width;
+  const double padded = size + (2 * r_max + a_lo + a_hi);
+  using R = number::Rational;
+  if (!(std::isfinite(padded) && R(padded) >= R(size) + R(a_lo) + R(a_hi) + R(r_max)))
+    throw UnsupportedScene(std::string("cannot pad the walled direction of the scene periodic in ") + axis +
+                           " (size " + std::to_string(size) + ", largest radius " + std::to_string(r_max) + ")");
+  (config_.periodic_x ? period_yd_ : period_xd_) = padded;
 }
 
 template <class T>
@@ -41,19 +73,19 @@ void Engine<T>::build_periodic_triangulation() {
   std::vector<geometry::Disc<double>> discs(n);
   for (std::size_t i = 0; i < n; ++i) discs[i] = {config_.discs[i].x, config_.discs[i].y, config_.discs[i].r};
   for (std::size_t i = 0; i < n; ++i)
-    if (!(2 * config_.discs[i].r < std::min(config_.width, config_.height)))
+    if (!(2 * config_.discs[i].r < std::min(period_xd_, period_yd_)))
       throw UnsupportedScene("disc " + std::to_string(i) +
                              " is as wide as the periodic box: it would touch itself");
   if (n < 4) throw UnsupportedScene("a periodic scene needs at least 4 discs for its triangulation");
   const triangulation::PeriodicBuildResult built =
-      triangulation::build_periodic(tds_, cells_, discs, discs_exact(), config_.width, config_.height);
+      triangulation::build_periodic(tds_, cells_, discs, discs_exact(), period_xd_, period_yd_);
   if (!built.ok) throw UnsupportedScene("initial periodic triangulation failed: " + built.error);
   triangulated_ = true;
 }
 
 template <class T>
 Vec2<T> Engine<T>::cell_shift(const triangulation::Cell& c) const {
-  return {T(c.x) * width_, T(c.y) * height_};
+  return {T(c.x) * period_x_, T(c.y) * period_y_};
 }
 
 template <class T>
@@ -61,8 +93,8 @@ typename Engine<T>::Moving Engine<T>::image_of(VertexId v, const triangulation::
   Moving m = moving(v);
   // Shifting by zero would be exact too; skipping it keeps interior quadrilaterals bit for
   // bit those of the walled engine.
-  if (c.x != 0) m.p.x += T(c.x) * width_;
-  if (c.y != 0) m.p.y += T(c.y) * height_;
+  if (c.x != 0) m.p.x += T(c.x) * period_x_;
+  if (c.y != 0) m.p.y += T(c.y) * period_y_;
   return m;
 }
 
@@ -75,7 +107,10 @@ void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint3
   triangulation::Cell q[4];
   triangulation::quad_cells(tds_, cells_, slot, q);
   const Moving mu = moving(tds_.origin(slot)), mw = image_of(tds_.target(slot), q[1]);
-  const std::optional<T> t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+  // Across a cylinder's padded seam the walls keep the two discs apart: no contact to seek.
+  const bool padded_seam = q[1].x * padded_.x + q[1].y * padded_.y != 0;
+  const std::optional<T> t_contact =
+      padded_seam ? std::nullopt : contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
   const polynomial::Polynomial<T> c =
       -power_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tw), q[3]));
   const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
@@ -113,8 +148,8 @@ bool Engine<T>::periodic_diagonal_exists(HalfEdge h) const {
 
 template <class T>
 bool Engine<T>::periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
-  return triangulation::periodic_is_valid(tds_, cells_, discs_exact(t), number::Rational(config_.width),
-                                          number::Rational(config_.height), out);
+  return triangulation::periodic_is_valid(tds_, cells_, discs_exact(t), number::Rational(period_xd_),
+                                          number::Rational(period_yd_), out);
 }
 
 template <class T>
@@ -131,7 +166,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact
   });
   const std::vector<geometry::Disc<double>> d = discs_as_double(t);
   const std::vector<geometry::Disc<R>> exact = discs_exact(t);
-  const double lx = config_.width, ly = config_.height;
+  const double lx = period_xd_, ly = period_yd_;
   const R rlx(lx), rly(ly), factor = R(1) + R(tolerance);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
   for (std::uint32_t i = 0; i < d.size(); ++i)
@@ -155,11 +190,20 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact
 template <class T>
 double Engine<T>::periodic_max_overlap(const std::optional<T>& t) const {
   const std::vector<geometry::Disc<double>> d = discs_as_double(t);
-  const double lx = config_.width, ly = config_.height;
+  const double lx = period_xd_, ly = period_yd_;
   double worst = 0;
+  // The walls that exist (a cylinder's): how far a disc reaches past one.
+  const T& at = t ? *t : now_;
+  for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {
+    const double off = Traits::to_double(wall_offset(k, at));
+    for (const auto& c : d)
+      worst = std::max(worst, k == 0 ? c.r - c.x + off : k == 1 ? c.x + c.r - config_.width - off
+                            : k == 2 ? c.r - c.y + off : c.y + c.r - config_.height - off);
+  }
   for (std::uint32_t i = 0; i < d.size(); ++i)
     for (std::uint32_t j = i + 1; j < d.size(); ++j) {
-      // The nearest image is the closest (every disc is narrower than the box).
+      // The nearest image is the closest (every disc is narrower than the box; across a
+      // cylinder's padded seam the images are far).
       double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y;
       dx -= lx * std::nearbyint(dx / lx);
       dy -= ly * std::nearbyint(dy / ly);
@@ -174,11 +218,15 @@ Vec2<T> Engine<T>::wrapped_position(std::uint32_t i) const {
   Vec2<T> p = position(i);
   if (!periodic_) return p;
   using std::floor;
-  p.x -= floor(p.x / width_) * width_;
-  p.y -= floor(p.y / height_) * height_;
-  // Rounding can land exactly on the upper edge: that is the lower one.
-  if (!(p.x < width_)) p.x -= width_;
-  if (!(p.y < height_)) p.y -= height_;
+  // Only the periodic directions wrap (a cylinder's walls keep the other inside the box).
+  if (config_.periodic_x) {
+    p.x -= floor(p.x / width_) * width_;
+    if (!(p.x < width_)) p.x -= width_;  // rounding can land on the upper edge: the lower one
+  }
+  if (config_.periodic_y) {
+    p.y -= floor(p.y / height_) * height_;
+    if (!(p.y < height_)) p.y -= height_;
+  }
   return p;
 }
 

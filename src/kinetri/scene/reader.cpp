@@ -1,9 +1,11 @@
 #include "kinetri/scene/reader.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <cstdio>
 #include <cstdlib>
@@ -670,13 +672,24 @@ class Reader {
         return fail(join("periodic", k), std::string("must be true or false (got ") + type_name(j[k]) + ")");
       (k[0] == 'x' ? sc.periodic_x : sc.periodic_y) = j[k].get<bool>();
     }
-    if (sc.periodic_x != sc.periodic_y)
-      return fail("periodic", std::string("periodic in ") + (sc.periodic_x ? "x" : "y") +
-                                  " only (a cylinder) is not supported yet: set both \"x\" and \"y\" to true");
-    if (!sc.periodic_x) return true;
-    if (sc.gravity_x != 0 || sc.gravity_y != 0)
-      return fail("gravity", "a periodic scene has no gravity (discs would fall for ever through the seam)");
-    if (root.contains("walls")) return fail("walls", "a periodic scene has no walls");
+    if (!sc.periodic_x && !sc.periodic_y) return true;
+    if (sc.periodic_x && sc.periodic_y) {
+      if (sc.gravity_x != 0 || sc.gravity_y != 0)
+        return fail("gravity", "a periodic scene has no gravity (discs would fall for ever through the seam)");
+      if (root.contains("walls")) return fail("walls", "a periodic scene has no walls");
+      return true;
+    }
+    // A cylinder (docs/periodic.md): walls and gravity along the other direction only.
+    const char* axis = sc.periodic_x ? "x" : "y";
+    if (sc.periodic_x ? sc.gravity_x != 0 : sc.gravity_y != 0)
+      return fail("gravity", std::string("the scene is periodic in ") + axis + ": gravity along " + axis +
+                                 " would make the discs fall for ever through the seam (gravity along " +
+                                 (sc.periodic_x ? "y" : "x") + ", the walled direction, is allowed)");
+    if (root.contains("walls"))
+      for (int w : sc.periodic_x ? std::array{kLeft, kRight} : std::array{kBottom, kTop})
+        if (root["walls"].contains(kWallNames[w]))
+          return fail(join("walls", kWallNames[w]), std::string("the scene is periodic in ") + axis +
+                                                        ": there is no " + kWallNames[w] + " wall");
     return true;
   }
 
@@ -926,6 +939,8 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
   double rsum = 0;
   std::size_t largest = 0;
   const bool periodic = sc.periodic_x && sc.periodic_y;
+  const bool cylinder = sc.periodic_x != sc.periodic_y;
+  constexpr double inf = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < sc.discs.size(); ++i) {
     const auto& d = sc.discs[i];
     if (periodic && !(d.x >= 0 && d.x < sc.width && d.y >= 0 && d.y < sc.height))
@@ -933,7 +948,25 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
                         num(sc.width) + ") x [0, " + num(sc.height) + ")");
     if (periodic && !(2 * d.r < std::min(sc.width, sc.height)))
       return err(i, "disc diameter " + num(2 * d.r) + " m is not smaller than the periodic box: it would touch itself");
-    if (!periodic && !inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1))
+    if (cylinder) {
+      // The periodic direction as on the torus; the walled one as in the walled box.
+      const double c = sc.periodic_x ? d.x : d.y, size = sc.periodic_x ? sc.width : sc.height;
+      const std::string axis = sc.periodic_x ? "x" : "y";
+      if (!(c >= 0 && c < size))
+        return err(i, "disc centre " + axis + " " + num(c) + " is not in [0, " + num(size) +
+                          ") (the scene is periodic in " + axis + ")");
+      if (!(2 * d.r < size))
+        return err(i, "disc diameter " + num(2 * d.r) + " m is not smaller than the periodic " +
+                          (sc.periodic_x ? "width" : "height") + ": it would touch itself");
+      const bool inside = sc.periodic_x ? inside_rect(d.x, d.y, d.r, -inf, box.y0, inf, box.y1)
+                                        : inside_rect(d.x, d.y, d.r, box.x0, -inf, box.x1, inf);
+      if (!inside)
+        return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not between the " +
+                          (sc.periodic_x ? "bottom and top walls [" + num(box.y0) + ", " + num(box.y1)
+                                         : "left and right walls [" + num(box.x0) + ", " + num(box.x1)) +
+                          "]" + (displaced ? " (the walls at t = 0, displaced by their normal oscillations)" : ""));
+    }
+    if (!periodic && !cylinder && !inside_rect(d.x, d.y, d.r, box.x0, box.y0, box.x1, box.y1))
       return err(i, "disc (x " + num(d.x) + ", y " + num(d.y) + ", r " + num(d.r) + ") is not inside the box [" +
                         num(box.x0) + ", " + num(box.x1) + "] x [" + num(box.y0) + ", " + num(box.y1) + "]" +
                         (displaced ? " (the walls at t = 0, displaced by their normal oscillations)" : ""));
@@ -966,9 +999,10 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
     });
     // Across the seams: a's images that reach into the box, against the stored discs, with
     // a margin for the rounding of the shifted centre, then decided exactly.
-    for (int s = 0; periodic && !hit && s < 9; ++s) {
+    for (int s = 0; (periodic || cylinder) && !hit && s < 9; ++s) {
       const double sx = (s % 3 - 1) * sc.width, sy = (s / 3 - 1) * sc.height;
       if (s == 4) continue;
+      if ((sx != 0 && !sc.periodic_x) || (sy != 0 && !sc.periodic_y)) continue;  // a wall, no seam
       const double ix = a.x + sx, iy = a.y + sy, reach = a.r * (1 + 1e-9) + 1e-9 * (sc.width + sc.height);
       if (ix + reach < 0 || ix - reach > sc.width || iy + reach < 0 || iy - reach > sc.height) continue;
       grid.for_each_near(ix, iy, reach, [&](std::uint32_t j) {

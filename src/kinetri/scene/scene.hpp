@@ -90,9 +90,9 @@ struct Scene {
   double tc = 1e-5;                // TC model duration (s); 0 disables it
   std::vector<SceneDisc> discs;
   std::vector<DiscOrigin> origins;  // parallel to discs
-  /// Periodic boundaries (docs/periodic.md): both or neither (the reader refuses one
-  /// alone); then there are no walls and no gravity, and disc centres lie in
-  /// [0, width) x [0, height), a disc may straddle the seam.
+  /// Periodic boundaries (docs/periodic.md). Both: no walls and no gravity, disc centres
+  /// in [0, width) x [0, height), a disc may straddle the seam. One (a cylinder): that
+  /// direction as on the torus, the other walled (its two walls, gravity along it allowed).
   bool periodic_x = false, periodic_y = false;
 
   BoxAtZero box_at_zero() const;
