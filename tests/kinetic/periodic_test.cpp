@@ -202,11 +202,9 @@ TEST(Periodic, TooSparseSceneIsRefusedWithAMessage) {
   }
 }
 
-TEST(Periodic, OneDirectionGravityAndWallsAreRefused) {
+TEST(Periodic, GravityAndWallsAreRefused) {
+  // (Periodic in one direction only is a cylinder: periodic_cylinder_test.cpp.)
   EngineConfig c = periodic_gas(36, 1.0, 0.05, 0.05, 1.0, 1);
-  c.periodic_y = false;
-  EXPECT_THROW(Engine<double>{c}, UnsupportedScene);
-  c.periodic_y = true;
   c.gy = -9.81;
   EXPECT_THROW(Engine<double>{c}, UnsupportedScene);
   c.gy = 0;
@@ -257,7 +255,9 @@ TEST(PeriodicScene, BadInputNamesThePath) {
   };
   expect_error(with_periodic(R"({"x": 1, "y": true})"), "periodic.x", "true or false");
   expect_error(with_periodic(R"({"x": true, "z": true})"), "periodic.z", "unknown key");
-  expect_error(with_periodic(R"({"x": true})"), "periodic", "cylinder");
+  // One direction is a cylinder: the other is walled, and disc 1 (y 0.01, r 0.05) sticks
+  // out through the bottom wall.
+  expect_error(with_periodic(R"({"x": true})"), "discs[1]", "between the bottom and top walls");
   expect_error(with_periodic("true"), "periodic", "must be an object");
   const std::string both = R"({"x": true, "y": true})";
   expect_error(with_periodic(both, R"("gravity": [0, -9.81], )"), "gravity", "no gravity");

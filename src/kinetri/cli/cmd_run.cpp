@@ -242,7 +242,7 @@ nlohmann::json pressure_summary(const measure::PressureMeter<T>* meter, const ki
   const measure::PressureResult r =
       meter->result(Traits::to_double(engine.now()), Traits::to_double(measure::translational_kT(engine)));
   nlohmann::json j = {{"method", "collision_virial"},
-          {"boundary", engine.periodic() ? "periodic" : "walls"},
+          {"boundary", measure::boundary_name(engine)},
           {"Z", r.z.mean},
           {"Z_error", r.z.error},
           {"kT", r.kT},
@@ -258,8 +258,9 @@ nlohmann::json pressure_summary(const measure::PressureMeter<T>* meter, const ki
           {"wall_impacts", r.wall_impacts},
           {"packing_fraction", eta},
           {"henderson_Z", measure::henderson_z(eta)}};
-  // The walls' momentum flux: there are none on the torus, where Z is the bulk Z itself.
-  if (!engine.periodic()) {
+  // The walls' momentum flux, from the walls that exist: there are none on the torus, where
+  // Z is the bulk Z itself; a cylinder has two.
+  if (r.perimeter > 0) {
     j["Z_wall"] = r.z_wall.mean;
     j["Z_wall_error"] = r.z_wall.error;
   }
@@ -501,7 +502,7 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
   std::optional<measure::PressureMeter<T>> meter;
   if (pressure_na.empty()) {
     meter.emplace(opt.equilibrate, opt.until, kPressureBlocks, static_cast<std::uint32_t>(engine.size()), config.width,
-                  config.height);
+                  config.height, measure::walls_of(engine));
     engine.set_impact_observer([&meter](const kinetic::ImpactRecord<T>& r) { meter->record(r); });
   }
   const kinetic::Ledger<T> ledger0 = engine.ledger();  // the initial state, also for a resumed run

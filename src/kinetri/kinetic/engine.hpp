@@ -355,6 +355,9 @@ class Engine {
   void schedule_periodic_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
   /// Whether flipping h would duplicate an edge of the torus (same discs, same offset).
   bool periodic_diagonal_exists(triangulation::HalfEdge h) const;
+  /// Whether flipping h would join a disc to its own image (sets error_ if so): the Tds
+  /// cannot hold that edge; it takes an empty power circle as wide as a period.
+  bool periodic_flip_joins_an_image(triangulation::HalfEdge h);
   bool periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> periodic_contact_edge_violations(
       double tolerance, const std::optional<T>& t) const;

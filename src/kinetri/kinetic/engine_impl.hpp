@@ -435,6 +435,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
   bool exists = false;
   if (periodic_) {
+    if (periodic_flip_joins_an_image(h)) return false;  // error_ says why
     exists = periodic_diagonal_exists(h);
   } else {
     exists = pa == pb;

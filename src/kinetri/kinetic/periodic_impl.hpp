@@ -147,6 +147,21 @@ bool Engine<T>::periodic_diagonal_exists(HalfEdge h) const {
 }
 
 template <class T>
+bool Engine<T>::periodic_flip_joins_an_image(HalfEdge h) {
+  const VertexId pa = tds_.apex(h), pb = tds_.apex(tds_.twin(h));
+  if (pa != pb) return false;
+  triangulation::Cell q[4];
+  triangulation::quad_cells(tds_, cells_, h, q);
+  if (q[3] == q[2]) return false;  // the same image: periodic_diagonal_exists reports it
+  error_ = "the flip of edge " + std::to_string(tds_.origin(h)) + "-" + std::to_string(tds_.target(h)) +
+           " at t = " + std::to_string(Traits::to_double(now_)) + " would join disc " + std::to_string(pa) +
+           " to its own periodic image: an empty region as wide as the period opened (a gas too sparse for "
+           "its periodic box, e.g. settled under gravity far below the ceiling of a narrow channel; "
+           "docs/periodic.md)";
+  return true;
+}
+
+template <class T>
 bool Engine<T>::periodic_triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
   return triangulation::periodic_is_valid(tds_, cells_, discs_exact(t), number::Rational(period_xd_),
                                           number::Rational(period_yd_), out);

@@ -37,17 +37,43 @@ T translational_kT(const kinetic::Engine<T>& engine) {
   return engine.size() > 0 ? ke / T(static_cast<double>(engine.size())) : T(0);
 }
 
+/// Which walls the box has: those normal to x (left and right) and those normal to y
+/// (bottom and top). A direction with periodic boundaries has none (docs/periodic.md).
+struct Walls {
+  bool normal_x = true, normal_y = true;
+  /// Their total length in a width x height box (0 on the torus).
+  double length(double width, double height) const {
+    return (normal_x ? 2 * height : 0.0) + (normal_y ? 2 * width : 0.0);
+  }
+};
+
+/// The walls of the engine's box.
+template <class T>
+Walls walls_of(const kinetic::Engine<T>& engine) {
+  return {!engine.periodic_x(), !engine.periodic_y()};
+}
+
+/// The boundary for summaries: "walls", "periodic" (the torus), "periodic-x" or
+/// "periodic-y" (a cylinder: periodic in that direction, walled in the other).
+template <class T>
+std::string boundary_name(const kinetic::Engine<T>& engine) {
+  if (!engine.periodic()) return "walls";
+  if (engine.periodic_x() && engine.periodic_y()) return "periodic";
+  return engine.periodic_x() ? "periodic-x" : "periodic-y";
+}
+
 /// Result of a measurement over the complete blocks of [start, end].
 struct PressureResult {
   double kT = 0;
   std::uint32_t discs = 0;
-  double area = 0, perimeter = 0;
+  double area = 0, perimeter = 0;  // perimeter: the length of the walls that exist (0 on the torus)
   double start = 0, block_time = 0, measured_time = 0;  // measured_time = blocks * block_time
   std::size_t blocks = 0;                               // complete blocks
   std::uint64_t collisions = 0, wall_impacts = 0;       // in the complete blocks
   /// 1 + sum r_ij . dp_ij / (2 N kT t): the collision virial over the box area A.
   BlockEstimate z;
-  /// P_wall A / (N kT), P_wall = sum |dp_wall| / (perimeter t): the walls' momentum flux.
+  /// P_wall A / (N kT), P_wall = sum |dp_wall| / (perimeter t): the walls' momentum flux
+  /// (NaN without walls).
   BlockEstimate z_wall;
   /// Disc-disc collisions per disc per second: 2 C / (N t) (each collision has two discs).
   BlockEstimate collision_rate;
@@ -65,11 +91,12 @@ class PressureMeter {
   using Traits = number::NumberTraits<T>;
 
   /// Measures over [start, end] in `blocks` blocks of equal duration (end > start >= 0,
-  /// blocks >= 1) for `discs` discs in a width x height box.
+  /// blocks >= 1) for `discs` discs in a width x height box with the given walls (all four
+  /// by default; walls_of(engine) for a periodic box).
   PressureMeter(double start, double end, std::uint32_t blocks, std::uint32_t discs, double width,
-                double height)
+                double height, Walls walls = {})
       : start_(start), block_time_((end - start) / blocks), blocks_(blocks), discs_(discs), width_(width),
-        height_(height), virial_(blocks, T(0)), wall_(blocks, T(0)), collisions_(blocks, 0),
+        height_(height), walls_(walls), virial_(blocks, T(0)), wall_(blocks, T(0)), collisions_(blocks, 0),
         wall_impacts_(blocks, 0) {}
 
   /// Books one impact into the block that holds its time (impacts outside [start, end)
@@ -99,7 +126,7 @@ class PressureMeter {
     out.kT = kT;
     out.discs = discs_;
     out.area = width_ * height_;
-    out.perimeter = 2 * (width_ + height_);
+    out.perimeter = walls_.length(width_, height_);
     out.start = start_;
     out.block_time = block_time_;
     // A block is complete when the clock reached its end (to rounding of start + k dt).
@@ -114,7 +141,8 @@ class PressureMeter {
     rate.resize(complete);
     for (std::size_t b = 0; b < complete; ++b) {
       z[b] = 1 + Traits::to_double(virial_[b]) / (2 * n * kT * dt);
-      zw[b] = Traits::to_double(wall_[b]) / (out.perimeter * dt) * out.area / (n * kT);
+      zw[b] = out.perimeter > 0 ? Traits::to_double(wall_[b]) / (out.perimeter * dt) * out.area / (n * kT)
+                                : std::numeric_limits<double>::quiet_NaN();
       rate[b] = 2 * static_cast<double>(collisions_[b]) / (n * dt);
       out.collisions += collisions_[b];
       out.wall_impacts += wall_impacts_[b];
@@ -134,6 +162,7 @@ class PressureMeter {
   double start_, block_time_;
   std::uint32_t blocks_, discs_;
   double width_, height_;
+  Walls walls_;
   std::vector<T> virial_, wall_;  // per block: sum r . dp, sum |dp_wall|
   std::vector<std::uint64_t> collisions_, wall_impacts_;
 };
