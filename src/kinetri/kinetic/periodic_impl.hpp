@@ -5,6 +5,7 @@
 // images shifted by their corner cells times the periods.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -167,6 +168,53 @@ bool Engine<T>::periodic_triangulation_is_valid(std::ostream* out, const std::op
                                           number::Rational(period_yd_), out);
 }
 
+namespace detail {
+/// Calls f(i, j), i < j, for every pair of discs whose centres are within `reach` of each
+/// other on the torus (lx, ly), and maybe more: a grid of the wrapped centres with cells at
+/// least `reach` wide, each disc against the 3 x 3 cells around its own (checks of O(N) pairs
+/// instead of all of them, so a run at N = 1e5 ends in seconds).
+template <class F>
+void for_each_periodic_near_pair(const std::vector<geometry::Disc<double>>& d, double lx, double ly, double reach,
+                                 F&& f) {
+  const auto cells_along = [&](double l) {
+    const double k = std::floor(l / reach);
+    return static_cast<std::int64_t>(std::clamp(k, 1.0, 4096.0));
+  };
+  std::int64_t nx = cells_along(lx), ny = cells_along(ly);
+  // At most a few cells per disc (larger cells are still at least `reach` wide).
+  while (nx * ny > 4 * static_cast<std::int64_t>(d.size()) + 16) {
+    nx = std::max<std::int64_t>(1, nx / 2);
+    ny = std::max<std::int64_t>(1, ny / 2);
+  }
+  auto cell_of = [&](double c, double l, std::int64_t n) {
+    double w = c - std::floor(c / l) * l;  // wrapped into [0, l] (l itself by rounding)
+    return std::clamp(static_cast<std::int64_t>(w / l * static_cast<double>(n)), std::int64_t{0}, n - 1);
+  };
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0), order(d.size());
+  std::vector<std::int64_t> at(d.size());
+  for (std::uint32_t i = 0; i < d.size(); ++i) {
+    at[i] = cell_of(d[i].y, ly, ny) * nx + cell_of(d[i].x, lx, nx);
+    ++start[static_cast<std::size_t>(at[i]) + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t i = 0; i < d.size(); ++i) order[fill[static_cast<std::size_t>(at[i])]++] = i;
+  std::vector<std::int64_t> around;
+  for (std::uint32_t i = 0; i < d.size(); ++i) {
+    const std::int64_t cx = at[i] % nx, cy = at[i] / nx;
+    around.clear();
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        around.push_back(((cy + dy + ny) % ny) * nx + (cx + dx + nx) % nx);
+    std::sort(around.begin(), around.end());  // fewer than 3 cells along a side: each once
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    for (const std::int64_t c : around)
+      for (std::uint32_t k = start[static_cast<std::size_t>(c)]; k < start[static_cast<std::size_t>(c) + 1]; ++k)
+        if (order[k] > i) f(i, order[k]);
+  }
+}
+}  // namespace detail
+
 template <class T>
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact_edge_violations(
     double tolerance, const std::optional<T>& t) const {
@@ -184,8 +232,10 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact
   const double lx = period_xd_, ly = period_yd_;
   const R rlx(lx), rly(ly), factor = R(1) + R(tolerance);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
-  for (std::uint32_t i = 0; i < d.size(); ++i)
-    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
+  double r_max = 0;
+  for (const auto& c : d) r_max = std::max(r_max, c.r);
+  const double near = 2 * r_max * (1 + 2 * tolerance) * 1.001 + 1e-9 * (lx + ly);
+  detail::for_each_periodic_near_pair(d, lx, ly, near, [&](std::uint32_t i, std::uint32_t j) {
       // The nearest image by doubles and its neighbours (generously), then decided exactly.
       const std::int32_t kx = static_cast<std::int32_t>(std::lround((d[i].x - d[j].x) / lx));
       const std::int32_t ky = static_cast<std::int32_t>(std::lround((d[i].y - d[j].y) / ly));
@@ -198,7 +248,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Engine<T>::periodic_contact
           const R reach = (exact[i].r + exact[j].r) * factor;
           if (ex * ex + ey * ey <= reach * reach && !edges.count({i, j, cx, cy})) bad.emplace_back(i, j);
         }
-    }
+  });
   return bad;
 }
 
@@ -215,16 +265,18 @@ double Engine<T>::periodic_max_overlap(const std::optional<T>& t) const {
       worst = std::max(worst, k == 0 ? c.r - c.x + off : k == 1 ? c.x + c.r - config_.width - off
                             : k == 2 ? c.r - c.y + off : c.y + c.r - config_.height - off);
   }
-  for (std::uint32_t i = 0; i < d.size(); ++i)
-    for (std::uint32_t j = i + 1; j < d.size(); ++j) {
-      // The nearest image is the closest (every disc is narrower than the box; across a
-      // cylinder's padded seam the images are far).
-      double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y;
-      dx -= lx * std::nearbyint(dx / lx);
-      dy -= ly * std::nearbyint(dy / ly);
-      const double s = d[i].r + d[j].r, dist2 = dx * dx + dy * dy;
-      if (dist2 < s * s) worst = std::max(worst, s - std::sqrt(dist2));
-    }
+  double r_max = 0;
+  for (const auto& c : d) r_max = std::max(r_max, c.r);
+  detail::for_each_periodic_near_pair(d, lx, ly, 2 * r_max * 1.001 + 1e-9 * (lx + ly),
+                                      [&](std::uint32_t i, std::uint32_t j) {
+    // The nearest image is the closest (every disc is narrower than the box; across a
+    // cylinder's padded seam the images are far).
+    double dx = d[i].x - d[j].x, dy = d[i].y - d[j].y;
+    dx -= lx * std::nearbyint(dx / lx);
+    dy -= ly * std::nearbyint(dy / ly);
+    const double s = d[i].r + d[j].r, dist2 = dx * dx + dy * dy;
+    if (dist2 < s * s) worst = std::max(worst, s - std::sqrt(dist2));
+  });
   return worst;
 }
 
