@@ -226,10 +226,10 @@ TEST(Cylinder, ShakenBedWithAMovingFloor) {
 }
 
 TEST(Cylinder, ASettledGasInANarrowChannelStopsWithAMessage) {
-  // A narrow, tall channel under gravity: the discs settle at the bottom and leave an empty
-  // region far wider than the period above them, where a disc's own images become its
-  // neighbours. The torus's Tds cannot hold that edge: the run stops with a clear error
-  // (never a corrupt triangulation: checked after every event until then).
+  // A channel three discs wide (0.3 m) and 3 m tall under gravity, rows 0.25 m apart: gaps
+  // about as wide as the period open between the rows within a few events, where a disc's
+  // own images become its neighbours. The torus's Tds cannot hold that edge: the run stops
+  // with a clear error (never a corrupt triangulation: checked until then).
   EngineConfig c = cylinder_gas(Axis::x, 3, 12, 0.3, 3.0, 0.03, 0.04, 0.5, 15);
   c.gy = -9.81;
   Engine<double> e(c);
