@@ -332,6 +332,10 @@ void IntervalShadow::finish(double t) {
 }
 
 HorizonReport horizon_run(const kinetic::EngineConfig& config, const HorizonRunSpec& spec) {
+  if (config.periodic_x != config.periodic_y)
+    throw kinetic::UnsupportedScene(
+        "periodic in one direction only (a cylinder): the interval shadow follows the torus and the walled "
+        "box, not yet the cylinder (docs/periodic.md)");
   kinetic::Engine<double> engine(config);
   IntervalShadow shadow(engine, spec.bits);
   // Samples after impacts, at most 2 * samples of them evenly spaced in events: when the

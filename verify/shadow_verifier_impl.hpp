@@ -954,6 +954,10 @@ VerifyReport ShadowVerifier<T>::report() const {
 
 template <class T>
 VerifyReport verify_run(const kinetic::EngineConfig& config, const RunSpec& spec) {
+  if (config.periodic_x != config.periodic_y)
+    throw kinetic::UnsupportedScene(
+        "periodic in one direction only (a cylinder): the verifier checks the torus (periodic in x and "
+        "y) and the walled box, not yet the cylinder's wall slots and padded seam (docs/periodic.md)");
   double base = -1, base_events = 0;
   if (spec.baseline) {
     kinetic::Engine<T> plain(config);

@@ -168,6 +168,20 @@ TEST(PeriodicVerifier, ShippedPeriodicScenesAreClean) {
   }
 }
 
+// The cylinder (one periodic direction) has wall slots and a padded seam that the periodic
+// branch does not model: refused with a message, never verified as if it were a torus.
+TEST(PeriodicVerifier, RefusesTheCylinder) {
+  const auto scene = scene::read_scene(std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "scenes" /
+                                       "periodic-x-channel.json");
+  ASSERT_TRUE(scene) << scene.error().format();
+  const EngineConfig c = kinetic::engine_config(scene.value());
+  ASSERT_TRUE(c.periodic_x && !c.periodic_y);
+  RunSpec spec;
+  spec.max_events = 10;
+  EXPECT_THROW(verify_run<double>(c, spec), kinetic::UnsupportedScene);
+  EXPECT_THROW(horizon_run(c, HorizonRunSpec{}), kinetic::UnsupportedScene);
+}
+
 TEST(PeriodicChecks, OracleAgreesWithTheTorusAndSeesTheSeam) {
   Engine<double> e(periodic_gas(49, 0.03, 0.05, 7));
   e.run(kForever, 2000);  // discs drift out of the box: positions are unwrapped
