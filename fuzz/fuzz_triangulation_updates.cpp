@@ -14,9 +14,11 @@
 #include <algorithm>
 #include <numeric>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "fuzz/cgal_fast_oracle.hpp"
+#include "fuzz/engine_checks.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/scene/exact_checks.hpp"
@@ -181,7 +183,15 @@ bool strictly_regular(const Tds& tds, const triangulation::StaticGeometry& g) {
   return strict;
 }
 
-void check_touching_edges(const std::vector<Disc<double>>& discs, const Tds& tds, const std::string& ctx);
+/// The context of a failure message, formatted only when a check fails (formatting every
+/// disc in hex for every construction was a measurable part of an execution).
+struct Context {
+  const char* what;
+  const std::vector<Disc<double>>& discs;
+  friend std::ostream& operator<<(std::ostream& os, const Context& c) { return os << c.what << " on " << show(c.discs); }
+};
+
+void check_touching_edges(const std::vector<Disc<double>>& discs, const Edges& edges, const Context& ctx);
 
 /// One static construction on `discs`, checked.
 void check_static(const std::vector<Disc<double>>& discs, const std::vector<VertexId>& order, bool sweep,
@@ -190,7 +200,7 @@ void check_static(const std::vector<Disc<double>>& discs, const std::vector<Vert
   Tds tds;
   const BuildResult built = sweep ? triangulation::build_sweep(tds, g) : triangulation::build_incremental(tds, g, order);
   const verify::OracleTriangulation cgal = cgal_oracle(discs);  // Epeck's answer (cgal_fast_oracle.hpp)
-  const std::string ctx = std::string(what) + " on " + show(discs);
+  const Context ctx{what, discs};
   if (sweep && !built.ok) {
     // The sweep has no way to hide a disc: it must fail exactly when some disc is
     // redundant or two centres coincide, and then say why.
@@ -208,7 +218,7 @@ void check_static(const std::vector<Disc<double>>& discs, const std::vector<Vert
   KINETRI_FUZZ_CHECK(tds.is_valid(&why), "Tds::is_valid: " << why.str() << ": " << ctx);
   KINETRI_FUZZ_CHECK(triangulation::is_valid(tds, g, &why), "not regular: " << why.str() << ": " << ctx);
   const Edges edges = finite_edges(tds);
-  if (non_overlapping) check_touching_edges(discs, tds, ctx);
+  if (non_overlapping) check_touching_edges(discs, edges, ctx);
   const bool input_order = !sweep && !order.empty() && std::is_sorted(order.begin(), order.end());
   if (input_order) {
     // Same insertion order and CGAL's tie rules: the same triangulation, ties included.
@@ -220,8 +230,7 @@ void check_static(const std::vector<Disc<double>>& discs, const std::vector<Vert
 }
 
 /// Every exactly touching pair of (non-overlapping) discs is an edge of the triangulation.
-void check_touching_edges(const std::vector<Disc<double>>& discs, const Tds& tds, const std::string& ctx) {
-  const Edges edges = finite_edges(tds);
+void check_touching_edges(const std::vector<Disc<double>>& discs, const Edges& edges, const Context& ctx) {
   using number::Rational;
   for (std::uint32_t i = 0; i < discs.size(); ++i)
     for (std::uint32_t j = i + 1; j < discs.size(); ++j) {
@@ -251,16 +260,35 @@ bool engine_ok(const kinetic::Engine<T>& e, std::string* why) {
   }
   const T t = e.check_time();
   if (!(t > e.now())) return true;  // a cluster of simultaneous events: checked after it
-  std::ostringstream out;
-  if (!e.tds().is_valid(&out)) {
+  // The checks run without a message stream first (a stream per check costs more than the
+  // combinatorial check), and again with one to say why when they fail.
+  if (!e.tds().is_valid()) {
+    std::ostringstream out;
+    e.tds().is_valid(&out);
     *why = "Tds::is_valid: " + out.str();
     return false;
   }
-  if (!e.triangulation_is_valid(&out, t)) {
-    *why = "not regular at check_time: " + out.str();
-    return false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
+  if constexpr (std::is_same_v<T, double>) {
+    // The engine's exact observers' verdicts, rationals only where intervals cannot decide
+    // (fuzz/engine_checks.hpp).
+    const MotionGeometry g(e, t);
+    if (!fuzz::triangulation_is_valid(e, g, t, nullptr)) {
+      std::ostringstream out;
+      fuzz::triangulation_is_valid(e, g, t, &out);
+      *why = "not regular at check_time: " + out.str();
+      return false;
+    }
+    contact_edges_ok(e, g, t, &bad);
+  } else {
+    if (!e.triangulation_is_valid(nullptr, t)) {
+      std::ostringstream out;
+      e.triangulation_is_valid(&out, t);
+      *why = "not regular at check_time: " + out.str();
+      return false;
+    }
+    bad = e.contact_edge_violations(0.0, t);
   }
-  const auto bad = e.contact_edge_violations(0.0, t);
   if (!bad.empty()) {
     *why = "touching pair " + std::to_string(bad[0].first) + "-" + std::to_string(bad[0].second) + " is no edge";
     return false;
