@@ -9,24 +9,26 @@
 //
 // Filter. An Engine<double> disc moves on x(t) = x + vx dt + gx dt^2 / 2, dt = t - t_ref,
 // all doubles; discs_exact evaluates this expression in rational arithmetic. Here the same
-// expression is evaluated in interval arithmetic, every operation rounded outward with
-// std::nextafter (the argument of kinetic/exact_geometry.hpp: under round-to-nearest the
+// expression is evaluated in interval arithmetic, every operation rounded outward to the
+// neighbouring doubles (the argument of kinetic/exact_geometry.hpp: under round-to-nearest the
 // exact result of +, -, * of doubles lies strictly between the neighbours of the rounded
-// one), so each enclosure contains the exact rational position. Inputs are used only when
-// |x|, |vx|, |g|, |t|, |t_ref|, |r| <= 2^100 (so no intermediate overflows: dt^2 g <= 2^303,
-// no NaN can be swallowed by min/max) and every resulting enclosure lies in [-2^100,
-// 2^100], ExactGeometry's filtered range; otherwise the disc is not filtered. The
-// predicates are ExactGeometry's interval expressions (the algebra of geometry::orient2d,
-// power_determinant, power_test_collinear); a sign is returned only when the interval
-// excludes 0, which makes it the exact sign, and every other call goes to an
-// ExactGeometry(engine.discs_exact(t)) built on first need: the engine's own observer.
-// So every predicate answers exactly what the engine's ExactGeometry answers, and
-// triangulation::is_valid over this geometry is the engine's check, step for step.
+// one; up() and down() compute them from the bits), so each enclosure contains the
+// exact rational position. Inputs are used only when |x|, |vx|, |g|, |t|, |t_ref|, |r| <=
+// 2^100 (so no intermediate overflows: dt^2 g <= 2^303, no NaN can be swallowed by min/max)
+// and every resulting enclosure lies in [-2^100, 2^100], ExactGeometry's filtered range;
+// otherwise the disc is not filtered. The predicates are ExactGeometry's interval
+// expressions (the algebra of geometry::orient2d, power_determinant, power_test_collinear);
+// a sign is returned only when the interval excludes 0, which makes it the exact sign, and
+// every other call goes to an ExactGeometry(engine.discs_exact(t)) built on first need: the
+// engine's own observer. So every predicate answers exactly what the engine's ExactGeometry
+// answers, and triangulation::is_valid over this geometry is the engine's check, step for
+// step.
 // The corpus replay (gcc build, no KINETRI_LIBFUZZER) also compares every sign the filter
 // decides with the exact one, so FuzzCorpus.* tests the filter on every corpus input.
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -152,8 +154,16 @@ class MotionGeometry {
   static constexpr double kRange = 0x1p100;
   static bool within(double v) { return std::fabs(v) <= kRange; }  // false for NaN
   static bool in_range(Iv a) { return a.lo >= -kRange && a.hi <= kRange; }
-  static double down(double f) { return std::nextafter(f, -kInf); }
-  static double up(double f) { return std::nextafter(f, kInf); }
+  // std::nextafter(f, +-inf) by the bits (the library call was a tenth of the body's time):
+  // for finite f, the next double up is f's bit pattern + 1 when f > 0, - 1 when f < 0,
+  // and the smallest subnormal from +-0; DBL_MAX goes to inf. NaN stays NaN.
+  static double up(double f) {
+    if (f == 0) return std::numeric_limits<double>::denorm_min();
+    if (!(f == f) || f == kInf) return f;
+    const auto b = std::bit_cast<std::uint64_t>(f);
+    return std::bit_cast<double>(f > 0 ? b + 1 : b - 1);
+  }
+  static double down(double f) { return -up(-f); }
   static Iv pt(double v) { return {v, v}; }
   static Iv add(Iv a, Iv b) { return {down(a.lo + b.lo), up(a.hi + b.hi)}; }
   static Iv sub(Iv a, Iv b) { return {down(a.lo - b.hi), up(a.hi - b.lo)}; }
