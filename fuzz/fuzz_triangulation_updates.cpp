@@ -154,9 +154,15 @@ Input decode(Bytes& in) {
   std::erase_if(out.init, [&](const kinetic::DiscInit& d) {
     return !scene::inside_rect(d.x, d.y, d.r, 0, 0, out.config.width, out.config.height);
   });
-  out.config.discs = out.init;
   const std::uint8_t phys = in.u8();
-  if (phys & 1) out.config.gy = -vscale * 64 / unit * unit;  // gravity of the velocity scale per unit time
+  if (phys & 1) {
+    out.config.gy = -vscale * 64 / unit * unit;  // gravity of the velocity scale per unit time
+    // A disc touching the floor at rest would be a resting contact, which the engine refuses
+    // by design (docs/physics.md); start it upwards instead (docs/fuzzing.md, finding 6).
+    for (kinetic::DiscInit& d : out.init)
+      if (d.y - d.r == 0 && d.vy == 0) d.vy = vscale;
+  }
+  out.config.discs = out.init;
   out.config.restitution = (phys & 1) ? 1.0 : (phys & 2 ? 0.5 : 1.0);
   return out;
 }
