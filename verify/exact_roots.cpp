@@ -82,6 +82,25 @@ int compare(const ExactRoot& a, const ExactRoot& b) {
   return to_sign(kernel().compare_1_object()(a.impl().value, b.impl().value));
 }
 
+ExactRoot exact_point(const Rational& t) { return make_rational_root(t); }
+
+Sign exact_sign_at(const polynomial::Polynomial<Rational>& p, const ExactRoot& t) {
+  if (p.is_zero()) return Sign::zero;
+  if (p.degree() == 0) return number::sign_of(p[0]);
+  const CGAL::Sign s = kernel().sign_at_1_object()(to_integer_polynomial(p), t.impl().value);
+  return s == CGAL::NEGATIVE ? Sign::negative : s == CGAL::POSITIVE ? Sign::positive : Sign::zero;
+}
+
+Sign exact_sign_after(const polynomial::Polynomial<Rational>& p, const ExactRoot& t) {
+  polynomial::Polynomial<Rational> q = p;
+  while (!q.is_zero()) {
+    const Sign s = exact_sign_at(q, t);
+    if (s != Sign::zero) return s;
+    q = q.derivative();
+  }
+  return Sign::zero;
+}
+
 std::vector<std::pair<ExactRoot, int>> exact_real_roots(const polynomial::Polynomial<Rational>& p) {
   if (p.is_zero()) throw std::invalid_argument("exact_real_roots: the zero polynomial");
   std::vector<std::pair<ExactRoot, int>> out;

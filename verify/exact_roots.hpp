@@ -51,6 +51,13 @@ std::optional<ExactRoot> exact_first_failure(const polynomial::Polynomial<Ration
                                              const Rational& t_now,
                                              const std::optional<Rational>& horizon);
 
+/// The rational t as an algebraic number (to start a semantics at a time that may be
+/// either).
+ExactRoot exact_point(const Rational& t);
+/// Sign of p at t, and just after t (the sign of the first nonzero derivative), exactly.
+Sign exact_sign_at(const polynomial::Polynomial<Rational>& p, const ExactRoot& t);
+Sign exact_sign_after(const polynomial::Polynomial<Rational>& p, const ExactRoot& t);
+
 /// All distinct real roots of p (not the zero polynomial), increasing, with multiplicity.
 std::vector<std::pair<ExactRoot, int>> exact_real_roots(const polynomial::Polynomial<Rational>& p);
 

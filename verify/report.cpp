@@ -22,6 +22,7 @@ std::vector<std::string> VerifyReport::broken() const {
   check(wall_times.spurious > 0, "wall_times.spurious");
   check(unscheduled > 0, "unscheduled");
   check(oracle_mismatches > 0, "oracle_mismatches");
+  check(pop_mismatches > 0, "pop_mismatches");
   check(contact_edge_violations > 0, "contact_edge_violations");
   check(overlaps > 0, "overlaps");
   check(!engine_error.empty(), "engine_error");
@@ -60,6 +61,9 @@ nlohmann::json VerifyReport::to_json() const {
   j["exact_ties"] = exact_ties;
   j["unscheduled"] = unscheduled;
   j["oracle_checks"] = oracle_checks;
+  j["oracle_deferred"] = oracle_deferred;
+  j["oracle_unplaced"] = oracle_unplaced;
+  j["pop_mismatches"] = pop_mismatches;
   j["oracle_mismatches"] = oracle_mismatches;
   j["contact_edge_violations"] = contact_edge_violations;
   j["overlaps"] = overlaps;

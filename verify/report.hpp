@@ -53,6 +53,11 @@ struct VerifyReport {
   std::uint64_t exact_ties = 0;        // events exactly simultaneous with the popped one
   std::uint64_t unscheduled = 0;       // certificates whose discs changed, not rescheduled
   std::uint64_t oracle_checks = 0, oracle_mismatches = 0;
+  // Certified mode: state checks moved to a later event because halfway to the next event
+  // came before the exact time of an event applied, and a final check that could not be
+  // placed at all (counted, not made).
+  std::uint64_t oracle_deferred = 0, oracle_unplaced = 0;
+  std::uint64_t pop_mismatches = 0;  // step applied another event than the one checked as the pop
   std::uint64_t contact_edge_violations = 0, overlaps = 0;
   double energy_balance_error = 0;   // max over the checks, exact ledger
   std::uint64_t kernel_solves = 0;   // slots the algebraic kernel decided (cheap proofs failed)

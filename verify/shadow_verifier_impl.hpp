@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -16,6 +18,7 @@
 #include "verify/shadow_verifier.hpp"
 #include "verify/slot_check.hpp"
 #include "verify/state_checks.hpp"
+#include "verify/wall_roots_certified.hpp"
 
 namespace kinetri::verify {
 
@@ -58,6 +61,22 @@ struct Detail {
   std::optional<ExactTime> exact;
   std::vector<Component> comps;
   bool comps_ready = false;
+  // Certified mode: the exact time the semantics start from when it is not input.now
+  // (the exact time of the event that rescheduled the slot).
+  std::optional<ExactTime> from;
+};
+
+/// An event just applied whose exact time may lie after the clock (certified mode: the
+/// clock is the lower end of its enclosure): doubles lo <= F <= hi, and F itself, known
+/// or computed on demand from the popped slot's input.
+template <class T>
+struct Applied {
+  double lo = 0, hi = 0;
+  std::optional<ExactTime> exact;
+  SlotInput<T> input;
+  std::optional<ExactTime> input_from;
+  EventKind kind = EventKind::flip;
+  std::uint32_t data = 0;
 };
 
 /// The shadow schedule's entry of one slot: its exact event (exists, kind, and doubles
@@ -87,6 +106,7 @@ struct ShadowVerifier<T>::State {
   using DetailT = shadow_detail::Detail<T>;
   using Input = shadow_detail::SlotInput<T>;
   using ExactDisc = shadow_detail::ExactDisc;
+  using AppliedT = shadow_detail::Applied<T>;
 
   kinetic::Engine<T>& engine;
   VerifyOptions opt;
@@ -107,6 +127,11 @@ struct ShadowVerifier<T>::State {
   std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
   std::uint64_t last_hooked = 0;
   bool oracle_due = false;
+  // Certified mode: the event being applied (from check_pop), and the events applied
+  // whose enclosure reaches past the clock (a state check must come after their exact
+  // times).
+  std::optional<AppliedT> applied;
+  std::vector<AppliedT> pending;
   double seconds = 0;
   std::uint64_t since_oracle = 0;
 
@@ -121,9 +146,10 @@ struct ShadowVerifier<T>::State {
       static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
       rep.wall_note =
-          "moving walls: contact times are not algebraic and are not checked (certified interval "
-          "enclosures are the walls branch's verify/wall_roots_certified, not yet available); overlaps "
-          "with moving walls are not checked either";
+          "moving walls: each contact time is checked against an MPFI enclosure of the first contact "
+          "(verify/wall_roots_certified) for the exact disc state, with the wall's phase sine and cosine "
+          "at the clock as the engine computed them; moving_unchecked counts those the enclosure could "
+          "not decide; the order of moving-wall events and overlaps with moving walls are not checked";
     rep.discs = n;
     rep.number = e.certified() ? "certified" : Traits::name();
     refresh_now();
@@ -208,6 +234,74 @@ struct ShadowVerifier<T>::State {
     for (VertexId v : {tds.origin(s), tds.target(s), tds.apex(s), tds.apex(tds.twin(s))})
       if (v != kInfinite) out.push_back(v);
     return out;
+  }
+
+  /// A moving wall's first contact for the exact state of disc i at now, enclosed by MPFI
+  /// (verify/wall_roots_certified; the wall's phase sine and cosine at now are the ones
+  /// the engine computes in T, an input like the disc's doubles), against the queued
+  /// time tq: the relative error bound max |tq - t| / |tq| over the enclosure, or nullopt
+  /// when no enclosure could be made (a graze the precision cannot resolve, the piece
+  /// budget). A queued time outside the enclosure is listed in `worst`.
+  std::optional<double> check_moving_wall(VertexId i, std::uint32_t k, const T& tq) {
+    using number::Rational;
+    const ExactDisc& d = disc(i);
+    const Rational x = to_rational(d.x), y = to_rational(d.y), vx = to_rational(d.vx), vy = to_rational(d.vy);
+    const Rational r = to_rational(d.r), gxh = to_rational(gx_half), gyh = to_rational(gy_half);
+    const Rational w = to_rational(to_dyadic(Insp::width(engine))), h = to_rational(to_dyadic(Insp::height(engine)));
+    const Rational c[4][3] = {
+        {x - r, vx, gxh}, {w - r - x, -vx, -gxh}, {y - r, vy, gyh}, {h - r - y, -vy, -gyh}};
+    using std::cos;
+    using std::sin;
+    const T theta = Insp::wall_omega(engine, k) * now_t + Insp::wall_phase(engine, k);
+    const T toward = k % 2 == 0 ? T(1) : T(-1);
+    const T sn = toward * T(sin(theta)), cs = toward * T(cos(theta));
+    const physics::WallGap<Rational> g{c[k][0],
+                                       c[k][1],
+                                       c[k][2],
+                                       to_rational(to_dyadic(Insp::wall_amplitude(engine, k))),
+                                       to_rational(to_dyadic(Insp::wall_omega(engine, k))),
+                                       to_rational(to_dyadic(sn)),
+                                       to_rational(to_dyadic(cs))};
+    const Rational tq_abs = to_rational(to_dyadic(tq)), now_q = to_rational(now_d);
+    const Rational rel = tq_abs - now_q;
+    // Search a little past the queued time: a later contact is then an error of at least
+    // the margin.
+    const Rational margin = rel / 1024 + Rational(1) / Rational(boost::multiprecision::pow(
+                                                           boost::multiprecision::mpz_int(2), 200u));
+    const CertifiedWallContact cw = certified_wall_contact(g, rel + margin, 160, 50000);
+    const double scale = std::max(std::fabs(Traits::to_double(tq)), std::numeric_limits<double>::min());
+    using K = CertifiedWallContact::Kind;
+    if (cw.kind == K::undecided) return std::nullopt;
+    double err = 0, outside = 0;
+    if (cw.kind == K::none) {
+      if (cw.hi < rel + margin) return std::nullopt;  // the piece budget ran out first
+      err = outside = Rational(margin / scale).template convert_to<double>();
+    } else {
+      const Rational e1 = boost::multiprecision::abs(rel - cw.lo), e2 = boost::multiprecision::abs(rel - cw.hi);
+      err = Rational((e1 > e2 ? e1 : e2) / scale).template convert_to<double>();
+      if (rel < cw.lo) outside = Rational((cw.lo - rel) / scale).template convert_to<double>();
+      if (rel > cw.hi) outside = Rational((rel - cw.hi) / scale).template convert_to<double>();
+    }
+    // The double search's own promise (docs/walls.md, "Tolerance"): the gap within tau of
+    // the exact one, so the time within tau / |slope| (plus a few ulps of the time); a time
+    // outside the enclosure by more is listed (a graze, slope enclosing 0, has no bound).
+    bool beyond = cw.kind == K::none;
+    if (outside > 0 && !beyond) {
+      const Rational u = Rational(1) / Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2),
+                                                                          static_cast<unsigned>(floating_bits<T>())));
+      const Rational tau = wall_gap_tolerance(g, u, rel + margin);
+      const auto [s_lo, s_hi] = certified_gap(g, cw.lo, 160, 1);
+      const Rational slope = s_lo > 0 ? s_lo : s_hi < 0 ? Rational(-s_hi) : Rational(0);
+      const Rational dist = rel < cw.lo ? Rational(cw.lo - rel) : Rational(rel - cw.hi);
+      beyond = slope > 0 && dist > tau / slope + 8 * u * boost::multiprecision::abs(tq_abs);
+    }
+    if (beyond)
+      find("disc_wall", {i},
+           cw.kind == K::none ? "moving-wall contact time before the certified first contact (relative "
+                                "distance, at least)"
+                              : "moving-wall contact time outside the certified enclosure (relative distance)",
+           outside, false);
+    return err;
   }
 
   /// The slot's input: holder kind, discs in their roles, their motions now.
@@ -342,7 +436,7 @@ struct ShadowVerifier<T>::State {
     e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.has_error = false;
   }
 
-  void verify_slot(std::uint32_t s, bool just_flipped) {
+  void verify_slot(std::uint32_t s, bool just_flipped, bool from_event = false) {
     const kinetic::EventQueue<T>& queue = Insp::queue(engine);
     const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
     if (!live) {
@@ -361,6 +455,7 @@ struct ShadowVerifier<T>::State {
     const Input input = snapshot(s, just_flipped);
     Claim claim;
     bool moving_wall = false;
+    std::optional<double> moving_error;
     T queued_time = queue.contains(s) ? queue.at(s).time : T(0);
     if (queue.contains(s)) {
       const kinetic::Event<T>& ev = queue.at(s);
@@ -380,14 +475,34 @@ struct ShadowVerifier<T>::State {
         // A moving wall's contact: only "no static wall first" can be checked.
         claim.type = Claim::Type::recheck;
         moving_wall = true;
-        ++rep.wall_moving_unchecked;
+        moving_error = check_moving_wall(s - Insp::wall_slot0(engine), ev.data, ev.time);
+        if (!moving_error) ++rep.wall_moving_unchecked;
       }
     }
     SlotVerdict v;
     bool done = false;
     std::vector<Component> comps;
     bool have_comps = false;
-    if (opt.filter) {
+    std::optional<ExactTime> from;
+    if (from_event && applied) {
+      // Certified mode decides this slot from the exact time F of the event just applied
+      // (in [now, applied->hi]). When no component fires before applied->hi from now, that
+      // is the same as from now (the ordinary checks below); otherwise every semantics is
+      // decided at F exactly.
+      comps = exact_components(input);
+      have_comps = true;
+      if (!quiet_through(comps, to_dyadic(applied->hi) - now_d)) {
+        from = applied_exact(*applied);
+        Claim at = claim;
+        if (claim.type != Claim::Type::none) at.t = to_dyadic(queue.at(s).time);
+        const Dyadic upper = claim.type == Claim::Type::event && !moving_wall
+                                 ? to_dyadic(engine.certified_upper(s))
+                                 : at.t;
+        v = check_slot_from(comps, now_d, *from, at, upper);
+        done = true;
+      }
+    }
+    if (opt.filter && !done) {
       const std::vector<AeComponent> ac = filter_components(input);
       int q = -1;
       if (claim.type == Claim::Type::event)
@@ -427,13 +542,32 @@ struct ShadowVerifier<T>::State {
         if (!done) v = SlotVerdict();
       }
     }
-    if (done) ++rep.filter_decided;
+    if (done && !from) ++rep.filter_decided;
     if (!done) {
       comps = exact_components(input);
       have_comps = true;
       v = check_slot(comps, now_d, claim);
     }
     rep.predicates.checked += static_cast<std::uint64_t>(v.predicates);
+    if (v.wrong_signs > 0 && std::getenv("KINETRI_VERIFY_DEBUG")) {
+      if (!have_comps) comps = exact_components(input);
+      have_comps = true;
+      std::fprintf(stderr, "DEBUG wrong sign event %llu now %.17g slot %u jf %d from %d claim %d kind %d t %.17g upper %.17g applied [%.17g, %.17g]\n",
+                   (unsigned long long)event_index, Traits::to_double(now_t), s, int(just_flipped), from ? 1 : 0,
+                   int(claim.type), int(claim.kind), queue.contains(s) ? Traits::to_double(queue.at(s).time) : -1.0,
+                   engine.certified_upper(s), applied ? applied->lo : -1.0, applied ? applied->hi : -1.0);
+      for (std::size_t i = 0; i < comps.size(); ++i) {
+        const ExactTime t0 = exact_time(comps[i], now_d);
+        const auto [l0, h0] = t0.bounds();
+        double lf = -1, hf = -1;
+        if (applied) {
+          const ExactTime tf = exact_time_from(comps[i], now_d, applied_exact(*applied));
+          std::tie(lf, hf) = tf.bounds();
+        }
+        std::fprintf(stderr, "   comp %zu kind %d mode %d resolved %d: from now [%.17g, %.17g] from F [%.17g, %.17g]\n", i,
+                     int(comps[i].kind), int(comps[i].mode), int(resolve(comps[i])), l0, h0, lf, hf);
+      }
+    }
     if (v.wrong_signs > 0) {
       rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
       find(claim.type == Claim::Type::none ? "none" : kinetic::to_string(claim.kind), slot_discs(s),
@@ -445,6 +579,10 @@ struct ShadowVerifier<T>::State {
       RootStats& st = stats(v.root_class);
       ++st.computed;
       st.max_rel_error_computed = std::max(st.max_rel_error_computed, v.rel_error);
+    }
+    if (moving_error) {
+      ++rep.wall_times.computed;
+      rep.wall_times.max_rel_error_computed = std::max(rep.wall_times.max_rel_error_computed, *moving_error);
     }
     if (v.missed_class >= 0) {
       ++stats(v.missed_class).missed;
@@ -471,11 +609,17 @@ struct ShadowVerifier<T>::State {
     d.claim_data = claim.data;
     if (queue.contains(s)) d.claim_t = queue.at(s).time;
     d.exact = v.exact;
+    d.from = from;
     e.has_error = v.root_checked && !moving_wall;
     e.error = v.rel_error;
     e.error_class = v.root_class;
     if (moving_wall) {
       e.unverified = true;
+      if (moving_error) {
+        e.has_error = true;
+        e.error = *moving_error;
+        e.error_class = 2;
+      }
       return;
     }
     if (!v.exists) return;
@@ -489,12 +633,48 @@ struct ShadowVerifier<T>::State {
     e.in_order = true;
   }
 
+  /// A component's exact time with the entry's semantics (from its scheduling time, or
+  /// from the exact time of the event that rescheduled it).
+  ExactTime comp_time(const DetailT& d, std::size_t i) const {
+    return d.from ? exact_time_from(d.comps[i], to_dyadic(d.input.now), *d.from)
+                  : exact_time(d.comps[i], to_dyadic(d.input.now));
+  }
+  int entry_event(Shadow& e, ExactTime& t) {
+    const std::vector<Component>& comps = comps_of(e);
+    if (!e.d->from) return exact_event(comps, to_dyadic(e.d->input.now), t);
+    int best = -1;
+    t = ExactTime::never();
+    for (std::size_t i = 0; i < comps.size(); ++i) {
+      const ExactTime ti = comp_time(*e.d, i);
+      if (ti.finite() && (best < 0 || compare(ti, t) < 0)) {
+        best = static_cast<int>(i);
+        t = ti;
+      }
+    }
+    return best;
+  }
+  const ExactTime& applied_exact(AppliedT& a) {
+    if (!a.exact) {
+      const std::vector<Component> comps = exact_components(a.input);
+      ExactTime t = ExactTime::never();
+      for (std::size_t i = 0; i < comps.size(); ++i)
+        if (comps[i].kind == a.kind && (a.kind != EventKind::disc_wall || comps[i].data == a.data)) {
+          t = a.input_from ? exact_time_from(comps[i], to_dyadic(a.input.now), *a.input_from)
+                           : exact_time(comps[i], to_dyadic(a.input.now));
+          break;
+        }
+      ++rep.kernel_solves;
+      a.exact = t;
+    }
+    return *a.exact;
+  }
+
   /// The exact event of a shadow entry by the algebraic kernel (cached).
   const ExactTime& ensure_exact(Shadow& e) {
     DetailT& d = *e.d;
     if (!d.exact) {
       ExactTime t;
-      const int x = exact_event(comps_of(e), to_dyadic(d.input.now), t);
+      const int x = entry_event(e, t);
       ++rep.kernel_solves;
       d.exact = t;
       if (x >= 0) {
@@ -528,10 +708,22 @@ struct ShadowVerifier<T>::State {
   void check_pop(const kinetic::Event<T>& ev) {
     const std::uint32_t s = ev.slot;
     Shadow& e = shadow[s];
-    if (e.unverified) return;
+    applied.reset();
     const Dyadic te = to_dyadic(ev.time);
     const bool as_checked = e.live && e.d->claim_type == Claim::Type::event && e.d->claim_kind == ev.kind &&
                             e.d->claim_data == ev.data && e.d->claim_t == ev.time;
+    if (e.unverified) {
+      // A moving wall's contact: its time as checked against the certified enclosure.
+      if (e.live && e.has_error && e.d->claim_kind == ev.kind && e.d->claim_data == ev.data &&
+          e.d->claim_t == ev.time) {
+        ++rep.wall_times.checked;
+        rep.wall_times.max_rel_error = std::max(rep.wall_times.max_rel_error, e.error);
+        if (e.error > worst.error_threshold())
+          find("disc_wall", slot_discs(s), "root error of a moving-wall contact time (relative, upper bound)",
+               e.error, false);
+      }
+      return;
+    }
     Ref ref;
     {
       const auto [lo, hi] = enclose(te);
@@ -577,9 +769,7 @@ struct ShadowVerifier<T>::State {
         for (std::size_t i = 0; i < comps.size(); ++i)
           if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
             q = static_cast<int>(i);
-        const ExactTime own = q >= 0
-                                  ? exact_time(comps[static_cast<std::size_t>(q)], to_dyadic(e.d->input.now))
-                                  : ExactTime::never();
+        const ExactTime own = q >= 0 ? comp_time(*e.d, static_cast<std::size_t>(q)) : ExactTime::never();
         ++rep.kernel_solves;
         if (!own.finite()) {
           ++stats(kind_class(ev.kind)).spurious;
@@ -622,6 +812,19 @@ struct ShadowVerifier<T>::State {
       const kinetic::EventQueue<T>& queue = Insp::queue(engine);
       const bool queued = queue.contains(o) && !Insp::is_recheck(queue.at(o)) && queue.at(o).kind == x.kind &&
                           (x.kind != EventKind::disc_wall || queue.at(o).data == x.data);
+      if (std::getenv("KINETRI_VERIFY_DEBUG")) {
+        const auto ap = [](const ExactTime& t) { const auto [l, h] = t.bounds(); return 0.5 * (l + h); };
+        std::fprintf(stderr,
+                     "DEBUG event %llu now %.17g popped slot %u kind %d q=[%.17g, %.17g] ref [%.17g, %.17g] exact %.17g "
+                     "from %d inow %.17g jf %d | other slot %u kind %d q=[%.17g, %.17g] shadow [%.17g, %.17g] exact %.17g "
+                     "from %d inow %.17g jf %d\n",
+                     (unsigned long long)event_index, Traits::to_double(now_t), s, int(ev.kind), Traits::to_double(ev.time),
+                     engine.certified_upper(s), ref.lo, ref.hi, ap(exact_of(ref)), e.d && e.d->from ? 1 : 0,
+                     e.d ? Traits::to_double(e.d->input.now) : -1.0, e.d ? int(e.d->input.just_flipped) : -1, o,
+                     int(x.kind), queue.contains(o) ? Traits::to_double(queue.at(o).time) : -1.0,
+                     engine.certified_upper(o), x.lo, x.hi, ap(ensure_exact(x)), x.d->from ? 1 : 0,
+                     Traits::to_double(x.d->input.now), int(x.d->input.just_flipped));
+      }
       if (queued) {
         ++rep.order_inversions;
         find(kinetic::to_string(ev.kind), who,
@@ -635,6 +838,20 @@ struct ShadowVerifier<T>::State {
                  " event the engine did not schedule is exactly earlier than the event popped",
              1, true);
       }
+    }
+    if (engine.certified()) {
+      // The slots this event reschedules are decided from its exact time (verify_after).
+      AppliedT a;
+      a.lo = ref.lo;
+      a.hi = ref.hi;
+      a.exact = ref.exact;
+      a.kind = ev.kind;
+      a.data = ev.data;
+      if (!a.exact && ref.entry) {
+        a.input = ref.entry->d->input;
+        a.input_from = ref.entry->d->from;
+      }
+      applied = std::move(a);
     }
   }
 
@@ -675,7 +892,9 @@ struct ShadowVerifier<T>::State {
     out.push_back(w0 + j);
   }
 
-  void verify_after(std::vector<std::uint32_t> dependent, std::uint32_t flipped) {
+  /// `from_event`: certified mode, after an event whose exact time may lie after the clock
+  /// (`applied`): the slots are decided from that exact time, as the engine decides them.
+  void verify_after(std::vector<std::uint32_t> dependent, std::uint32_t flipped, bool from_event = false) {
     std::sort(dependent.begin(), dependent.end());
     dependent.erase(std::unique(dependent.begin(), dependent.end()), dependent.end());
     std::vector<std::uint32_t> touched = log;
@@ -694,7 +913,7 @@ struct ShadowVerifier<T>::State {
       // Certified mode keeps each slot's semantics (an edge created by a flip stays "after
       // turning valid" through its rechecks): the engine's flag is the one to check.
       const bool live = is_wall_slot(s) || !Insp::triangulated(engine) || edge_slot_live(s);
-      verify_slot(s, engine.certified() && live ? engine.certified_just_flipped(s) : s == flipped);
+      verify_slot(s, engine.certified() && live ? engine.certified_just_flipped(s) : s == flipped, from_event);
     }
   }
 
@@ -702,6 +921,15 @@ struct ShadowVerifier<T>::State {
   bool state_check() {
     const T tc = engine.check_time();
     if (!(now_t < tc)) return false;  // events at the same time are pending: check later
+    // Certified mode: an event applied at the lower end of its enclosure happens at its
+    // exact time F; the state it left is the state from F on, so check after F.
+    const Dyadic tcd = to_dyadic(tc);
+    for (AppliedT& x : pending)
+      if (!(to_dyadic(x.hi) < tcd) && applied_exact(x).compare(to_rational(tcd)) >= 0) {
+        ++rep.oracle_deferred;
+        return false;
+      }
+    pending.clear();
     ++rep.oracle_checks;
     const std::vector<RationalDisc> dq = engine.discs_exact(tc);
     if (Insp::triangulated(engine)) {
@@ -834,7 +1062,16 @@ struct ShadowVerifier<T>::State {
       check_pop(ev);
       log.clear();
       Insp::set_log(engine, &log);
-      const bool ok = engine.step(until_t);
+      // The event step applies must be the one checked as the pop.
+      bool other_applied = false;
+      const bool ok = engine.step(until_t, [&](const kinetic::Engine<T>&, const kinetic::Event<T>& done) {
+        other_applied = done.slot != ev.slot || done.kind != ev.kind;
+      });
+      if (other_applied) {
+        ++rep.pop_mismatches;
+        find(kinetic::to_string(ev.kind), slot_discs(ev.slot), "the engine applied another event than the one "
+             "checked as its pop", 1, true);
+      }
       if (ok && hook) hook(engine, FaultPhase::after_step, event_index);
       Insp::set_log(engine, nullptr);
       if (!ok) {
@@ -850,7 +1087,12 @@ struct ShadowVerifier<T>::State {
       std::vector<std::uint32_t> dep;
       std::uint32_t flipped = kinetic::EventQueue<T>::kAbsent;
       dependent_slots(ev, a, b, pa, pb, dep, flipped);
-      verify_after(std::move(dep), flipped);
+      // Certified mode: the clock is the lower end of the event's enclosure; when the
+      // enclosure reaches past it, the event happens at its exact time F >= the clock.
+      const bool from_event = engine.certified() && applied && now_d < to_dyadic(applied->hi);
+      verify_after(std::move(dep), flipped, from_event);
+      std::erase_if(pending, [&](const AppliedT& x) { return to_dyadic(x.hi) < now_d; });
+      if (from_event) pending.push_back(*applied);
       if (opt.oracle_every > 0 && ++since_oracle >= opt.oracle_every) {
         since_oracle = 0;
         oracle_due = true;
@@ -858,7 +1100,12 @@ struct ShadowVerifier<T>::State {
       if (oracle_due && state_check()) oracle_due = false;
     }
     refresh_now();
-    state_check();
+    if (!state_check() && !pending.empty()) {
+      // The final check would come before the exact time of an event applied: counted.
+      ++rep.oracle_unplaced;
+      find("oracle", {}, "final state check not placed: halfway to the next event is before the exact time "
+           "of an event applied", 1, false);
+    }
     rep.stop_reason = stop == kinetic::StopReason::until_reached    ? "until"
                       : stop == kinetic::StopReason::max_events     ? "max_events"
                       : stop == kinetic::StopReason::no_more_events ? "no_more_events"

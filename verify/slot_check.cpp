@@ -315,6 +315,131 @@ ExactTime exact_time(const Component& c, const Dyadic& now) {
   return ExactTime::never();
 }
 
+ExactRoot ExactTime::root() const {
+  if (kind_ == Kind::algebraic) return *root_;
+  return exact_point(q_);
+}
+
+namespace {
+/// The first odd-multiplicity root of p after t, skipping `skip` of them.
+ExactTime odd_root_after(const polynomial::Polynomial<Rational>& p, const ExactRoot& t, int skip) {
+  for (const auto& [root, m] : exact_real_roots(p)) {
+    if (verify::compare(root, t) <= 0 || m % 2 == 0) continue;
+    if (skip-- > 0) continue;
+    return ExactTime::algebraic(root);
+  }
+  return ExactTime::never();
+}
+}  // namespace
+
+ExactTime exact_time_from(const Component& c, const Dyadic& now, const ExactTime& from) {
+  if (!from.finite()) return ExactTime::never();
+  if (from.compare(to_rational(now)) == 0) return exact_time(c, now);
+  if (c.poly.is_zero()) return c.mode == Mode::contact ? ExactTime::never() : ExactTime::never();
+  const polynomial::Polynomial<Rational> p = to_absolute_time(c.poly, now);
+  const ExactRoot f = from.root();
+  switch (c.mode) {
+    case Mode::first_failure:
+      if (exact_sign_after(p, f) == Sign::negative) return from;
+      return odd_root_after(p, f, 0);
+    case Mode::after_turning_valid:
+      // Negative just after `from`: the first odd root turns it valid, the next one fails.
+      return odd_root_after(p, f, exact_sign_after(p, f) == Sign::negative ? 1 : 0);
+    case Mode::contact: {
+      // Approaching at `from` (P' < 0), touching or overlapping: then; else the smaller
+      // root (both are after `from`: P > 0 and decreasing there), a double root included.
+      if (exact_sign_at(p.derivative(), f) != Sign::negative) return ExactTime::never();
+      if (exact_sign_at(p, f) != Sign::positive) return from;
+      if (sg(c.poly[1] * c.poly[1] - Dyadic(4.0) * c.poly[2] * c.poly[0]) < 0) return ExactTime::never();
+      for (const auto& [root, m] : exact_real_roots(p))
+        if (verify::compare(root, f) > 0) return ExactTime::algebraic(root);
+      return ExactTime::never();
+    }
+    case Mode::wall:
+      if (exact_sign_at(p, f) == Sign::positive) return odd_root_after(p, f, 0);
+      if (exact_sign_after(p.derivative(), f) == Sign::negative) return from;
+      return odd_root_after(p, f, exact_sign_after(p, f) == Sign::negative ? 1 : 0);
+  }
+  return ExactTime::never();
+}
+
+bool quiet_through(const std::vector<Component>& comps, const Dyadic& b) {
+  for (const Component& c : comps)
+    if (!quiet_until(c, resolve(c), b)) return false;
+  return true;
+}
+
+SlotVerdict check_slot_from(const std::vector<Component>& comps, const Dyadic& now, const ExactTime& from,
+                            const Claim& claim, const Dyadic& upper) {
+  SlotVerdict v;
+  v.used_kernel = true;
+  std::vector<ExactTime> t(comps.size());
+  int x = -1;
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    t[i] = exact_time_from(comps[i], now, from);
+    if (t[i].finite() && (x < 0 || compare(t[i], t[static_cast<std::size_t>(x)]) < 0)) x = static_cast<int>(i);
+  }
+  const bool is_event = claim.type == Claim::Type::event;
+  const int q = is_event ? component_of(comps, claim.kind, claim.data) : -1;
+  const Rational tq = to_rational(claim.t), uq = to_rational(upper);
+  const auto inside = [&](const ExactTime& e) { return e.finite() && e.compare(tq) >= 0 && e.compare(uq) <= 0; };
+  const bool claim_holds_from = is_event && q >= 0 && inside(from);
+  // Predicates: "fails at from", per component, against what the queue shows.
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    if (!comps[i].check_predicate || comps[i].mode == Mode::after_turning_valid) continue;
+    const bool exact_now = t[i].finite() && compare(t[i], from) == 0;
+    // A component after the queued one in tie order is hidden by a queued event at from.
+    if (claim_holds_from && static_cast<int>(i) > q && !exact_now) continue;
+    const bool engine_now = claim_holds_from && q == static_cast<int>(i);
+    ++v.predicates;
+    if (engine_now == exact_now) continue;
+    // The queue shows the component at an enclosure that holds from and its exact time
+    // just after: what it claims holds.
+    if (engine_now && inside(t[i])) continue;
+    // Hidden behind an earlier component in tie order that the queue shows at from.
+    if (exact_now && claim_holds_from && q < static_cast<int>(i) && t[static_cast<std::size_t>(q)].finite() &&
+        compare(t[static_cast<std::size_t>(q)], from) == 0)
+      continue;
+    ++v.wrong_signs;
+  }
+  if (x >= 0) {
+    v.exists = true;
+    v.kind = comps[static_cast<std::size_t>(x)].kind;
+    v.data = comps[static_cast<std::size_t>(x)].data;
+    v.exact = t[static_cast<std::size_t>(x)];
+    const auto [blo, bhi] = t[static_cast<std::size_t>(x)].bounds();
+    v.lo = Dyadic(blo);
+    v.hi = Dyadic(bhi);
+  }
+  switch (claim.type) {
+    case Claim::Type::none:
+      if (x >= 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    case Claim::Type::recheck:
+      if (x >= 0 && t[static_cast<std::size_t>(x)].compare(tq) < 0) v.missed_class = kind_class(v.kind);
+      break;
+    case Claim::Type::event: {
+      const int cls = kind_class(claim.kind);
+      if (q < 0) {
+        v.spurious_class = cls;
+        if (x >= 0) v.missed_class = kind_class(v.kind);
+        break;
+      }
+      const ExactTime& own = t[static_cast<std::size_t>(q)];
+      if (!own.finite()) {
+        v.disagreement_class = cls;
+      } else {
+        v.root_checked = true;
+        v.root_class = cls;
+        v.rel_error = relative_error(claim.t, own);
+      }
+      if (x >= 0 && x != q && t[static_cast<std::size_t>(x)].compare(tq) < 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    }
+  }
+  return v;
+}
+
 int exact_event(const std::vector<Component>& comps, const Dyadic& now, ExactTime& time) {
   int best = -1;
   time = ExactTime::never();

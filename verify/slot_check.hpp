@@ -65,6 +65,8 @@ class ExactTime {
   /// Sign of (this - other), +infinity equal to itself.
   friend int compare(const ExactTime& a, const ExactTime& b);
   int compare(const Rational& q) const;
+  /// The time as an algebraic number (finite times only).
+  ExactRoot root() const;
 
  private:
   enum class Kind { never, rational, algebraic } kind_ = Kind::never;
@@ -74,6 +76,11 @@ class ExactTime {
 
 /// The exact reference time of a component, in absolute time, by the algebraic kernel.
 ExactTime exact_time(const Component& c, const Dyadic& now);
+
+/// The same, with the semantics decided at `from` (an exact time >= now) instead of now:
+/// certified mode decides the slots an event reschedules from that event's exact time,
+/// which may lie after the clock (docs/certified.md section 2).
+ExactTime exact_time_from(const Component& c, const Dyadic& now, const ExactTime& from);
 
 /// What the engine queued for a slot.
 struct Claim {
@@ -116,6 +123,20 @@ struct SlotVerdict {
 
 /// Checks the claim against the components (exact state at `now`).
 SlotVerdict check_slot(const std::vector<Component>& components, const Dyadic& now, const Claim& claim);
+
+/// No component fires in [now, now + b] (b > 0; the semantics from now), proved by signs
+/// and Descartes' rule; false when that cannot be proved. Then every component has the
+/// same reference time from any exact time in [now, now + b] as from now.
+bool quiet_through(const std::vector<Component>& components, const Dyadic& b);
+
+/// check_slot with every semantics decided at `from` (exact, >= now; the algebraic
+/// kernel throughout), for a claim whose queued time is the lower end of the enclosure
+/// [claim.t, upper] (certified mode). The "fails at from" decision of a component is the
+/// predicate checked: the queue shows it when the queued component is that one and its
+/// enclosure holds `from`; such a claim agrees with an exact event just after `from` that
+/// the same enclosure holds (an enclosure is all the queue shows).
+SlotVerdict check_slot_from(const std::vector<Component>& components, const Dyadic& now, const ExactTime& from,
+                            const Claim& claim, const Dyadic& upper);
 
 /// The queued component's root alone: proves by signs that its reference time (semantics
 /// r) lies within 2^21 ulps of claim.t, narrows the enclosure and sets root_checked,

@@ -55,6 +55,8 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
   std::size_t checked = 0;
   for (const fs::path& file : files) {
     const std::string name = file.parent_path().filename().string() + "/" + file.filename().string();
+    if (const char* only = std::getenv("KINETRI_CERTIFIED_CASES"); only && name.find(only) == std::string::npos)
+      continue;
     if (!open_bug && std::find(std::begin(kOpenBug), std::end(kOpenBug), name) != std::end(kOpenBug)) {
       std::cout << "[certified verify] " << name << ": left out (open bug, KINETRI_CERTIFIED_OPEN=1 runs it)\n";
       continue;
@@ -92,10 +94,15 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
     EXPECT_EQ(r.contact_edge_violations, 0u) << name;
     EXPECT_EQ(r.overlaps, 0u) << name;
     EXPECT_GE(r.oracle_checks, 1u) << name;
-    if (!r.worst.empty() && !broken.empty())
-      std::cout << "  first: " << r.worst.front().what << " (event " << r.worst.front().event << ")\n";
+    int shown = 0;
+    for (const verify::Finding& f : r.worst)
+      if (f.violation && !broken.empty() && shown++ < 3) {
+        std::cout << "  event " << f.event << " t = " << f.time << " " << f.kind << " discs";
+        for (std::uint32_t d : f.discs) std::cout << " " << d;
+        std::cout << ": " << f.what << " (" << f.value << ")\n";
+      }
   }
-  EXPECT_GE(checked, 16u);
+  if (!std::getenv("KINETRI_CERTIFIED_CASES")) EXPECT_GE(checked, 16u);
 }
 
 }  // namespace

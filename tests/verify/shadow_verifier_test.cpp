@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <limits>
 
 #include "kinetic/engine_scenes.hpp"
@@ -293,9 +294,10 @@ TEST(ShadowVerifier, FilterChangesNoAnswer) {
 namespace kinetri::verify {
 namespace {
 
-TEST(ShadowVerifier, MovingWallContactsAreCountedAsUncheckedNotPassed) {
-  // A shaken floor: its contact times are not algebraic; until certified enclosures exist
-  // they are reported as unchecked (with a note), while the static walls are checked.
+TEST(ShadowVerifier, MovingWallContactsAreCheckedAgainstCertifiedEnclosures) {
+  // A shaken floor: its contact times are not algebraic; each one the run uses is checked
+  // against an MPFI enclosure of the first contact (verify/wall_roots_certified), and
+  // moving_unchecked counts only those no enclosure could decide.
   EngineConfig c = kinetic::testing::lattice_gas(30, 1.0, 0.01, 0.03, 1.0, 29, -9.81);
   c.walls[2].normal = {0.002, 20.0, 0.0};
   c.restitution = 1;
@@ -303,9 +305,14 @@ TEST(ShadowVerifier, MovingWallContactsAreCountedAsUncheckedNotPassed) {
   ShadowVerifier<double> v(engine, options());
   v.run(kForever, 1500);
   const VerifyReport r = v.report();
-  EXPECT_GT(r.wall_moving_unchecked, 0u);
-  EXPECT_NE(r.wall_note.find("not checked"), std::string::npos);
+  std::cout << "[moving floor] moving-wall times computed " << r.wall_times.computed << ", popped "
+            << r.wall_times.checked << ", max error " << r.wall_times.max_rel_error_computed << ", unchecked "
+            << r.wall_moving_unchecked << "\n";
+  EXPECT_GT(r.wall_times.computed, r.wall_moving_unchecked);
+  EXPECT_LT(r.wall_times.max_rel_error_computed, 1e-9);
+  EXPECT_NE(r.wall_note.find("MPFI"), std::string::npos);
   EXPECT_GT(r.wall_times.checked, 0u);
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
 }
 
 }  // namespace

@@ -518,6 +518,10 @@ template <class T>
 int Engine<T>::choose_certified(const T& until, std::uint32_t& chosen_out) {
   if constexpr (std::is_same_v<T, double>) {
     {
+      // Exact times are cached relative to now_ for one choice only: a cache left by the
+      // previous step (an observer such as the shadow verifier calls this before step)
+      // would compare stale times and choose another event than step then applies.
+      exact_cache_.clear();
       if (!error_.empty() || queue_.empty()) return 0;
       const Event<T> top = queue_.top();
       // Every event's exact time is >= every lower end, so nothing happens before top.time.
