@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -131,6 +129,29 @@ struct ShadowVerifier<T>::State {
   // whose enclosure reaches past the clock (a state check must come after their exact
   // times).
   std::optional<AppliedT> applied;
+  struct PopError {
+    int cls;
+    double error;
+    EventKind kind;
+    T queued;
+    std::vector<std::uint32_t> discs;
+  };
+  std::optional<PopError> pop_error;
+
+  /// The popped event's root error, for the time `used` the step applied.
+  void account_pop_error(const T& used) {
+    if (!pop_error) return;
+    double err = pop_error->error;
+    if (!(used == pop_error->queued) && applied) err = relative_error(to_dyadic(used), applied_exact(*applied));
+    RootStats& st = stats(pop_error->cls);
+    ++st.checked;
+    st.max_rel_error = std::max(st.max_rel_error, err);
+    if (err > worst.error_threshold())
+      find(kinetic::to_string(pop_error->kind), pop_error->discs,
+           std::string("root error of a ") + kinetic::to_string(pop_error->kind) + " time (relative, upper bound)",
+           err, false);
+    pop_error.reset();
+  }
   std::vector<AppliedT> pending;
   double seconds = 0;
   std::uint64_t since_oracle = 0;
@@ -549,25 +570,6 @@ struct ShadowVerifier<T>::State {
       v = check_slot(comps, now_d, claim);
     }
     rep.predicates.checked += static_cast<std::uint64_t>(v.predicates);
-    if (v.wrong_signs > 0 && std::getenv("KINETRI_VERIFY_DEBUG")) {
-      if (!have_comps) comps = exact_components(input);
-      have_comps = true;
-      std::fprintf(stderr, "DEBUG wrong sign event %llu now %.17g slot %u jf %d from %d claim %d kind %d t %.17g upper %.17g applied [%.17g, %.17g]\n",
-                   (unsigned long long)event_index, Traits::to_double(now_t), s, int(just_flipped), from ? 1 : 0,
-                   int(claim.type), int(claim.kind), queue.contains(s) ? Traits::to_double(queue.at(s).time) : -1.0,
-                   engine.certified_upper(s), applied ? applied->lo : -1.0, applied ? applied->hi : -1.0);
-      for (std::size_t i = 0; i < comps.size(); ++i) {
-        const ExactTime t0 = exact_time(comps[i], now_d);
-        const auto [l0, h0] = t0.bounds();
-        double lf = -1, hf = -1;
-        if (applied) {
-          const ExactTime tf = exact_time_from(comps[i], now_d, applied_exact(*applied));
-          std::tie(lf, hf) = tf.bounds();
-        }
-        std::fprintf(stderr, "   comp %zu kind %d mode %d resolved %d: from now [%.17g, %.17g] from F [%.17g, %.17g]\n", i,
-                     int(comps[i].kind), int(comps[i].mode), int(resolve(comps[i])), l0, h0, lf, hf);
-      }
-    }
     if (v.wrong_signs > 0) {
       rep.predicates.wrong_sign += static_cast<std::uint64_t>(v.wrong_signs);
       find(claim.type == Claim::Type::none ? "none" : kinetic::to_string(claim.kind), slot_discs(s),
@@ -731,15 +733,11 @@ struct ShadowVerifier<T>::State {
       ref.hi = hi;
       ref.exact = ExactTime::rational(to_rational(te));
     }
+    pop_error.reset();
     if (as_checked && e.has_error) {
-      // The time the run uses: its error as checked when it was scheduled.
-      RootStats& st = stats(e.error_class);
-      ++st.checked;
-      st.max_rel_error = std::max(st.max_rel_error, e.error);
-      if (e.error > worst.error_threshold())
-        find(kinetic::to_string(ev.kind), slot_discs(s),
-             std::string("root error of a ") + kinetic::to_string(ev.kind) + " time (relative, upper bound)",
-             e.error, false);
+      // The time the run uses: its error as checked when it was scheduled (accounted after
+      // the step: certified mode may tighten a wide enclosure and use a later lower end).
+      pop_error = PopError{e.error_class, e.error, ev.kind, ev.time, slot_discs(s)};
     }
     if (!e.live) {
       ++stats(kind_class(ev.kind)).spurious;
@@ -812,19 +810,6 @@ struct ShadowVerifier<T>::State {
       const kinetic::EventQueue<T>& queue = Insp::queue(engine);
       const bool queued = queue.contains(o) && !Insp::is_recheck(queue.at(o)) && queue.at(o).kind == x.kind &&
                           (x.kind != EventKind::disc_wall || queue.at(o).data == x.data);
-      if (std::getenv("KINETRI_VERIFY_DEBUG")) {
-        const auto ap = [](const ExactTime& t) { const auto [l, h] = t.bounds(); return 0.5 * (l + h); };
-        std::fprintf(stderr,
-                     "DEBUG event %llu now %.17g popped slot %u kind %d q=[%.17g, %.17g] ref [%.17g, %.17g] exact %.17g "
-                     "from %d inow %.17g jf %d | other slot %u kind %d q=[%.17g, %.17g] shadow [%.17g, %.17g] exact %.17g "
-                     "from %d inow %.17g jf %d\n",
-                     (unsigned long long)event_index, Traits::to_double(now_t), s, int(ev.kind), Traits::to_double(ev.time),
-                     engine.certified_upper(s), ref.lo, ref.hi, ap(exact_of(ref)), e.d && e.d->from ? 1 : 0,
-                     e.d ? Traits::to_double(e.d->input.now) : -1.0, e.d ? int(e.d->input.just_flipped) : -1, o,
-                     int(x.kind), queue.contains(o) ? Traits::to_double(queue.at(o).time) : -1.0,
-                     engine.certified_upper(o), x.lo, x.hi, ap(ensure_exact(x)), x.d->from ? 1 : 0,
-                     Traits::to_double(x.d->input.now), int(x.d->input.just_flipped));
-      }
       if (queued) {
         ++rep.order_inversions;
         find(kinetic::to_string(ev.kind), who,
@@ -1067,6 +1052,9 @@ struct ShadowVerifier<T>::State {
       const bool ok = engine.step(until_t, [&](const kinetic::Engine<T>&, const kinetic::Event<T>& done) {
         other_applied = done.slot != ev.slot || done.kind != ev.kind;
       });
+      // The time the event was applied at: the clock (certified mode: a tightened lower end).
+      if (ok && !other_applied) account_pop_error(engine.now());
+      pop_error.reset();
       if (other_applied) {
         ++rep.pop_mismatches;
         find(kinetic::to_string(ev.kind), slot_discs(ev.slot), "the engine applied another event than the one "

@@ -4,11 +4,11 @@
 // overlaps) are all right. The default run affords a few hundred events per file;
 // KINETRI_LONG=1 runs 5000.
 //
-// OPEN BUG (docs/certified.md §8): on seven files that start degenerate (exact grids, a
-// ring, collinear and symmetric starts, Newton's cradle) the verifier reports wrong signs
-// and order inversions in certified mode, while the CGAL recount finds none on ring and
-// grid: one of the two exact checkers is wrong. Until that is settled they are listed in
-// kOpenBug and run only with KINETRI_CERTIFIED_OPEN=1 (which fails on them today).
+// Seven files that start degenerate (exact grids, a ring, collinear and symmetric starts,
+// Newton's cradle) failed here until the verifier's choice of the pop was made with a fresh
+// exact-time cache, slots were decided from the applied event's exact time, and certified
+// mode kept a chain of exactly simultaneous impacts at one clock (docs/certified.md §8).
+// KINETRI_CERTIFIED_CASES=SUBSTRING runs only the files whose name contains it.
 // Periodic scenes are refused by certified mode (checked below).
 #include <gtest/gtest.h>
 
@@ -41,14 +41,8 @@ std::vector<fs::path> scene_files() {
   return out;
 }
 
-const char* const kOpenBug[] = {"scenes/grid.json",           "scenes/ring.json",
-                                "extremes/cocircular-grid.json", "extremes/perturbed-grid.json",
-                                "extremes/newtons-cradle.json",  "extremes/collinear-moment.json",
-                                "extremes/symmetric-break.json"};
-
 TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
   const bool long_run = std::getenv("KINETRI_LONG") != nullptr;
-  const bool open_bug = std::getenv("KINETRI_CERTIFIED_OPEN") != nullptr;
   const std::uint64_t events = long_run ? 5000 : 150;
   const std::vector<fs::path> files = scene_files();
   ASSERT_GE(files.size(), 20u);  // data/scenes and data/extremes
@@ -57,10 +51,6 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
     const std::string name = file.parent_path().filename().string() + "/" + file.filename().string();
     if (const char* only = std::getenv("KINETRI_CERTIFIED_CASES"); only && name.find(only) == std::string::npos)
       continue;
-    if (!open_bug && std::find(std::begin(kOpenBug), std::end(kOpenBug), name) != std::end(kOpenBug)) {
-      std::cout << "[certified verify] " << name << ": left out (open bug, KINETRI_CERTIFIED_OPEN=1 runs it)\n";
-      continue;
-    }
     auto scene = scene::read_scene(file);
     ASSERT_TRUE(scene) << name << ": " << scene.error().format();
     kinetic::EngineConfig config = kinetic::engine_config(scene.value());
@@ -85,7 +75,7 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
               << " rechecks, " << r.slots_checked << " slots, " << r.oracle_checks << " state checks, "
               << r.kernel_solves << " kernel solves, flip error " << r.flip_roots.max_rel_error
               << ", contact error " << r.collision_times.max_rel_error << ", moving walls unchecked "
-              << r.wall_moving_unchecked << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
+              << r.wall_moving_unchecked << ", state checks deferred " << r.oracle_deferred << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
     EXPECT_EQ(r.number, "certified") << name;
     EXPECT_TRUE(r.engine_error.empty()) << name << ": " << r.engine_error;
     EXPECT_EQ(r.predicates.wrong_sign, 0u) << name;
@@ -93,6 +83,8 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
     EXPECT_EQ(r.oracle_mismatches, 0u) << name;
     EXPECT_EQ(r.contact_edge_violations, 0u) << name;
     EXPECT_EQ(r.overlaps, 0u) << name;
+    EXPECT_EQ(r.pop_mismatches, 0u) << name;
+    EXPECT_EQ(r.oracle_unplaced, 0u) << name;
     EXPECT_GE(r.oracle_checks, 1u) << name;
     int shown = 0;
     for (const verify::Finding& f : r.worst)

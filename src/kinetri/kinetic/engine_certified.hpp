@@ -451,6 +451,12 @@ void Engine<T>::schedule_exact(std::uint32_t slot, bool just_flipped) {
       queue_.erase(slot);
       return;
     }
+    // An event exactly at the applied event's time F (a contact it closes now, a
+    // certificate it fails now) keeps that event's clock as its lower end: F is in
+    // [now_, event_upper_]. A refined lower end would move the clock on to about F while
+    // the discs the event set moving advance, into their touching neighbours (Newton's
+    // cradle struck at a clock below F: the chain's next disc overlapped by v (F - now_)).
+    const bool at_event_time = event_w_ > 0 && polynomial::compare(ev->time, *event_time_exact()) == 0;
     if (!ev->time.is_point) {
       // Tight: about a quarter of an ulp of the absolute time.
       const double approx = std::fabs(polynomial::round_down(now + ev->time.lo));
@@ -458,7 +464,7 @@ void Engine<T>::schedule_exact(std::uint32_t slot, bool just_flipped) {
       polynomial::refine(ev->time, Rational(ulp) / 4);
     }
     const auto [lo, hi] = polynomial::enclose(ev->time, now);
-    queue_.set({std::max(lo, now_), ev->kind, slot, ev->data});
+    queue_.set({at_event_time ? now_ : std::max(lo, now_), ev->kind, slot, ev->data});
     upper_[slot] = hi;
   } else {
     (void)slot, (void)just_flipped;
