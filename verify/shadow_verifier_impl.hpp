@@ -153,6 +153,7 @@ struct ShadowVerifier<T>::State {
     pop_error.reset();
   }
   std::vector<AppliedT> pending;
+  bool deferred_last = false;  // the last state_check was moved for an applied event's exact time
   double seconds = 0;
   std::uint64_t since_oracle = 0;
 
@@ -905,6 +906,7 @@ struct ShadowVerifier<T>::State {
   // --- state checks every K events ---
   bool state_check() {
     const T tc = engine.check_time();
+    deferred_last = false;
     if (!(now_t < tc)) return false;  // events at the same time are pending: check later
     // Certified mode: an event applied at the lower end of its enclosure happens at its
     // exact time F; the state it left is the state from F on, so check after F.
@@ -912,6 +914,7 @@ struct ShadowVerifier<T>::State {
     for (AppliedT& x : pending)
       if (!(to_dyadic(x.hi) < tcd) && applied_exact(x).compare(to_rational(tcd)) >= 0) {
         ++rep.oracle_deferred;
+        deferred_last = true;
         return false;
       }
     pending.clear();
@@ -1088,7 +1091,7 @@ struct ShadowVerifier<T>::State {
       if (oracle_due && state_check()) oracle_due = false;
     }
     refresh_now();
-    if (!state_check() && !pending.empty()) {
+    if (!state_check() && deferred_last) {
       // The final check would come before the exact time of an event applied: counted.
       ++rep.oracle_unplaced;
       find("oracle", {}, "final state check not placed: halfway to the next event is before the exact time "

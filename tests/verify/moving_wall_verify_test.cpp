@@ -84,13 +84,14 @@ TEST(MovingWallVerify, SeedScenesAreCleanAndEveryMovingWallTimeIsChecked) {
 TEST(MovingWallVerify, PerturbedMovingWallTimeIsNamed) {
   const kinetic::EngineConfig c = seed_config("seed-vertical.json", false);
   std::uint64_t planted = 0;
-  double planted_at = 0;
+  double planted_at = 0, planted_error = 0;
   const VerifyReport r = verify(c, 400, [&](kinetic::Engine<double>& e, FaultPhase phase, std::uint64_t event) {
     if (planted || phase != FaultPhase::after_step || event < 50) return;
     const auto ev = earliest_moving_wall(e);
     if (!ev) return;
     planted = event;
     planted_at = e.now() + (ev->time - e.now()) * (1 + 1e-6);
+    planted_error = (planted_at - ev->time) / planted_at;  // relative to the absolute time
     ASSERT_TRUE(Insp::set_event_time(e, ev->slot, planted_at));
   });
   ASSERT_GT(planted, 0u) << "no moving-wall contact queued after event 50";
@@ -98,12 +99,13 @@ TEST(MovingWallVerify, PerturbedMovingWallTimeIsNamed) {
   for (const Finding& f : r.worst)
     if (f.event == planted && f.what.find("outside the certified enclosure") != std::string::npos) {
       named = true;
-      EXPECT_GT(f.value, 1e-8);
+      EXPECT_GT(f.value, 0.5 * planted_error);
       EXPECT_NE(f.command.find("--max-events " + std::to_string(planted)), std::string::npos);
     }
   EXPECT_TRUE(named) << "the perturbed moving-wall time (event " << planted << ", t = " << planted_at
                      << ") is not in worst";
-  EXPECT_GT(r.wall_times.max_rel_error_computed, 1e-8);
+  EXPECT_GT(r.wall_times.max_rel_error_computed, 0.5 * planted_error);
+  EXPECT_GT(planted_error, 1e-10);  // far above the clean runs' errors (<= 2e-12 on the seed scenes)
 }
 
 }  // namespace
