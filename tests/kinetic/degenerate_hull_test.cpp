@@ -135,10 +135,10 @@ TEST(DegenerateHull, Finding4FourthDiscCrossesACollinearTriple) {
   expect_clean_on(finding4(), 300, 1e9, {true, true, true, false});
 }
 
-// Open (docs/fuzzing.md finding 5): certified mode passes the crossing but, at t = 11.8, a
-// collision that moves disc 0 off the chain's line leaves the flat hull vertex 1 reflex
-// until a later event.
-TEST(DegenerateHull, DISABLED_Finding4InCertifiedMode) {
+// Finding 5 (a): certified mode passes the crossing but, at t = 11.8, a collision that
+// moves disc 0 off the chain's line left the flat hull vertex 1 reflex until a later event
+// (fixed with 5 (d): the hull turns at the impacted discs are tested after an impact).
+TEST(DegenerateHull, Finding4InCertifiedMode) {
   expect_clean_on(finding4(), 300, 1e9, {false, true, false, true});
 }
 
@@ -189,6 +189,36 @@ TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideAtTheSameInstant) {
 // 300 events are spent at one instant.
 TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromTheSameSideInFloatingTypes) {
   expect_clean_on(same_side(), 300, 20, {true, false, false, false});
+}
+
+// Finding 5 (d) (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1, 2 on one
+// line with the same velocity under gravity (the line falls; their orientation stays
+// identically zero), discs 3 and 4 near them.
+EngineConfig finding5d() {
+  EngineConfig c;
+  c.width = c.height = 0x1.b06d990f49006p-4;
+  c.gy = -0x1p-7;
+  c.discs = {{0x1.1dcp-4, 0x1.1dcp-4, 0x1.6ep-8, 1, -0x1p-13, -0x1p-13},
+             {0x1.4b7fffffa48p-4, 0x1.4b7fffffa48p-4, 0x1.c97e92p-8, 2, -0x1p-13, -0x1p-13},
+             {0x1.84afd23f32206p-4, 0x1.84afd23f32206p-4, 0x1.1dee3680b7p-7, 3, -0x1p-13, -0x1p-13},
+             {0x1.ffee256849p-5, 0x1.ff0801fb66p-5, 0x1.743186p-9, 3, 0x1.cp-11, 0x0p+0},
+             {0x1.d95a274f3301bp-5, 0x1.d2ea0bf7cec15p-5, 0x1.452136df46p-9, 1, 0x1.cp-11, 0x0p+0}};
+  return c;
+}
+TEST(DegenerateHull, Finding5dImpactMovesAChainDiscOffItsLine) {
+  // Before the fix, double and mpfr-256 alike: a disc-disc impact at t = 2.72253 moves
+  // chain disc 0 off the line; the spoke certificate of the flat hull vertex 1 read a
+  // rounding-sized positive value at the impact and failed about 1e-14 later (mpfr-256:
+  // much closer, still after the exact failure), the hull reflex at 1 in between.
+  // long double takes no rebuild here (its rounding avoids the degenerate path); it must
+  // stay clean all the same.
+  const Outcome<long double> ld = run_checked<long double>(finding5d(), 300, 1e9);
+  EXPECT_EQ(ld.error, "");
+  EXPECT_EQ(ld.violations, 0u) << "long double, first " << ld.first;
+  EXPECT_GT(ld.checked, ld.events / 2);
+  expect_clean<double>(finding5d(), 300, 1e9, true);
+  expect_clean<number::Float128>(finding5d(), 300, 1e9, true);
+  expect_clean_on(finding5d(), 300, 1e9, {false, true, true, true});
 }
 
 }  // namespace

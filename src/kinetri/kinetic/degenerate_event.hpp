@@ -200,12 +200,32 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
   // second wall of a corner undoing the first's transient velocity) may stay flat or turn
   // clockwise without any certificate failing: no edge certificate reads a face's own
   // orientation. Decided as for flips, filter first.
+  // The same for the hull turns that read i or j (finding 5): a disc of a permanently
+  // collinear hull chain moved off the chain's line leaves the flat hull vertex's spoke
+  // certificate exactly 0 at the impact and negative just after, but T's certificate,
+  // from positions rounded at now, may read a tiny positive value and fail a few ulps
+  // later. Spoke x -> inf with apices a (of x -> inf) and b: the turn (b, x, a).
+  const auto for_each_turn = [&](std::uint32_t v, auto&& f) {
+    tds_.for_each_outgoing(v, [&](HalfEdge h) {
+      if (tds_.target(h) != kInfinite) return;
+      const VertexId a = tds_.apex(h), b = tds_.apex(tds_.twin(h));
+      f(b, v, a);  // v's own turn, then its hull neighbours' turns, which read v
+      for (const VertexId x : {a, b})
+        tds_.for_each_outgoing(x, [&](HalfEdge k) {
+          if (tds_.target(k) == kInfinite) f(tds_.apex(tds_.twin(k)), x, tds_.apex(k));
+        });
+    });
+  };
   bool suspect = false;
   const auto scan = [&](std::uint32_t v) {
     tds_.for_each_outgoing(v, [&](HalfEdge h) {
       const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
       if (!suspect && q != kInfinite && r != kInfinite && !face_proven_ccw(p, q, r)) suspect = true;
     });
+    if (!suspect)
+      for_each_turn(v, [&](VertexId p, VertexId x, VertexId q) {
+        if (!suspect && !face_proven_ccw(p, x, q)) suspect = true;
+      });
   };
   scan(i);
   if (j != i) scan(j);
@@ -220,6 +240,11 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
       const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
       if (!flat && q != kInfinite && r != kInfinite && geometry.orient(p, q, r) != Sign::positive) flat = true;
     });
+    // A hull turn may be flat for ever (the chain's middle vertex); reflex is the failure.
+    if (!flat)
+      for_each_turn(v, [&](VertexId p, VertexId x, VertexId q) {
+        if (!flat && geometry.orient(p, x, q) == Sign::negative) flat = true;
+      });
   };
   exact_scan(i);
   if (j != i) exact_scan(j);
