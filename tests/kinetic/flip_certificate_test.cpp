@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -65,6 +66,50 @@ TYPED_TEST(FlipCertificate, IsMinusPowerPolynomialBitForBit) {
   }
   // The degenerate cases above must have been met (else they test nothing).
   EXPECT_GT(zero_coefficients, trials / 10);
+}
+
+// The raw coefficients (certified mode's filter negates all five, zeros above the degree
+// included) of flip_coefficients against the scalar power_coefficients: for double on an
+// AVX2 CPU flip_coefficients runs the vector-lane path, which must agree bit for bit.
+TYPED_TEST(FlipCertificate, CoefficientsAreTheScalarExpansionBitForBit) {
+  using T = TypeParam;
+  using Tr = number::NumberTraits<T>;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-30, 30), pick(0, 7);
+  const int trials = std::is_same_v<T, number::Mpfr> ? 20000 : 300000;
+  int zeros = 0, negative_zeros = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    MovingDisc<T> d[4];
+    for (auto& m : d) {
+      const double scale = std::ldexp(1.0, expo(rng));
+      m = {{Tr::from_double(unit(rng) * scale), Tr::from_double(unit(rng) * scale)},
+           {Tr::from_double(unit(rng) * scale), Tr::from_double(unit(rng))},
+           Tr::from_double(std::fabs(unit(rng)) * scale)};
+      if (pick(rng) == 0) m.v = {T(0), T(0)};
+      if (pick(rng) == 0) m.p = {T(0), T(0)};
+      if (pick(rng) == 0) m.v.y = -m.v.y;
+    }
+    if (pick(rng) == 0) d[2] = d[3];
+    if (pick(rng) == 0) d[0].v = d[3].v;
+    if (pick(rng) == 0) d[1].p.y = d[3].p.y;
+    T got[5], want[5];
+    flip_coefficients(d[0], d[1], d[2], d[3], got);
+    polynomial::power_coefficients(d[0], d[1], d[2], d[3], [](const MovingDisc<T>& m) { return disc_view(m); },
+                                   want);
+    for (int k = 0; k < 5; ++k) {
+      ASSERT_TRUE(same_bits(got[k], want[k])) << "trial " << trial << ", coefficient " << k << ": "
+                                              << Tr::to_double(got[k]) << " vs " << Tr::to_double(want[k]);
+      zeros += number::sign_of(want[k]) == Sign::zero;
+      negative_zeros += number::sign_of(want[k]) == Sign::zero && std::signbit(Tr::to_double(want[k]));
+    }
+  }
+  EXPECT_GT(zeros, trials / 10);
+  EXPECT_GT(negative_zeros, 0);  // the sign of a zero is compared, so it must occur
+#ifdef KINETRI_POWER_AVX2
+  if (std::is_same_v<T, double>)
+    std::printf("flip_coefficients<double> ran the %s path\n", detail::have_avx2() ? "AVX2" : "scalar");
+#endif
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "kinetri/kinetic/motion.hpp"
 #include "kinetri/polynomial/certificates.hpp"
@@ -25,38 +26,92 @@ polynomial::Polynomial<T> power_certificate(const MovingDisc<T>& p, const Moving
   return polynomial::power_polynomial(as_moving(p), as_moving(q), as_moving(r), as_moving(s));
 }
 
+template <class T>
+polynomial::DiscView<T> disc_view(const MovingDisc<T>& m) {
+  return {m.p.x, m.p.y, m.v.x, m.v.y, m.r};
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define KINETRI_POWER_AVX2 1
+namespace detail {
+/// Whether this CPU runs AVX2 (asked once).
+inline bool have_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+/// power_coefficients for double on AVX2: the three terms of the determinant side by side
+/// in the lanes of one 256-bit vector (lane l: term l, rows permuted), then summed in
+/// power_coefficients' order. Every lane runs power_coefficients' operations in its order,
+/// each one IEEE-rounded like the scalar code (no fused multiply-add: the target is avx2
+/// alone, and GCC contracts only with fma), so the result is the same bit for bit, signs of
+/// zeros included (tests/kinetic/flip_certificate_test.cpp). About 110 instructions against
+/// 280 scalar (the engine computes about 15 of these an event); an earlier attempt with
+/// two-lane SSE2 vectors was slower than scalar (lane shuffles, benchmarks.md).
+typedef double PowerV4 __attribute__((vector_size(32)));
+typedef long long PowerI4 __attribute__((vector_size(32)));
+__attribute__((target("avx2"), noinline)) inline void power_coefficients_avx2(const MovingDisc<double>& p,
+                                                                             const MovingDisc<double>& q,
+                                                                             const MovingDisc<double>& r,
+                                                                             const MovingDisc<double>& s,
+                                                                             double d[5]) {
+  using V = PowerV4;
+  using I = PowerI4;
+  // Lanes 0-2: the rows of p, q, r relative to s (lane 3 is unused).
+  const V px = {p.p.x, q.p.x, r.p.x, 0}, py = {p.p.y, q.p.y, r.p.y, 0};
+  const V vx = {p.v.x, q.v.x, r.v.x, 0}, vy = {p.v.y, q.v.y, r.v.y, 0};
+  const V rr = {p.r, q.r, r.r, 0};
+  const V x = px - s.p.x, u = vx - s.v.x, y = py - s.p.y, v = vy - s.v.y;
+  const V z0 = x * x + y * y - (rr - s.r) * (rr + s.r);
+  const V z1 = 2.0 * (x * u + y * v);
+  const V z2 = u * u + v * v;
+  // Terms (i, j, k) = (a, b, c), (b, a, c), (c, a, b): i is the row itself, j and k permuted.
+  const I jm = {1, 0, 0, 3}, km = {2, 2, 1, 3};
+  const V jy = __builtin_shuffle(y, jm), jv = __builtin_shuffle(v, jm), jz0 = __builtin_shuffle(z0, jm),
+          jz1 = __builtin_shuffle(z1, jm), jz2 = __builtin_shuffle(z2, jm);
+  const V ky = __builtin_shuffle(y, km), kv = __builtin_shuffle(v, km), kz0 = __builtin_shuffle(z0, km),
+          kz1 = __builtin_shuffle(z1, km), kz2 = __builtin_shuffle(z2, km);
+  const V m0 = jy * kz0 - ky * jz0;
+  const V m1 = jy * kz1 + jv * kz0 - ky * jz1 - kv * jz0;
+  const V m2 = jy * kz2 + jv * kz1 - ky * jz2 - kv * jz1;
+  const V m3 = jv * kz2 - kv * jz2;
+  const V t0 = x * m0, t1 = x * m1 + u * m0, t2 = x * m2 + u * m1, t3 = x * m3 + u * m2, t4 = u * m3;
+  // Transpose (t0 t1 t2 t3) so that vector l holds term l of coefficients 0-3.
+  const V a01 = __builtin_shuffle(t0, t1, I{0, 4, 2, 6}), b01 = __builtin_shuffle(t0, t1, I{1, 5, 3, 7});
+  const V a23 = __builtin_shuffle(t2, t3, I{0, 4, 2, 6}), b23 = __builtin_shuffle(t2, t3, I{1, 5, 3, 7});
+  const V l0 = __builtin_shuffle(a01, a23, I{0, 1, 4, 5}), l1 = __builtin_shuffle(b01, b23, I{0, 1, 4, 5});
+  const V l2 = __builtin_shuffle(a01, a23, I{2, 3, 6, 7});
+  const V zero = {0, 0, 0, 0};
+  const V sum = ((zero + l0) - l1) + l2;  // d = 0, then + term a, - term b, + term c
+  __builtin_memcpy(d, &sum, sizeof sum);
+  d[4] = ((0.0 + t4[0]) - t4[1]) + t4[2];
+}
+}  // namespace detail
+#endif
+
+/// polynomial::power_coefficients of the engine's discs (the determinant, not yet negated);
+/// for double on an AVX2 CPU the same operations in vector lanes.
+template <class T>
+void flip_coefficients(const MovingDisc<T>& p, const MovingDisc<T>& q, const MovingDisc<T>& r,
+                       const MovingDisc<T>& s, T d[5]) {
+#ifdef KINETRI_POWER_AVX2
+  if constexpr (std::is_same_v<T, double>) {
+    if (detail::have_avx2()) return detail::power_coefficients_avx2(p, q, r, s, d);
+  }
+#endif
+  polynomial::power_coefficients(p, q, r, s, [](const MovingDisc<T>& m) { return disc_view(m); }, d);
+}
+
 /// -power_certificate(p, q, r, s), the flip certificate of an interior edge (valid while
-/// positive), bit for bit: the same operations as polynomial::power_polynomial in the same
-/// order, read straight from the engine's discs. The engine computes about 15 of these an
-/// event, and converting the four discs to polynomial::MovingDisc copies (and the call)
-/// cost an eighth of the arithmetic (tests/kinetic/flip_certificate_test.cpp compares the
-/// two bit for bit for every T).
+/// positive), bit for bit, read straight from the engine's discs: the engine computes about
+/// 15 of these an event, and converting the four discs to polynomial::MovingDisc copies (and
+/// the call) cost an eighth of the arithmetic (tests/kinetic/flip_certificate_test.cpp
+/// compares the two bit for bit for every T).
 template <class T>
 polynomial::Polynomial<T> flip_certificate(const MovingDisc<T>& p, const MovingDisc<T>& q, const MovingDisc<T>& r,
                                            const MovingDisc<T>& s) {
-  struct Row {
-    T x, u, y, v, z0, z1, z2;
-  };
-  const auto row = [&s](const MovingDisc<T>& d) {
-    Row o{d.p.x - s.p.x, d.v.x - s.v.x, d.p.y - s.p.y, d.v.y - s.v.y, T(0), T(0), T(0)};
-    o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
-    o.z1 = T(2) * (o.x * o.u + o.y * o.v);
-    o.z2 = o.u * o.u + o.v * o.v;
-    return o;
-  };
-  const Row a = row(p), b = row(q), c = row(r);
-  T d[5] = {T(0), T(0), T(0), T(0), T(0)};
-  const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
-    const T m0 = j.y * k.z0 - k.y * j.z0;
-    const T m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
-    const T m2 = j.y * k.z2 + j.v * k.z1 - k.y * j.z2 - k.v * j.z1;
-    const T m3 = j.v * k.z2 - k.v * j.z2;
-    const T t[5] = {i.x * m0, i.x * m1 + i.u * m0, i.x * m2 + i.u * m1, i.x * m3 + i.u * m2, i.u * m3};
-    for (int n = 0; n < 5; ++n) d[n] = negate ? T(d[n] - t[n]) : T(d[n] + t[n]);
-  };
-  term(a, b, c, false);
-  term(b, a, c, true);
-  term(c, a, b, false);
+  T d[5];
+  flip_coefficients(p, q, r, s, d);
   return -polynomial::Polynomial<T>{d[0], d[1], d[2], d[3], d[4]};
 }
 
@@ -122,9 +177,10 @@ double no_root_before(const polynomial::Polynomial<T>& c) {
   return std::isfinite(bound) ? bound : 0;
 }
 
-/// Time from now until discs a and b touch while approaching.
+/// Time from now until discs a and b touch while approaching. Always inlined: the engine
+/// computes about 15 an event, and GCC kept it a call (a dozen operations).
 template <class T>
-std::optional<T> contact_time(const Vec2<T>& pa, const Vec2<T>& va, const T& ra, const Vec2<T>& pb,
+[[gnu::always_inline]] inline std::optional<T> contact_time(const Vec2<T>& pa, const Vec2<T>& va, const T& ra, const Vec2<T>& pb,
                               const Vec2<T>& vb, const T& rb) {
   return polynomial::collision_time(pa.x - pb.x, pa.y - pb.y, va.x - vb.x, va.y - vb.y, ra + rb);
 }

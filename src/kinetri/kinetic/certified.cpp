@@ -124,31 +124,10 @@ Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, cons
   Ball out;
   out.n = 4;
   {
-    // The operations of polynomial::power_polynomial in the same order (the rounding
-    // analysis is that of its longest path: 11 roundings), negated.
-    struct Row {
-      double x, u, y, v, z0, z1, z2;
-    };
-    const auto row = [&](const MovingDisc<double>& d) {
-      Row o{d.p.x - s.p.x, d.v.x - s.v.x, d.p.y - s.p.y, d.v.y - s.v.y, 0, 0, 0};
-      o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
-      o.z1 = 2 * (o.x * o.u + o.y * o.v);
-      o.z2 = o.u * o.u + o.v * o.v;
-      return o;
-    };
-    const Row a = row(cp.m), b = row(cq.m), c = row(cr.m);
-    double d[5] = {0, 0, 0, 0, 0};
-    const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
-      const double m0 = j.y * k.z0 - k.y * j.z0;
-      const double m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
-      const double m2 = j.y * k.z2 + j.v * k.z1 - k.y * j.z2 - k.v * j.z1;
-      const double m3 = j.v * k.z2 - k.v * j.z2;
-      const double t[5] = {i.x * m0, i.x * m1 + i.u * m0, i.x * m2 + i.u * m1, i.x * m3 + i.u * m2, i.u * m3};
-      for (int n = 0; n < 5; ++n) d[n] = negate ? d[n] - t[n] : d[n] + t[n];
-    };
-    term(a, b, c, false);
-    term(b, a, c, true);
-    term(c, a, b, false);
+    // The operations of polynomial::power_polynomial in the same order (flip_coefficients;
+    // the rounding analysis is that of its longest path: 11 roundings), negated.
+    double d[5];
+    flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
     for (int k = 0; k <= 4; ++k) out.c[k] = -d[k];
   }
   // Semi-static majorants over the three rows relative to s (a second pass: fewer live

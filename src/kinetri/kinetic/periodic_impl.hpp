@@ -113,7 +113,7 @@ void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint3
   const std::optional<T> t_contact =
       padded_seam ? std::nullopt : contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
   const polynomial::Polynomial<T> c =
-      -power_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tw), q[3]));
+      flip_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tw), q[3]));
   const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
   std::optional<T> t_cert;
   bool tentative = false;

@@ -27,27 +27,38 @@ Polynomial<T> relative_y(const MovingDisc<T>& a, const MovingDisc<T>& s) {
   return Polynomial<T>::linear(a.y - s.y, a.vy - s.vy);
 }
 
-/// power_determinant(p(t), q(t), r(t), s(t)) as a polynomial: det of the rows
-/// (x_i - x_s, y_i - y_s, |.|^2 - (r_i - r_s)(r_i + r_s)) for i = p, q, r. Positive iff s
-/// is strictly inside the power circle of counterclockwise p, q, r (the edge is illegal).
-/// Written out coefficient by coefficient (this is the engine's hot path); the constant
-/// term is computed with exactly the operations of the static power_determinant.
+/// A disc as the power test reads it: centre (x, y) + (vx, vy) t, radius r, by reference
+/// (callers hold their discs in different structs; see power_coefficients).
 template <class T>
-Polynomial<T> power_polynomial(const MovingDisc<T>& p, const MovingDisc<T>& q,
-                               const MovingDisc<T>& r, const MovingDisc<T>& s) {
+struct DiscView {
+  const T &x, &y, &vx, &vy, &r;
+};
+
+/// The coefficients d[0..4] (low to high) of power_determinant(p(t), q(t), r(t), s(t)): det
+/// of the rows (x_i - x_s, y_i - y_s, |.|^2 - (r_i - r_s)(r_i + r_s)) for i = p, q, r. `view`
+/// maps a disc of type D to its DiscView<T>. The one expansion of the power test in t:
+/// power_polynomial, the engine's flip certificates (kinetic/certificates.hpp) and certified
+/// mode's double filter (kinetic/certified.cpp) all call it, so they agree bit for bit (the
+/// engine's event sequence depends on every bit; certified mode's rounding analysis is that
+/// of these operations). The constant term has exactly the operations of the static
+/// power_determinant.
+template <class T, class D, class View>
+void power_coefficients(const D& p, const D& q, const D& r, const D& s, View view, T d[5]) {
   struct Row {
     T x, u, y, v, z0, z1, z2;  // X = x + u t, Y = y + v t, Z = z0 + z1 t + z2 t^2
   };
-  const auto row = [&s](const MovingDisc<T>& d) {
-    Row o{d.x - s.x, d.vx - s.vx, d.y - s.y, d.vy - s.vy, T(0), T(0), T(0)};
-    o.z0 = o.x * o.x + o.y * o.y - (d.r - s.r) * (d.r + s.r);
+  const DiscView<T> o_s = view(s);
+  const auto row = [&](const D& disc) {
+    const DiscView<T> e = view(disc);
+    Row o{e.x - o_s.x, e.vx - o_s.vx, e.y - o_s.y, e.vy - o_s.vy, T(0), T(0), T(0)};
+    o.z0 = o.x * o.x + o.y * o.y - (e.r - o_s.r) * (e.r + o_s.r);
     o.z1 = T(2) * (o.x * o.u + o.y * o.v);
     o.z2 = o.u * o.u + o.v * o.v;
     return o;
   };
   const Row a = row(p), b = row(q), c = row(r);
   // X_i * (Y_j Z_k - Y_k Z_j), a degree-4 polynomial, accumulated into d with sign.
-  T d[5] = {T(0), T(0), T(0), T(0), T(0)};
+  for (int n = 0; n < 5; ++n) d[n] = T(0);
   const auto term = [&d](const Row& i, const Row& j, const Row& k, bool negate) {
     const T m0 = j.y * k.z0 - k.y * j.z0;
     const T m1 = j.y * k.z1 + j.v * k.z0 - k.y * j.z1 - k.v * j.z0;
@@ -59,6 +70,15 @@ Polynomial<T> power_polynomial(const MovingDisc<T>& p, const MovingDisc<T>& q,
   term(a, b, c, false);
   term(b, a, c, true);
   term(c, a, b, false);
+}
+
+/// power_determinant(p(t), q(t), r(t), s(t)) as a polynomial (power_coefficients). Positive
+/// iff s is strictly inside the power circle of counterclockwise p, q, r (the edge is illegal).
+template <class T>
+Polynomial<T> power_polynomial(const MovingDisc<T>& p, const MovingDisc<T>& q,
+                               const MovingDisc<T>& r, const MovingDisc<T>& s) {
+  T d[5];
+  power_coefficients(p, q, r, s, [](const MovingDisc<T>& m) { return DiscView<T>{m.x, m.y, m.vx, m.vy, m.r}; }, d);
   return Polynomial<T>{d[0], d[1], d[2], d[3], d[4]};
 }
 
