@@ -79,9 +79,15 @@ inline std::string hex(double x) {
     }                                                                              \
   } while (0)
 
-/// The libFuzzer entry point, only in the fuzzer build.
+/// The libFuzzer entry points, only in the fuzzer build. Initialization moves GMP's
+/// allocations to a pool (fuzz/gmp_pool.hpp: under ASan they were most of an execution).
 #ifdef KINETRI_LIBFUZZER
+#include "fuzz/gmp_pool.hpp"
 #define KINETRI_FUZZ_ENTRY(body)                                                     \
+  extern "C" int LLVMFuzzerInitialize(int*, char***) {                               \
+    ::kinetri::fuzz::gmp_pool::install();                                            \
+    return 0;                                                                        \
+  }                                                                                  \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
     return body(data, size);                                                         \
   }
