@@ -17,7 +17,8 @@
 // arguments are not trusted. A block outside the arena (larger sizes, a full region, or a
 // number allocated by a static initializer before install()) goes to malloc/realloc/free.
 // Single-threaded, like libFuzzer's callback (-jobs, -workers and -fork run processes).
-// KINETRI_FUZZ_GMP_MALLOC=1 keeps GMP on malloc, e.g. to have ASan watch GMP's blocks.
+// KINETRI_FUZZ_GMP_MALLOC (set to any value) keeps GMP on malloc, e.g. to compare or to have
+// LeakSanitizer and the quarantine see GMP's blocks.
 #pragma once
 
 #include <gmp.h>
@@ -106,7 +107,7 @@ inline void* reallocate(void* q, std::size_t /*old_n: not trusted*/, std::size_t
   return r;
 }
 
-/// Routes GMP's allocations through the pool (idempotent; no-op with KINETRI_FUZZ_GMP_MALLOC=1).
+/// Routes GMP's allocations through the pool (idempotent; no-op when KINETRI_FUZZ_GMP_MALLOC is set).
 inline void install() {
   Pool& p = pool();
   if (p.base != nullptr || std::getenv("KINETRI_FUZZ_GMP_MALLOC")) return;
