@@ -266,6 +266,23 @@ int ExactTime::compare(const Rational& q) const {
   return 1;
 }
 
+int compare(const BoundedTime& a, const BoundedTime& b) {
+  if (a.exact && b.exact) return compare(*a.exact, *b.exact);
+  if (a.exact) {
+    if (!a.exact->finite()) return 1;
+    if (a.exact->compare(b.lo) < 0) return -1;
+    if (a.exact->compare(b.hi) > 0) return 1;
+    return b.lo == b.hi ? 0 : kUndecided;
+  }
+  if (b.exact) {
+    const int c = compare(b, a);
+    return c == kUndecided ? c : -c;
+  }
+  if (a.hi < b.lo) return -1;
+  if (b.hi < a.lo) return 1;
+  return a.lo == a.hi && b.lo == b.hi ? 0 : kUndecided;
+}
+
 double relative_error(const Dyadic& t, const ExactTime& x) {
   if (!x.finite()) return std::numeric_limits<double>::infinity();
   const auto [lo, hi] = x.approximate(400);
@@ -329,6 +346,52 @@ ExactTime odd_root_after(const polynomial::Polynomial<Rational>& p, const ExactR
     return ExactTime::algebraic(root);
   }
   return ExactTime::never();
+}
+
+/// The verdict's exact event (component x, time tx; x < 0: none fires) and the claim
+/// against it, from exact component times: time_of(i) is component i's (with the
+/// semantics of the caller: from now, or from an exact time after it).
+template <class TimeOf>
+void settle_claim(SlotVerdict& v, const std::vector<Component>& comps, const Claim& claim, int q, int x,
+                  const ExactTime& tx, TimeOf time_of) {
+  if (x >= 0) {
+    v.exists = true;
+    v.kind = comps[static_cast<std::size_t>(x)].kind;
+    v.data = comps[static_cast<std::size_t>(x)].data;
+    v.exact = tx;
+    const auto [blo, bhi] = tx.bounds();
+    v.lo = Dyadic(blo);
+    v.hi = Dyadic(bhi);
+  }
+  const Rational tq = to_rational(claim.t);
+  switch (claim.type) {
+    case Claim::Type::none:
+      if (x >= 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    case Claim::Type::recheck:
+      // (An exact event at or after B: the claim held, the cheap proof was too weak.)
+      if (x >= 0 && tx.compare(tq) < 0) v.missed_class = kind_class(v.kind);
+      break;
+    case Claim::Type::event: {
+      const int cls = kind_class(claim.kind);
+      if (q < 0) {
+        // The engine queued a kind this slot cannot have.
+        v.spurious_class = cls;
+        if (x >= 0) v.missed_class = kind_class(v.kind);
+        break;
+      }
+      const ExactTime own = time_of(static_cast<std::size_t>(q));
+      if (!own.finite()) {
+        v.disagreement_class = cls;
+      } else {
+        v.root_checked = true;
+        v.root_class = cls;
+        v.rel_error = relative_error(claim.t, own);
+      }
+      if (x >= 0 && x != q && tx.compare(tq) < 0) v.disagreement_class = kind_class(v.kind);
+      break;
+    }
+  }
 }
 }  // namespace
 
@@ -402,41 +465,8 @@ SlotVerdict check_slot_from(const std::vector<Component>& comps, const Dyadic& n
       continue;
     ++v.wrong_signs;
   }
-  if (x >= 0) {
-    v.exists = true;
-    v.kind = comps[static_cast<std::size_t>(x)].kind;
-    v.data = comps[static_cast<std::size_t>(x)].data;
-    v.exact = t[static_cast<std::size_t>(x)];
-    const auto [blo, bhi] = t[static_cast<std::size_t>(x)].bounds();
-    v.lo = Dyadic(blo);
-    v.hi = Dyadic(bhi);
-  }
-  switch (claim.type) {
-    case Claim::Type::none:
-      if (x >= 0) v.disagreement_class = kind_class(v.kind);
-      break;
-    case Claim::Type::recheck:
-      if (x >= 0 && t[static_cast<std::size_t>(x)].compare(tq) < 0) v.missed_class = kind_class(v.kind);
-      break;
-    case Claim::Type::event: {
-      const int cls = kind_class(claim.kind);
-      if (q < 0) {
-        v.spurious_class = cls;
-        if (x >= 0) v.missed_class = kind_class(v.kind);
-        break;
-      }
-      const ExactTime& own = t[static_cast<std::size_t>(q)];
-      if (!own.finite()) {
-        v.disagreement_class = cls;
-      } else {
-        v.root_checked = true;
-        v.root_class = cls;
-        v.rel_error = relative_error(claim.t, own);
-      }
-      if (x >= 0 && x != q && t[static_cast<std::size_t>(x)].compare(tq) < 0) v.disagreement_class = kind_class(v.kind);
-      break;
-    }
-  }
+  settle_claim(v, comps, claim, q, x, x >= 0 ? t[static_cast<std::size_t>(x)] : ExactTime::never(),
+               [&](std::size_t i) { return t[i]; });
   return v;
 }
 
@@ -614,46 +644,7 @@ SlotVerdict check_slot(const std::vector<Component>& comps, const Dyadic& now, c
   v.used_kernel = true;
   ExactTime tx;
   const int x = exact_event(comps, now, tx);
-  if (x >= 0) {
-    v.exists = true;
-    v.kind = comps[static_cast<std::size_t>(x)].kind;
-    v.data = comps[static_cast<std::size_t>(x)].data;
-    v.exact = tx;
-    const auto [blo, bhi] = tx.bounds();
-    v.lo = Dyadic(blo);
-    v.hi = Dyadic(bhi);
-  }
-  const Rational tq = to_rational(claim.t);
-  switch (claim.type) {
-    case Claim::Type::none:
-      if (x >= 0) v.disagreement_class = kind_class(v.kind);
-      break;
-    case Claim::Type::recheck:
-      if (x >= 0 && tx.compare(tq) < 0) v.missed_class = kind_class(v.kind);
-      if (x >= 0 && tx.compare(tq) >= 0) {
-        // The claim held after all (the cheap proof was too weak): keep the exact time.
-      }
-      break;
-    case Claim::Type::event: {
-      const int cls = kind_class(claim.kind);
-      if (q < 0) {
-        // The engine queued a kind this slot cannot have.
-        v.spurious_class = cls;
-        if (x >= 0) v.missed_class = kind_class(v.kind);
-        break;
-      }
-      const ExactTime own = exact_time(comps[static_cast<std::size_t>(q)], now);
-      if (!own.finite()) {
-        v.disagreement_class = cls;
-      } else {
-        v.root_checked = true;
-        v.root_class = cls;
-        v.rel_error = relative_error(claim.t, own);
-      }
-      if (x >= 0 && x != q && tx.compare(tq) < 0) v.disagreement_class = kind_class(v.kind);
-      break;
-    }
-  }
+  settle_claim(v, comps, claim, q, x, tx, [&](std::size_t i) { return exact_time(comps[i], now); });
   return v;
 }
 

@@ -74,6 +74,20 @@ class ExactTime {
   std::shared_ptr<ExactRoot> root_;
 };
 
+/// A time known exactly, or only enclosed in [lo, hi] (rationals, absolute; a moving-wall
+/// contact: not algebraic, enclosed by MPFI, verify/wall_roots_certified.hpp).
+struct BoundedTime {
+  std::optional<ExactTime> exact;
+  Rational lo, hi;
+  static BoundedTime of(const ExactTime& t) { return {t, Rational(0), Rational(0)}; }
+  static BoundedTime enclosed(const Rational& lo, const Rational& hi) { return {std::nullopt, lo, hi}; }
+};
+/// compare() of times the enclosures cannot order (they overlap): neither earlier nor tied.
+inline constexpr int kUndecided = 2;
+/// Sign of (a - b), exact where both are exact; with an enclosure, -1 or 1 when it lies
+/// wholly on one side, 0 for equal points, kUndecided otherwise.
+int compare(const BoundedTime& a, const BoundedTime& b);
+
 /// The exact reference time of a component, in absolute time, by the algebraic kernel.
 ExactTime exact_time(const Component& c, const Dyadic& now);
 
