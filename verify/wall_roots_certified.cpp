@@ -394,6 +394,37 @@ CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
   return Search(g, horizon, bits, max_pieces).run();
 }
 
+std::pair<Rational, Rational> certified_wall_offset(const Rational& amplitude, const Rational& omega,
+                                                   const Rational& phase, const Rational& t, unsigned bits) {
+  if (amplitude == 0 || omega == 0) return {Rational(0), Rational(0)};
+  PrecisionGuard guard(bits);
+  const Interval x = Interval(iv(omega) * iv(t)) + iv(phase);
+  const Interval off = iv(amplitude) * boost::multiprecision::sin(x);
+  return {rat(left(off)), rat(right(off))};
+}
+
+bool wall_band_clear(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon) {
+  const Rational zero(0);
+  const auto q = [&](const Rational& t) { return (g.c2 * t + g.c1) * t + g.c0; };
+  // The minimum of q over [0, horizon]: at an end, or at the vertex of a convex q.
+  Rational qmin = g.c0;
+  if (horizon) {
+    const Rational qh = q(*horizon);
+    if (qh < qmin) qmin = qh;
+  } else if (g.c2 < 0 || (g.c2 == 0 && g.c1 < 0)) {
+    return false;  // q falls for ever
+  }
+  if (g.c2 > 0) {
+    const Rational v = -g.c1 / (2 * g.c2);
+    if (v > zero && (!horizon || v < *horizon)) {
+      const Rational qv = q(v);
+      if (qv < qmin) qmin = qv;
+    }
+  }
+  if (!(qmin > 0)) return false;
+  return qmin * qmin > g.amplitude * g.amplitude * (g.sin_phase * g.sin_phase + g.cos_phase * g.cos_phase);
+}
+
 std::pair<Rational, Rational> certified_gap(const physics::WallGap<Rational>& g, const Rational& t,
                                             unsigned bits, int order) {
   validate(g);

@@ -48,6 +48,20 @@ std::pair<number::Rational, number::Rational> certified_gap(const physics::WallG
                                                             const number::Rational& t, unsigned bits,
                                                             int order = 0);
 
+/// An enclosure [lo, hi] of a wall's displacement A sin(omega t + phi) at the exact time t
+/// (MPFI at `bits`; the inputs are rationals, so need not be representable). omega = 0 or
+/// A = 0 is no motion (0), the engine's rule (Engine::wall_offset).
+std::pair<number::Rational, number::Rational> certified_wall_offset(const number::Rational& amplitude,
+                                                                    const number::Rational& omega,
+                                                                    const number::Rational& phase,
+                                                                    const number::Rational& t, unsigned bits);
+
+/// No contact on [0, horizon] (nullopt: ever), proved exactly by the band argument: the
+/// quadratic part stays above the wall's reach, q(t) > A sqrt(s^2 + c^2) >= A |S(t)|, at
+/// its minimum over the range (q > 0 and q^2 > A^2 (s^2 + c^2), rationals). Cheap (no sin);
+/// false when it cannot be proved that way (the certified search decides then).
+bool wall_band_clear(const physics::WallGap<number::Rational>& g, const std::optional<number::Rational>& horizon);
+
 /// The gap tolerance the floating search is held to (docs/walls.md, "Tolerance"): 64 u
 /// (|c0| + |c1| h + |c2| h^2 + A (|s| + |c|) (omega h + 8)) for times up to h, at least
 /// twice every error bound the search uses (<= 14 u times the same sum), u = T's unit
