@@ -6,6 +6,7 @@
 
 #include "kinetri/kinetic/exact_geometry.hpp"
 #include "verify/cgal_oracle.hpp"
+#include "verify/wall_roots_certified.hpp"
 
 namespace kinetri::verify {
 
@@ -75,6 +76,46 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> exact_overlaps(const std::v
     if (static_wall[1] && d[i].x + d[i].r > w) out.emplace_back(i, kWall + 1);
     if (static_wall[2] && d[i].y - d[i].r < 0) out.emplace_back(i, kWall + 2);
     if (static_wall[3] && d[i].y + d[i].r > h) out.emplace_back(i, kWall + 3);
+  }
+  return out;
+}
+
+number::Rational moving_wall_overlap_tolerance(const MovingWallMotion& w, const number::Rational& size,
+                                               const number::Rational& t, const number::Rational& u) {
+  using R = number::Rational;
+  const R theta = boost::multiprecision::abs(R(w.omega * t + w.phase));
+  return 64 * u * (4 * size + w.amplitude * (16 + 2 * theta));
+}
+
+MovingWallOverlaps moving_wall_overlaps(const std::vector<RationalDisc>& d, const number::Rational& t,
+                                        const number::Rational& width, const number::Rational& height,
+                                        const MovingWallMotion walls[4], const number::Rational& u,
+                                        unsigned bits) {
+  using R = number::Rational;
+  MovingWallOverlaps out;
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const MovingWallMotion& w = walls[k];
+    if (!w.moving) continue;
+    // One enclosure of the wall's displacement for every disc; +displacement closes the
+    // left and bottom gaps and opens the right and top ones.
+    const auto [off_lo, off_hi] = certified_wall_offset(w.amplitude, w.omega, w.phase, t, bits);
+    const R tol = moving_wall_overlap_tolerance(w, k < 2 ? width : height, t, u);
+    const R reach = boost::multiprecision::abs(w.amplitude) + tol;
+    for (std::uint32_t i = 0; i < d.size(); ++i) {
+      const R c0 = k == 0 ? R(d[i].x - d[i].r)
+                   : k == 1 ? R(width - d[i].r - d[i].x)
+                   : k == 2 ? R(d[i].y - d[i].r)
+                            : R(height - d[i].r - d[i].y);
+      ++out.checked;
+      if (c0 > reach) continue;  // beyond the wall's reach (|displacement| <= A): exactly clear
+      const R lo = k % 2 == 0 ? R(c0 - off_hi) : R(c0 + off_lo);
+      const R hi = k % 2 == 0 ? R(c0 - off_lo) : R(c0 + off_hi);
+      if (hi < 0) out.max_depth = std::max(out.max_depth, R(-hi).convert_to<double>());
+      if (hi < -tol)
+        out.overlaps.emplace_back(i, kWall + k);
+      else if (!(lo > -tol))
+        out.undecided.emplace_back(i, kWall + k);
+    }
   }
   return out;
 }

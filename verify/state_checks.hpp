@@ -34,4 +34,37 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> exact_overlaps(const std::v
                                                                     double width, double height,
                                                                     const bool static_wall[4]);
 
+/// A wall moving along its normal as A sin(omega t + phi) (the engine's T values, exact).
+struct MovingWallMotion {
+  bool moving = false;
+  number::Rational amplitude, omega, phase;
+};
+
+/// Discs past the moving walls at the exact time t: the gap of disc i to wall k (left,
+/// right, bottom, top) is c0 - A sin(omega t + phi) for the left and bottom walls and
+/// c0 + A sin(...) for the right and top ones (c0: the gap to the wall's rest line, exact),
+/// the displacement enclosed by MPFI at `bits` (certified_wall_offset). A disc is past the
+/// wall when the whole enclosure of its gap lies below -tolerance(k), not past it when the
+/// whole enclosure lies above, undecided otherwise (never counted either way).
+struct MovingWallOverlaps {
+  std::uint64_t checked = 0;                                    // disc-wall gaps decided
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> overlaps;  // (i, kWall + k)
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> undecided;
+  double max_depth = 0;  // the largest certified depth inside a moving wall (m), tolerated or not
+};
+
+/// The tolerance of the overlap check (docs/verifier.md, "Moving walls"): 64 u (4 D + A (16
+/// + 2 |omega t + phi|)), D the box's size along the wall's normal, u T's unit roundoff. It
+/// covers the double contact search's promise (a contact where the exact gap is within
+/// tau = 64 u (|c0| + |c1| h + |c2| h^2 + A (|s| + |c|)(omega h + 8)) of 0, docs/walls.md;
+/// the quadratic's terms over a flight inside the box are below 4 D) and the engine's
+/// rounding of the phase omega t + phi (A u |omega t + phi| in the wall's position).
+number::Rational moving_wall_overlap_tolerance(const MovingWallMotion& w, const number::Rational& size,
+                                               const number::Rational& t, const number::Rational& u);
+
+MovingWallOverlaps moving_wall_overlaps(const std::vector<RationalDisc>& discs, const number::Rational& t,
+                                        const number::Rational& width, const number::Rational& height,
+                                        const MovingWallMotion walls[4], const number::Rational& u,
+                                        unsigned bits);
+
 }  // namespace kinetri::verify
