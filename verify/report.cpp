@@ -57,6 +57,16 @@ nlohmann::json VerifyReport::to_json() const {
   j["wall_times"] = roots(wall_times);
   j["wall_times"]["moving_unchecked"] = wall_moving_unchecked;
   if (!wall_note.empty()) j["wall_times"]["note"] = wall_note;
+  j["moving_walls"] = {{"overlap_checks", moving_walls.overlap_checks},
+                       {"overlaps", moving_walls.overlaps},
+                       {"overlaps_undecided", moving_walls.overlaps_undecided},
+                       {"max_depth", moving_walls.max_depth},
+                       {"claims_checked", moving_walls.claims_checked},
+                       {"claims_undecided", moving_walls.claims_undecided},
+                       {"order_compared", moving_walls.order_compared},
+                       {"order_undecided", moving_walls.order_undecided},
+                       {"order_unchecked", moving_walls.order_unchecked},
+                       {"seconds", moving_walls.seconds}};
   j["order_inversions"] = order_inversions;
   j["exact_ties"] = exact_ties;
   j["unscheduled"] = unscheduled;

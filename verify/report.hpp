@@ -49,6 +49,26 @@ struct VerifyReport {
   RootStats flip_roots, collision_times, wall_times;
   std::uint64_t wall_moving_unchecked = 0;  // moving-wall contacts not checked (see note)
   std::string wall_note;
+  /// Moving walls (docs/verifier.md, "Moving walls"): what the certified enclosures decided
+  /// beyond the contact times, and what they could not decide (counted, never passed).
+  struct {
+    // Whole-state checks: disc-wall gaps decided, discs certainly past a moving wall by more
+    // than the tolerance (also counted in `overlaps`), gaps whose enclosure straddles the
+    // tolerance, and the largest certified depth inside a moving wall (tolerated or not).
+    std::uint64_t overlap_checks = 0, overlaps = 0, overlaps_undecided = 0;
+    double max_depth = 0;
+    // Claims: wall slots whose moving walls were checked against what the queue holds (no
+    // moving-wall contact before the queued event or recheck, none ever when it holds
+    // nothing), and those no certified search could decide (a graze, the piece budget).
+    std::uint64_t claims_checked = 0, claims_undecided = 0;
+    // Order at each popped event: comparisons that involved a moving-wall enclosure (the
+    // popped event's or another candidate's), those the enclosures could not separate
+    // (neither an inversion nor fine), and moving-wall pops without an enclosure of their
+    // own time (their order is not checked).
+    std::uint64_t order_compared = 0, order_undecided = 0, order_unchecked = 0;
+    // Time spent in the claim and overlap checks above (the new certified searches), s.
+    double seconds = 0;
+  } moving_walls;
   std::uint64_t order_inversions = 0;  // exact events the engine let pass (processed a later one first)
   std::uint64_t exact_ties = 0;        // events exactly simultaneous with the popped one
   std::uint64_t unscheduled = 0;       // certificates whose discs changed, not rescheduled
