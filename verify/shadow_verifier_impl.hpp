@@ -64,6 +64,9 @@ struct Detail {
   // Certified mode: the exact time the semantics start from when it is not input.now
   // (the exact time of the event that rescheduled the slot).
   std::optional<ExactTime> from;
+  // Moving walls (absolute times, MPFI enclosures): the queued moving wall's first contact,
+  // and the slot's event when it is a moving-wall contact (not algebraic: only enclosed).
+  std::optional<std::pair<Rational, Rational>> own, enclosure;
 };
 
 /// An event just applied whose exact time may lie after the clock (certified mode: the
@@ -86,6 +89,7 @@ template <class T>
 struct Shadow {
   bool live = false, exists = false, bounded_below = false, passed = false, unverified = false;
   bool in_order = false, has_error = false;
+  bool undecided = false;  // an order comparison with it was undecided (counted once)
   EventKind kind = EventKind::flip;
   std::uint32_t data = 0;
   double lo = 0, hi = 0;
@@ -123,6 +127,7 @@ struct ShadowVerifier<T>::State {
   Dyadic now_d;
   Dyadic gx_half, gy_half;
   bool static_wall[4] = {true, true, true, true};
+  MovingWallMotion motion[4];
   Dyadic e0, d0, w0;              // the exact ledger at the start
   std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
   std::uint64_t last_hooked = 0;
@@ -170,13 +175,19 @@ struct ShadowVerifier<T>::State {
     gx_half = to_dyadic(Insp::gravity(e).x) * Dyadic(0.5);
     gy_half = to_dyadic(Insp::gravity(e).y) * Dyadic(0.5);
     for (std::uint32_t k = 0; k < 4; ++k)
+    {
       static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
+      motion[k] = {!static_wall[k], to_rational(to_dyadic(Insp::wall_amplitude(e, k))),
+                   to_rational(to_dyadic(Insp::wall_omega(e, k))), to_rational(to_dyadic(Insp::wall_phase(e, k)))};
+    }
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
       rep.wall_note =
           "moving walls: each contact time is checked against an MPFI enclosure of the first contact "
           "(verify/wall_roots_certified) for the exact disc state, with the wall's phase sine and cosine "
           "at the clock as the engine computed them; moving_unchecked counts those the enclosure could "
-          "not decide; the order of moving-wall events and overlaps with moving walls are not checked";
+          "not decide; the order of moving-wall events, the queue's claims on moving walls and overlaps "
+          "with moving walls are checked against the same enclosures (moving_walls: what they could not "
+          "decide is counted there)";
     rep.discs = n;
     rep.number = e.certified() ? "certified" : Traits::name();
     refresh_now();
@@ -241,6 +252,7 @@ struct ShadowVerifier<T>::State {
   }
 
   // --- slots ---
+  bool has_moving_wall() const { return !(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]); }
   bool edge_slot_live(std::uint32_t s) const {
     const triangulation::Tds& tds = engine.tds();
     return triangulation::face_of(s) < tds.face_capacity() && tds.face_alive(triangulation::face_of(s)) &&
@@ -282,13 +294,10 @@ struct ShadowVerifier<T>::State {
     return out;
   }
 
-  /// A moving wall's first contact for the exact state of disc i at now, enclosed by MPFI
-  /// (verify/wall_roots_certified; the wall's phase sine and cosine at now are the ones
-  /// the engine computes in T, an input like the disc's doubles), against the queued
-  /// time tq: the relative error bound max |tq - t| / |tq| over the enclosure, or nullopt
-  /// when no enclosure could be made (a graze the precision cannot resolve, the piece
-  /// budget). A queued time outside the enclosure is listed in `worst`.
-  std::optional<double> check_moving_wall(VertexId i, std::uint32_t k, const T& tq) {
+  /// The gap of disc i (exact state at now) to moving wall k as a function of the time
+  /// since now (docs/walls.md); the wall's phase sine and cosine at now are the ones the
+  /// engine computes in T, an input like the disc's doubles.
+  physics::WallGap<number::Rational> moving_gap(VertexId i, std::uint32_t k) {
     using number::Rational;
     const ExactDisc& d = disc(i);
     const Rational x = to_rational(d.x), y = to_rational(d.y), vx = to_rational(d.vx), vy = to_rational(d.vy);
@@ -301,13 +310,25 @@ struct ShadowVerifier<T>::State {
     const T theta = Insp::wall_omega(engine, k) * now_t + Insp::wall_phase(engine, k);
     const T toward = k % 2 == 0 ? T(1) : T(-1);
     const T sn = toward * T(sin(theta)), cs = toward * T(cos(theta));
-    const physics::WallGap<Rational> g{c[k][0],
-                                       c[k][1],
-                                       c[k][2],
-                                       to_rational(to_dyadic(Insp::wall_amplitude(engine, k))),
-                                       to_rational(to_dyadic(Insp::wall_omega(engine, k))),
-                                       to_rational(to_dyadic(sn)),
-                                       to_rational(to_dyadic(cs))};
+    return {c[k][0],
+            c[k][1],
+            c[k][2],
+            to_rational(to_dyadic(Insp::wall_amplitude(engine, k))),
+            to_rational(to_dyadic(Insp::wall_omega(engine, k))),
+            to_rational(to_dyadic(sn)),
+            to_rational(to_dyadic(cs))};
+  }
+
+  /// A moving wall's first contact for the exact state of disc i at now, enclosed by MPFI
+  /// (verify/wall_roots_certified), against the queued time tq: the relative error bound
+  /// max |tq - t| / |tq| over the enclosure, or nullopt when no enclosure could be made (a
+  /// graze the precision cannot resolve, the piece budget). A queued time outside the
+  /// enclosure is listed in `worst`. `own`: the enclosure (absolute) when there is one.
+  std::optional<double> check_moving_wall(VertexId i, std::uint32_t k, const T& tq,
+                                          std::optional<std::pair<number::Rational, number::Rational>>& own) {
+    using number::Rational;
+    own.reset();
+    const physics::WallGap<Rational> g = moving_gap(i, k);
     const Rational tq_abs = to_rational(to_dyadic(tq)), now_q = to_rational(now_d);
     const Rational rel = tq_abs - now_q;
     // Search a little past the queued time: a later contact is then an error of at least
@@ -323,6 +344,7 @@ struct ShadowVerifier<T>::State {
       if (cw.hi < rel + margin) return std::nullopt;  // the piece budget ran out first
       err = outside = Rational(margin / scale).template convert_to<double>();
     } else {
+      own = std::make_pair(Rational(now_q + cw.lo), Rational(now_q + cw.hi));
       const Rational e1 = boost::multiprecision::abs(rel - cw.lo), e2 = boost::multiprecision::abs(rel - cw.hi);
       err = Rational((e1 > e2 ? e1 : e2) / scale).template convert_to<double>();
       if (rel < cw.lo) outside = Rational((cw.lo - rel) / scale).template convert_to<double>();
@@ -348,6 +370,67 @@ struct ShadowVerifier<T>::State {
                               : "moving-wall contact time outside the certified enclosure (relative distance)",
            outside, false);
     return err;
+  }
+
+  /// The queue's claim on disc i's wall slot against its moving walls other than `queued`
+  /// (the queued moving wall, checked by check_moving_wall; -1: none): no certified contact
+  /// before the claimed time (the event's, or the recheck's B), none ever when the slot
+  /// holds nothing. Each wall is first cleared by the exact band argument (no sin), then by
+  /// the certified search up to that time. A contact certainly before a recheck's B is
+  /// missed (a violation); before a queued event, or when nothing is queued, a
+  /// disagreement. Returns the earliest certified contact (absolute) that may come before
+  /// the claim, with its wall, for the shadow schedule; what no search could decide is
+  /// counted in moving_walls.claims_undecided.
+  std::optional<std::pair<number::Rational, number::Rational>> check_moving_claims(VertexId i, const Claim& claim,
+                                                                                 int queued,
+                                                                                 std::uint32_t& wall) {
+    using number::Rational;
+    const auto t0 = std::chrono::steady_clock::now();
+    ++rep.moving_walls.claims_checked;
+    const Rational now_q = to_rational(now_d);
+    std::optional<Rational> horizon;
+    if (claim.type != Claim::Type::none) horizon = Rational(to_rational(claim.t) - now_q);
+    std::optional<std::pair<Rational, Rational>> best;
+    bool undecided = false;
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      if (static_wall[k] || static_cast<int>(k) == queued) continue;
+      const physics::WallGap<Rational> g = moving_gap(i, k);
+      if (wall_band_clear(g, horizon)) continue;
+      const CertifiedWallContact cw = certified_wall_contact(g, horizon, 160, 50000);
+      using K = CertifiedWallContact::Kind;
+      if (cw.kind == K::none) {
+        if (!(cw.never || (horizon && cw.hi >= *horizon))) undecided = true;  // the piece budget ran out
+        continue;
+      }
+      if (horizon && cw.lo >= *horizon) continue;  // not before the claim
+      if (cw.kind == K::undecided) {
+        undecided = true;
+        continue;
+      }
+      const bool before = !horizon || cw.hi < *horizon;
+      if (claim.type == Claim::Type::recheck) {
+        if (!before) {
+          undecided = true;
+          continue;
+        }
+        ++rep.wall_times.missed;
+        static const char* const names[4] = {"left", "right", "bottom", "top"};
+        find("disc_wall", {i}, std::string("missed: a moving-wall contact (") + names[k] +
+             " wall) certainly before the recheck time (the no-contact bound is false)", 1, true);
+        continue;
+      }
+      if (before) ++rep.wall_times.disagreements;
+      const std::pair<Rational, Rational> abs{now_q + cw.lo, now_q + cw.hi};
+      if (!best || abs.second < best->first) {
+        best = abs;
+        wall = k;
+      } else if (!(best->second < abs.first)) {
+        undecided = true;  // two moving walls' contacts not separated: the earlier one is kept
+      }
+    }
+    if (undecided) ++rep.moving_walls.claims_undecided;
+    rep.moving_walls.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return best;
   }
 
   /// The slot's input: holder kind, discs in their roles, their motions now.
@@ -485,7 +568,7 @@ struct ShadowVerifier<T>::State {
   void drop_shadow(std::uint32_t s) {
     Shadow& e = shadow[s];
     if (e.in_order) order.erase({e.lo, s});
-    e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.has_error = false;
+    e.in_order = e.live = e.exists = e.bounded_below = e.passed = e.unverified = e.has_error = e.undecided = false;
   }
 
   void verify_slot(std::uint32_t s, bool just_flipped, bool from_event = false) {
@@ -508,6 +591,8 @@ struct ShadowVerifier<T>::State {
     Claim claim;
     bool moving_wall = false;
     std::optional<double> moving_error;
+    std::optional<std::pair<number::Rational, number::Rational>> own;
+    Claim original;
     T queued_time = queue.contains(s) ? queue.at(s).time : T(0);
     if (queue.contains(s)) {
       const kinetic::Event<T>& ev = queue.at(s);
@@ -523,11 +608,13 @@ struct ShadowVerifier<T>::State {
       claim.kind = ev.kind;
       claim.data = ev.data;
       claim.type = Insp::is_recheck(ev) ? Claim::Type::recheck : Claim::Type::event;
+      original = claim;
       if (ev.kind == EventKind::disc_wall && ev.data < 4 && !static_wall[ev.data]) {
-        // A moving wall's contact: only "no static wall first" can be checked.
+        // A moving wall's contact: the static components must not fire first (a recheck at
+        // the queued time); its time against the certified enclosure.
         claim.type = Claim::Type::recheck;
         moving_wall = true;
-        moving_error = check_moving_wall(s - Insp::wall_slot0(engine), ev.data, ev.time);
+        moving_error = check_moving_wall(s - Insp::wall_slot0(engine), ev.data, ev.time, own);
         if (!moving_error) ++rep.wall_moving_unchecked;
       }
     }
@@ -628,6 +715,38 @@ struct ShadowVerifier<T>::State {
            true);
     }
     if (v.disagreement_class >= 0) ++stats(v.disagreement_class).disagreements;
+    // Moving walls: the claim against the disc's other moving walls, and the slot's event
+    // when that is a moving-wall contact (an enclosure: the order check compares it).
+    std::optional<std::pair<number::Rational, number::Rational>> first_moving;
+    std::uint32_t first_wall = 0;
+    if (is_wall_slot(s) && has_moving_wall() && !engine.periodic()) {
+      const VertexId i = s - Insp::wall_slot0(engine);
+      first_moving = check_moving_claims(i, original, moving_wall ? static_cast<int>(original.data) : -1,
+                                         first_wall);
+      if (moving_wall && own && (!first_moving || !(first_moving->second < own->first))) {
+        if (first_moving && !(own->second < first_moving->first)) ++rep.moving_walls.claims_undecided;
+        first_moving = own;
+        first_wall = original.data;
+      }
+      if (first_moving && !moving_wall && v.exists && !v.bounded_below) {
+        // A static wall's event: the moving contact is the slot's event only if earlier.
+        BoundedTime st = v.exact ? BoundedTime::of(*v.exact)
+                                 : BoundedTime::enclosed(to_rational(v.lo), to_rational(v.hi));
+        const BoundedTime mv = BoundedTime::enclosed(first_moving->first, first_moving->second);
+        int c = compare(mv, st);
+        if (c == kUndecided && !v.exact) {
+          if (!have_comps) comps = exact_components(input), have_comps = true;
+          ExactTime tx;
+          exact_event(comps, now_d, tx);
+          ++rep.kernel_solves;
+          v.exact = tx;
+          c = compare(mv, BoundedTime::of(tx));
+        }
+        if (c == kUndecided) ++rep.moving_walls.claims_undecided;
+        if (c != -1) first_moving.reset();
+      }
+      if (first_moving && v.bounded_below && !moving_wall) first_moving.reset();  // a recheck: counted above
+    }
     // The shadow schedule's entry.
     drop_shadow(s);
     Shadow& e = shadow[s];
@@ -643,16 +762,29 @@ struct ShadowVerifier<T>::State {
     if (queue.contains(s)) d.claim_t = queue.at(s).time;
     d.exact = v.exact;
     d.from = from;
+    d.own = own;
+    d.enclosure.reset();
     e.has_error = v.root_checked && !moving_wall;
     e.error = v.rel_error;
     e.error_class = v.root_class;
+    if (moving_wall && moving_error) {
+      e.has_error = true;
+      e.error = *moving_error;
+      e.error_class = 2;
+    }
+    if (first_moving) {
+      d.enclosure = first_moving;
+      e.exists = true;
+      e.kind = EventKind::disc_wall;
+      e.data = first_wall;
+      e.lo = std::nextafter(first_moving->first.template convert_to<double>(), -std::numeric_limits<double>::infinity());
+      e.hi = std::nextafter(first_moving->second.template convert_to<double>(), std::numeric_limits<double>::infinity());
+      order.insert({e.lo, s});
+      e.in_order = true;
+      return;
+    }
     if (moving_wall) {
-      e.unverified = true;
-      if (moving_error) {
-        e.has_error = true;
-        e.error = *moving_error;
-        e.error_class = 2;
-      }
+      e.unverified = true;  // no enclosure of the queued contact: not in the order check
       return;
     }
     if (!v.exists) return;
@@ -724,18 +856,37 @@ struct ShadowVerifier<T>::State {
     double lo = 0, hi = 0;
     std::optional<ExactTime> exact;
     Shadow* entry = nullptr;
+    std::optional<std::pair<number::Rational, number::Rational>> enclosure;  // a moving-wall pop
   };
   const ExactTime& exact_of(Ref& ref) {
     if (!ref.exact) ref.exact = ensure_exact(*ref.entry);
     return *ref.exact;
   }
 
-  /// Sign of (time of entry - reference), exactly.
+  /// Sign of (time of entry - reference), exactly; with a moving-wall enclosure on either
+  /// side, kUndecided when the enclosure does not separate them.
   int compare_to(Shadow& e, Ref& ref) {
+    const bool enclosed = e.d->enclosure || ref.enclosure;
+    if (enclosed) ++rep.moving_walls.order_compared;
     if (!e.bounded_below && e.hi < ref.lo) return -1;
     if (ref.hi < e.lo) return 1;
-    const ExactTime& te = ensure_exact(e);
-    return compare(te, exact_of(ref));
+    if (!enclosed) return compare(ensure_exact(e), exact_of(ref));
+    const BoundedTime a = e.d->enclosure ? BoundedTime::enclosed(e.d->enclosure->first, e.d->enclosure->second)
+                                         : BoundedTime::of(ensure_exact(e));
+    const BoundedTime b = ref.enclosure ? BoundedTime::enclosed(ref.enclosure->first, ref.enclosure->second)
+                                        : BoundedTime::of(exact_of(ref));
+    return compare(a, b);
+  }
+  /// An order comparison the enclosures could not decide: counted once per entry.
+  void order_undecided(Shadow& x, std::uint32_t popped, std::uint32_t other, EventKind kind) {
+    if (x.undecided) return;
+    x.undecided = true;
+    ++rep.moving_walls.order_undecided;
+    std::vector<std::uint32_t> who = slot_discs(popped);
+    for (std::uint32_t d : slot_discs(other)) who.push_back(d);
+    find(kinetic::to_string(kind), who,
+         "order undecided: a moving-wall contact's enclosure does not separate it from the event popped", 1,
+         false);
   }
 
   void check_pop(const kinetic::Event<T>& ev) {
@@ -745,73 +896,67 @@ struct ShadowVerifier<T>::State {
     const Dyadic te = to_dyadic(ev.time);
     const bool as_checked = e.live && e.d->claim_type == Claim::Type::event && e.d->claim_kind == ev.kind &&
                             e.d->claim_data == ev.data && e.d->claim_t == ev.time;
-    if (e.unverified) {
-      // A moving wall's contact: its time as checked against the certified enclosure.
-      if (e.live && e.has_error && e.d->claim_kind == ev.kind && e.d->claim_data == ev.data &&
-          e.d->claim_t == ev.time) {
+    const bool moving_pop = ev.kind == EventKind::disc_wall && ev.data < 4 && !static_wall[ev.data];
+    Ref ref;
+    pop_error.reset();
+    if (moving_pop) {
+      // A moving wall's contact: its time as checked against the certified enclosure (its
+      // claim was checked as a recheck of the static walls at that time).
+      const bool checked_as = e.live && e.d->claim_kind == ev.kind && e.d->claim_data == ev.data &&
+                              e.d->claim_t == ev.time;
+      if (checked_as && e.has_error) {
         ++rep.wall_times.checked;
         rep.wall_times.max_rel_error = std::max(rep.wall_times.max_rel_error, e.error);
         if (e.error > worst.error_threshold())
           find("disc_wall", slot_discs(s), "root error of a moving-wall contact time (relative, upper bound)",
                e.error, false);
       }
-      return;
-    }
-    Ref ref;
-    {
-      const auto [lo, hi] = enclose(te);
-      ref.lo = lo;
-      ref.hi = hi;
-      ref.exact = ExactTime::rational(to_rational(te));
-    }
-    pop_error.reset();
-    if (as_checked && e.has_error) {
-      // The time the run uses: its error as checked when it was scheduled (accounted after
-      // the step: certified mode may tighten a wide enclosure and use a later lower end).
-      pop_error = PopError{e.error_class, e.error, ev.kind, ev.time, slot_discs(s), across(s)};
-    }
-    if (!e.live) {
-      ++stats(kind_class(ev.kind)).spurious;
-      find(kinetic::to_string(ev.kind), {}, "popped an event of a slot that holds no certificate", 1, true);
+      // Its order against every other candidate, by that enclosure.
+      if (!e.live || !e.d->own || e.d->claim_kind != ev.kind || e.d->claim_data != ev.data) {
+        ++rep.moving_walls.order_unchecked;
+        return;
+      }
+      ref.enclosure = e.d->own;
+      ref.lo = std::nextafter(e.d->own->first.template convert_to<double>(), -std::numeric_limits<double>::infinity());
+      ref.hi = std::nextafter(e.d->own->second.template convert_to<double>(), std::numeric_limits<double>::infinity());
+      if (!checked_as) {
+        // The queue's time changed after it was checked (a corrupted queue): measure it.
+        const number::Rational tq = to_rational(te);
+        const number::Rational d1 = boost::multiprecision::abs(tq - ref.enclosure->first),
+                               d2 = boost::multiprecision::abs(tq - ref.enclosure->second);
+        const double scale = std::max(std::fabs(Traits::to_double(ev.time)), std::numeric_limits<double>::min());
+        const double err = number::Rational((d1 > d2 ? d1 : d2) / scale).template convert_to<double>();
+        ++rep.wall_times.checked;
+        rep.wall_times.max_rel_error = std::max(rep.wall_times.max_rel_error, err);
+        find("disc_wall", slot_discs(s),
+             "popped at a time other than the one checked when it was scheduled (relative error)", err, false);
+      }
     } else {
-      const bool slot_event =
-          e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
-      if (slot_event && !e.bounded_below) {
-        ref.lo = e.lo;
-        ref.hi = e.hi;
-        ref.exact = e.d->exact;
-        ref.entry = &e;
-        if (!as_checked) {
-          // The queue's time changed after it was checked (a corrupted queue): measure it.
-          const double err = relative_error(te, ensure_exact(e));
-          RootStats& st = stats(kind_class(ev.kind));
-          ++st.checked;
-          st.max_rel_error = std::max(st.max_rel_error, err);
-          find(kinetic::to_string(ev.kind), slot_discs(s),
-               "popped at a time other than the one checked when it was scheduled (relative error)" +
-                   across(s),
-               err, false);
-        }
+      {
+        const auto [lo, hi] = enclose(te);
+        ref.lo = lo;
+        ref.hi = hi;
+        ref.exact = ExactTime::rational(to_rational(te));
+      }
+      if (as_checked && e.has_error) {
+        // The time the run uses: its error as checked when it was scheduled (accounted after
+        // the step: certified mode may tighten a wide enclosure and use a later lower end).
+        pop_error = PopError{e.error_class, e.error, ev.kind, ev.time, slot_discs(s), across(s)};
+      }
+      if (!e.live) {
+        ++stats(kind_class(ev.kind)).spurious;
+        find(kinetic::to_string(ev.kind), {}, "popped an event of a slot that holds no certificate", 1, true);
       } else {
-        // The popped component's own exact time.
-        const std::vector<Component>& comps = comps_of(e);
-        int q = -1;
-        for (std::size_t i = 0; i < comps.size(); ++i)
-          if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
-            q = static_cast<int>(i);
-        const ExactTime own = q >= 0 ? comp_time(*e.d, static_cast<std::size_t>(q)) : ExactTime::never();
-        ++rep.kernel_solves;
-        if (!own.finite()) {
-          ++stats(kind_class(ev.kind)).spurious;
-          find(kinetic::to_string(ev.kind), slot_discs(s),
-               "spurious: popped an event that exactly never happens" + across(s), 1, true);
-        } else {
-          const auto [blo, bhi] = own.bounds();
-          ref.lo = blo;
-          ref.hi = bhi;
-          ref.exact = own;
+        const bool slot_event =
+            e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
+        if (slot_event && !e.bounded_below) {
+          ref.lo = e.lo;
+          ref.hi = e.hi;
+          ref.exact = e.d->exact;
+          ref.entry = &e;
           if (!as_checked) {
-            const double err = relative_error(te, own);
+            // The queue's time changed after it was checked (a corrupted queue): measure it.
+            const double err = relative_error(te, ensure_exact(e));
             RootStats& st = stats(kind_class(ev.kind));
             ++st.checked;
             st.max_rel_error = std::max(st.max_rel_error, err);
@@ -820,7 +965,47 @@ struct ShadowVerifier<T>::State {
                      across(s),
                  err, false);
           }
+        } else {
+          // The popped component's own exact time.
+          const std::vector<Component>& comps = comps_of(e);
+          int q = -1;
+          for (std::size_t i = 0; i < comps.size(); ++i)
+            if (comps[i].kind == ev.kind && (ev.kind != EventKind::disc_wall || comps[i].data == ev.data))
+              q = static_cast<int>(i);
+          const ExactTime own = q >= 0 ? comp_time(*e.d, static_cast<std::size_t>(q)) : ExactTime::never();
+          ++rep.kernel_solves;
+          if (!own.finite()) {
+            ++stats(kind_class(ev.kind)).spurious;
+            find(kinetic::to_string(ev.kind), slot_discs(s),
+                 "spurious: popped an event that exactly never happens" + across(s), 1, true);
+          } else {
+            const auto [blo, bhi] = own.bounds();
+            ref.lo = blo;
+            ref.hi = bhi;
+            ref.exact = own;
+            if (!as_checked) {
+              const double err = relative_error(te, own);
+              RootStats& st = stats(kind_class(ev.kind));
+              ++st.checked;
+              st.max_rel_error = std::max(st.max_rel_error, err);
+              find(kinetic::to_string(ev.kind), slot_discs(s),
+                   "popped at a time other than the one checked when it was scheduled (relative error)" +
+                       across(s),
+                   err, false);
+            }
+          }
         }
+      }
+    }
+    // The slot's own event, when that is an earlier moving-wall contact than the one popped.
+    if (e.live && e.exists && e.d->enclosure && (ev.kind != EventKind::disc_wall || e.data != ev.data)) {
+      const int c = compare_to(e, ref);
+      if (c < 0) {
+        ++rep.wall_times.missed;
+        find("disc_wall", slot_discs(s), "missed: a moving-wall contact of the same disc is exactly earlier "
+             "than the event popped", 1, true);
+      } else if (c == kUndecided) {
+        order_undecided(e, s, s, ev.kind);
       }
     }
     // Order: every other slot whose exact event is earlier than the popped one.
@@ -833,6 +1018,8 @@ struct ShadowVerifier<T>::State {
         earlier.push_back(o);
       else if (c == 0)
         ++rep.exact_ties;
+      else if (c == kUndecided)
+        order_undecided(shadow[o], s, o, ev.kind);
     }
     for (std::uint32_t o : earlier) {
       Shadow& x = shadow[o];
@@ -857,7 +1044,8 @@ struct ShadowVerifier<T>::State {
              1, true);
       }
     }
-    if (engine.certified()) {
+    // (A moving-wall contact has no exact time: certified mode decides its slots at the clock.)
+    if (engine.certified() && !moving_pop) {
       // The slots this event reschedules are decided from its exact time (verify_after).
       AppliedT a;
       a.lo = ref.lo;
@@ -982,6 +1170,7 @@ struct ShadowVerifier<T>::State {
     for (std::size_t k = 0; k < ov.size() && k < 3; ++k)
       find("overlap", {ov[k].first, ov[k].second}, "exact overlap (second index >= 0xFFFFFFF0: a wall)", 1,
            true);
+    if (has_moving_wall() && !engine.periodic()) moving_overlaps(dq, to_rational(tcd));
     // Energy balance, exact from the state (at now; free flight conserves it).
     const Dyadic e1 = exact_energy();
     const Dyadic gap =
@@ -990,6 +1179,35 @@ struct ShadowVerifier<T>::State {
     const double err = scale > 0 ? std::fabs(gap.to_double()) / scale : std::fabs(gap.to_double());
     rep.energy_balance_error = std::max(rep.energy_balance_error, err);
     return true;
+  }
+  /// Discs past a moving wall at tc (exact state, MPFI wall position), beyond the documented
+  /// tolerance (verify/state_checks.hpp): overlaps; what the enclosure cannot place: counted.
+  void moving_overlaps(const std::vector<RationalDisc>& dq, const number::Rational& tc) {
+    using number::Rational;
+    const auto t0 = std::chrono::steady_clock::now();
+    const int bits = floating_bits<T>();
+    const Rational u = Rational(1) / Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2),
+                                                                        static_cast<unsigned>(bits)));
+    const MovingWallOverlaps mo =
+        moving_wall_overlaps(dq, tc, to_rational(to_dyadic(Insp::width(engine))),
+                             to_rational(to_dyadic(Insp::height(engine))), motion, u,
+                             static_cast<unsigned>(std::max(256, 2 * bits + 64)));
+    rep.moving_walls.overlap_checks += mo.checked;
+    rep.moving_walls.overlaps += mo.overlaps.size();
+    rep.moving_walls.overlaps_undecided += mo.undecided.size();
+    rep.moving_walls.max_depth = std::max(rep.moving_walls.max_depth, mo.max_depth);
+    rep.overlaps += mo.overlaps.size();
+    static const char* const names[4] = {"left", "right", "bottom", "top"};
+    for (std::size_t k = 0; k < mo.overlaps.size() && k < 3; ++k)
+      find("overlap", {mo.overlaps[k].first, mo.overlaps[k].second},
+           std::string("past the moving ") + names[mo.overlaps[k].second - kWall] +
+               " wall by more than the tolerance (exact disc, certified wall position; second index >= "
+               "0xFFFFFFF0: the wall)",
+           1, true);
+    for (std::size_t k = 0; k < mo.undecided.size() && k < 3; ++k)
+      find("overlap", {mo.undecided[k].first, mo.undecided[k].second},
+           "undecided: the enclosure of the gap to a moving wall straddles the tolerance", 1, false);
+    rep.moving_walls.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   /// The whole-state checks on the torus (verify/periodic_checks.hpp).
   void periodic_state_check(const std::vector<RationalDisc>& dq) {
