@@ -170,8 +170,12 @@ EngineConfig opposite_sides() {
 TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesAtTheSameInstant) {
   expect_clean_on(opposite_sides(), 300, 20, {true, false, true, false});
 }
-// Open (finding 5): certified mode shows face (3, 2, 4) clockwise right after t = 1.5.
-TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromOppositeSidesInCertifiedMode) {
+// Finding 5 (b): certified mode showed face (3, 2, 4) clockwise right after t = 1.5. The
+// rebuild's triangulation is that of just after the exact time F, the clock the event's
+// lower end 3e-10 before it, and the next event of the instant has a lower end just below
+// F: check_time() fell between the clock and F. A rebuild now moves the clock to F rounded
+// down (degenerate_event.hpp).
+TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesInCertifiedMode) {
   expect_clean_on(opposite_sides(), 300, 20, {false, true, false, true});
 }
 
@@ -184,18 +188,20 @@ EngineConfig same_side() {
 TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideAtTheSameInstant) {
   expect_clean_on(same_side(), 300, 20, {false, true, true, false});
 }
-// Open (finding 5 (e), docs/fuzzing.md): clean in certified mode on the finding-4 branch,
-// but after the merge with the certified verifier's fixes (one clock through a chain of
-// exact events at one instant; the exact cache cleared before choosing) certified mode
-// shows face (0, 1, 3) clockwise after event 12, at t = 11.1, when every disc is on the
-// chain's line again.
-TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromTheSameSideInCertifiedMode) {
+// Finding 5 (e) (docs/fuzzing.md): certified mode showed face (0, 1, 3) clockwise after
+// event 12, at t = 11.1, when every disc is on the chain's line again: the cause of 5 (b)
+// (a rebuild 2.7e-9 before its exact time, the instant's next event just below it).
+TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInCertifiedMode) {
   expect_clean_on(same_side(), 300, 20, {false, true, false, true});
 }
-// Open (finding 5): double and float128 rebuild over and over at t = 11.1 (every disc on
-// the line again; a flip found degenerate, the same triangulation rebuilt) until the run's
-// 300 events are spent at one instant.
-TEST(DegenerateHull, DISABLED_TwoDiscsCrossFromTheSameSideInFloatingTypes) {
+// Finding 5 (c): double and float128 rebuilt over and over at t = 11.1 (every disc on the
+// line again, the instant's exact events less than an ulp apart) until the run's 300 events
+// were spent at one instant. A certificate of the rebuilt triangulation failing less than
+// half an ulp after now was rescheduled at now itself; after its flip, a certificate
+// decided exactly from now had "failed already", and the triangulation of just after now
+// was rebuilt, undoing the first. Such a failure now goes to the first T after now. The
+// rounding policy applies (double: one transient violation at the instant).
+TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInFloatingTypes) {
   expect_clean_on(same_side(), 300, 20, {true, false, false, false});
 }
 

@@ -17,6 +17,8 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "kinetri/kinetic/engine.hpp"
@@ -279,6 +281,32 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
   // arithmetic at now_ it may still read negative (the event's own rounding), so each is
   // sought after it turns valid, as a flip's new diagonal is.
   tds_.for_each_edge([&](HalfEdge k) { schedule(k, true); });
+  if constexpr (std::is_same_v<T, double>) {
+    if (certified_ && event_w_ > 0) {
+      // The rebuilt triangulation is that of just after the event's exact time F, but the
+      // clock is the event's lower end, up to 2^-25 relative before F (docs/certified.md
+      // 2a). When the next event of the same instant has a tight lower end just below F
+      // (findings 5 (b), (e): every centre collinear at once, several events at F), a state
+      // query between the two, at check_time(), would see the triangulation of after F at a
+      // time before it, where its faces are clockwise. So the clock moves on to F rounded
+      // down, as a recheck moves it: every queued event's exact time is >= F, the one of
+      // the event applied, so nothing is skipped, and a lower end may lie behind the clock.
+      polynomial::ExactTime f = t_event;
+      const number::Rational at(now_);
+      if (!f.is_point) {
+        const double approx = std::fabs(polynomial::round_down(at + f.lo));
+        const double ulp = std::nextafter(approx, std::numeric_limits<double>::infinity()) - approx;
+        polynomial::refine(f, number::Rational(ulp) / 4);
+      }
+      const double lo = polynomial::enclose(f, at).first;
+      if (now_ < lo) {
+        if (event_exact_) event_exact_ = polynomial::shifted(*event_exact_, at - number::Rational(lo));
+        now_ = lo;
+        ++stamp_;
+        event_w_ = certified::next_up(event_upper_ - now_);  // still > 0: F is decided as before
+      }
+    }
+  }
   if (!certified_) {
     // The plain engine's certificates at a degenerate instant are rounding noise: one that
     // reads "fails now" although it is exactly positive just after the event would flip
@@ -298,7 +326,23 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
       const std::optional<polynomial::ExactTime> f =
           c.is_zero() ? std::nullopt : polynomial::exact_failure_after(c, from, false);
       std::optional<T> when;
-      if (f) when = T(now_ + Traits::from_double(polynomial::enclose(*f, number::Rational(0)).second));
+      if (f) {
+        // now_ plus the failure's upper end, rounded. Several exact events of one instant
+        // can lie within an ulp of now_ (finding 5 (c): five centres collinear again, each
+        // crossing a few 1e-16 apart): a failure less than half an ulp after now_ would
+        // round to now_ itself, flip "now", and its degenerate event time, decided from
+        // now_, would lie before this rebuild's: the triangulation of just after now_,
+        // whose certificates fail at this rebuild's time, rebuilt, and so on for ever at
+        // one instant. So the event goes to the first T after now_ at least (f > now_: every
+        // certificate is positive just after the event, at or after now_).
+        double up = std::max(polynomial::enclose(*f, number::Rational(0)).second,
+                             std::numeric_limits<double>::denorm_min());
+        when = T(now_ + Traits::from_double(up));
+        while (!(now_ < *when)) {
+          up *= 2;
+          when = T(now_ + Traits::from_double(up));
+        }
+      }
       const VertexId u = tds_.origin(slot), w = tds_.target(slot);
       if (u != kInfinite && w != kInfinite) {
         const Moving mu = moving(u), mw = moving(w);
