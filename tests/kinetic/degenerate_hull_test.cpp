@@ -12,6 +12,8 @@
 #include <string>
 
 #include "kinetri/kinetic/engine.hpp"
+#include "kinetri/kinetic/from_scene.hpp"
+#include "kinetri/scene/reader.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -203,6 +205,22 @@ TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInCertifiedMode) {
 // rounding policy applies (double: one transient violation at the instant).
 TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInFloatingTypes) {
   expect_clean_on(same_side(), 300, 20, {true, false, false, false});
+}
+
+// The loop of finding 5 (c) on a shipped extreme case: before the fix plain double stopped
+// on data/extremes/collinear-moment.json at t = 2.875 with "event cycle: more than 1601
+// events at the same time" after 401 rebuilds (certified mode and the verifier's 150
+// events never got there).
+TEST(DegenerateHull, CollinearMomentPassesItsDegenerateInstant) {
+  auto scene = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/extremes/collinear-moment.json");
+  ASSERT_TRUE(scene) << scene.error().format();
+  Engine<double> engine(engine_config(scene.value()));
+  const StopReason stop = engine.run(3.0, 5000, {});
+  EXPECT_EQ(engine.error(), "");
+  EXPECT_EQ(stop, StopReason::until_reached);
+  EXPECT_GE(engine.degenerate_rebuilds(), 1u);
+  std::printf("[degenerate] collinear-moment, double: %llu events to t = 3, %llu rebuilds\n",
+              (unsigned long long)engine.counts().total, (unsigned long long)engine.degenerate_rebuilds());
 }
 
 // Finding 5 (d) (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1, 2 on one
