@@ -63,6 +63,9 @@ IntervalShadow::IntervalShadow(const kinetic::Engine<double>& e, unsigned bits) 
   g_ = {I(config_.gx), I(config_.gy)};
   width_ = I(config_.width);
   height_ = I(config_.height);
+  // Exact: the engine's periods are the doubles they were made from (Engine::period_x).
+  period_x_ = I(e.period_x());
+  period_y_ = I(e.period_y());
   pi_ = number::NumberTraits<I>::pi();
 }
 
@@ -162,7 +165,7 @@ std::optional<IntervalShadow::LawI> IntervalShadow::law(std::uint32_t i, std::ui
 
 bool IntervalShadow::disc_disc(std::uint32_t i, std::uint32_t j, double t, const triangulation::Cell& cell) {
   const I T0(t);
-  const Vec2<I> shift{I(cell.x) * width_, I(cell.y) * height_};  // encloses j's image shift c L
+  const Vec2<I> shift{I(cell.x) * period_x_, I(cell.y) * period_y_};  // encloses j's image shift c L
   const Vec2<I> pi = s_[i].motion.position_at(T0, g_);
   Vec2<I> pj = s_[j].motion.position_at(T0, g_);
   pj.x += shift.x;
@@ -332,10 +335,9 @@ void IntervalShadow::finish(double t) {
 }
 
 HorizonReport horizon_run(const kinetic::EngineConfig& config, const HorizonRunSpec& spec) {
-  if (config.periodic_x != config.periodic_y)
-    throw kinetic::UnsupportedScene(
-        "periodic in one direction only (a cylinder): the interval shadow follows the torus and the walled "
-        "box, not yet the cylinder (docs/periodic.md)");
+  // A cylinder runs as the torus with its walled direction padded: collisions follow the
+  // partner's image by the engine's periods (none crosses the padded seam), impacts the two
+  // walls that exist (the engine schedules no other).
   kinetic::Engine<double> engine(config);
   IntervalShadow shadow(engine, spec.bits);
   // Samples after impacts, at most 2 * samples of them evenly spaced in events: when the

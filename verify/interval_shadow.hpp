@@ -121,6 +121,7 @@ class IntervalShadow {
   std::vector<I> r_, m_;
   kinetic::Vec2<I> g_;
   I width_, height_;
+  I period_x_, period_y_;  // the torus's periods (a cylinder's walled one padded): image shifts
   kinetic::EngineConfig config_;
   std::uint32_t materials_ = 1;
   bool friction_ = false;

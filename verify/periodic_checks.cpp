@@ -284,7 +284,7 @@ PeriodicOracleComparison compare_with_cgal_periodic(const triangulation::Tds& td
 
 PeriodicPairCheck check_periodic_pairs(const triangulation::Tds& tds, const triangulation::Corners& corners,
                                        const std::vector<RationalDisc>& unwrapped, double lx, double ly,
-                                       double tol) {
+                                       double tol, Cell padded) {
   PeriodicPairCheck out;
   const Rational rlx(lx), rly(ly), factor = Rational(1) + Rational(tol);
   const WrappedDiscs w = wrap_exact(unwrapped, rlx, rly);
@@ -342,15 +342,33 @@ PeriodicPairCheck check_periodic_pairs(const triangulation::Tds& tds, const tria
                 ++out.near_pairs;
                 if (!(e.o == Cell{})) ++out.near_pairs_across;
                 if (!edges.count(e)) out.contact_violations.push_back(e);
+                // The offset between the unwrapped positions (p = canonical + cell L): along a
+                // cylinder's walled direction the positions are the discs' own (not wrapped), so a
+                // nonzero component there is an image across the padded seam.
+                const Cell u = e.o + w.cell[i] - w.cell[j];
+                if (u.x * padded.x + u.y * padded.y != 0) out.padded_seam.push_back(e);
               }
           }
     }
   return out;
 }
 
+std::vector<std::pair<std::uint32_t, int>> cylinder_wall_overlaps(const std::vector<RationalDisc>& unwrapped,
+                                                                  const CylinderWalls& walls) {
+  std::vector<std::pair<std::uint32_t, int>> out;
+  const bool along_y = walls.padded.y != 0;
+  for (std::uint32_t i = 0; i < unwrapped.size(); ++i) {
+    const RationalDisc& d = unwrapped[i];
+    const Rational& c = along_y ? d.y : d.x;
+    if (c - d.r < walls.lo) out.emplace_back(i, 0);
+    if (c + d.r > walls.hi) out.emplace_back(i, 1);
+  }
+  return out;
+}
+
 PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const triangulation::Corners& corners,
                                         const std::vector<RationalDisc>& unwrapped, double lx, double ly,
-                                        double tol) {
+                                        double tol, const CylinderWalls* cylinder) {
   PeriodicStateCheck out;
   std::ostringstream why;
   if (!triangulation::periodic_is_valid(tds, corners, unwrapped, Rational(lx), Rational(ly), &why)) {
@@ -386,9 +404,28 @@ PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const tri
   for (std::size_t k = 0; k < out.oracle.hidden.size() && k < 3; ++k)
     out.named.push_back(
         {"oracle", {out.oracle.hidden[k]}, "CGAL hides this disc (it overlaps another or an image)"});
-  out.pairs = check_periodic_pairs(tds, corners, unwrapped, lx, ly, tol);
+  out.pairs = check_periodic_pairs(tds, corners, unwrapped, lx, ly, tol, cylinder ? cylinder->padded : Cell{});
   out.contact_edge_violations = out.pairs.contact_violations.size();
   out.overlaps = out.pairs.overlaps.size();
+  out.padded_seam_contacts = out.pairs.padded_seam.size();
+  for (std::size_t k = 0; k < out.pairs.padded_seam.size() && k < 3; ++k) {
+    const PeriodicEdge& e = out.pairs.padded_seam[k];
+    out.named.push_back({"padded_seam", {e.i, e.j},
+                         "discs within the contact tolerance across the cylinder's padded seam (the walls "
+                         "should keep them 2 r_max apart; the engine seeks no contact there)" +
+                             offset(e)});
+  }
+  if (cylinder) {
+    const auto past = cylinder_wall_overlaps(unwrapped, *cylinder);
+    out.wall_overlaps = past.size();
+    out.overlaps += past.size();
+    const bool along_y = cylinder->padded.y != 0;
+    for (std::size_t k = 0; k < past.size() && k < 3; ++k)
+      out.named.push_back({"overlap", {past[k].first},
+                           std::string("exact overlap with the ") +
+                               (past[k].second == 0 ? (along_y ? "bottom" : "left") : (along_y ? "top" : "right")) +
+                               " wall (the cylinder's walls where the engine places them)"});
+  }
   for (std::size_t k = 0; k < out.pairs.contact_violations.size() && k < 3; ++k) {
     const PeriodicEdge& e = out.pairs.contact_violations[k];
     out.named.push_back(

@@ -20,6 +20,11 @@
 //    contact-edge property (pairs within tol (r1 + r2) of touching must be an edge with
 //    that very offset), found by a periodic bin grid on double approximations with a
 //    generous margin, decided in rationals.
+// A cylinder (periodic in one direction; docs/periodic.md) is checked as the torus it runs
+// on, with the walled direction's padded period: the same oracle and pairs, plus what the
+// padding promises and the walls: no pair within the contact tolerance across the padded
+// seam (an invariant, counted), and no disc past either wall (exact, the walls where the
+// engine places them at the check's time).
 #pragma once
 
 #include <cstdint>
@@ -85,18 +90,40 @@ struct PeriodicPairCheck {
   std::vector<PeriodicEdge> contact_violations;  // within the tolerance at that image, not that edge
   std::uint64_t near_pairs = 0;                // pairs within the tolerance (all images)
   std::uint64_t near_pairs_across = 0;         // of those, across the seam (nonzero canonical offset)
+  /// A cylinder: the near pairs (within the tolerance, overlapping or not) whose image
+  /// crosses the padded seam, i.e. whose offset between the unwrapped positions has a
+  /// nonzero component along the walled direction. The walls keep them 2 r_max apart: any
+  /// is a broken invariant (the engine seeks no contact there).
+  std::vector<PeriodicEdge> padded_seam;
 };
+/// `padded`: a cylinder's walled direction ({0, 1} periodic in x, {1, 0} periodic in y;
+/// {0, 0} the torus), whose period (lx or ly) is the padded one.
 PeriodicPairCheck check_periodic_pairs(const triangulation::Tds& tds, const triangulation::Corners& corners,
                                        const std::vector<RationalDisc>& unwrapped, double lx, double ly,
-                                       double contact_tolerance);
+                                       double contact_tolerance, triangulation::Cell padded = {});
+
+/// A cylinder's two walls where the engine places them at the check's time: along the
+/// walled direction (padded = {0, 1}: y, bottom and top; {1, 0}: x, left and right), the
+/// lower wall at `lo` and the upper at `hi` (rest line plus the engine's offset, exact).
+struct CylinderWalls {
+  triangulation::Cell padded;
+  number::Rational lo, hi;
+};
+/// Discs reaching past a cylinder's walls (exact: coordinate - r < lo, or + r > hi, on
+/// the unwrapped positions, which the walls keep in the box): (disc, 0 lower / 1 upper).
+std::vector<std::pair<std::uint32_t, int>> cylinder_wall_overlaps(const std::vector<RationalDisc>& unwrapped,
+                                                                  const CylinderWalls& walls);
 
 /// All of the above at one time, as the shadow verifier counts them: the exact validity
 /// of the torus triangulation (triangulation::periodic_is_valid) and the oracle are
 /// oracle mismatches; the first few of each kind are named (report findings).
 struct PeriodicStateCheck {
   std::uint64_t oracle_mismatches = 0, contact_edge_violations = 0, overlaps = 0;
+  /// A cylinder: near pairs across the padded seam (PeriodicPairCheck::padded_seam), and
+  /// discs past a wall (also counted in overlaps).
+  std::uint64_t padded_seam_contacts = 0, wall_overlaps = 0;
   struct Item {
-    std::string kind;  // "oracle", "contact_edge", "overlap"
+    std::string kind;  // "oracle", "contact_edge", "overlap", "padded_seam"
     std::vector<std::uint32_t> discs;
     std::string what;
   };
@@ -104,8 +131,10 @@ struct PeriodicStateCheck {
   PeriodicOracleComparison oracle;
   PeriodicPairCheck pairs;
 };
+/// lx, ly: the torus's periods (a cylinder's walled one padded, Engine::period_x/_y);
+/// `cylinder`: its walls (nullptr on the torus).
 PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const triangulation::Corners& corners,
                                         const std::vector<RationalDisc>& unwrapped, double lx, double ly,
-                                        double contact_tolerance);
+                                        double contact_tolerance, const CylinderWalls* cylinder = nullptr);
 
 }  // namespace kinetri::verify

@@ -25,6 +25,7 @@ std::vector<std::string> VerifyReport::broken() const {
   check(pop_mismatches > 0, "pop_mismatches");
   check(contact_edge_violations > 0, "contact_edge_violations");
   check(overlaps > 0, "overlaps");
+  check(padded_seam_contacts > 0, "padded_seam_contacts");
   check(!engine_error.empty(), "engine_error");
   return out;
 }
@@ -67,6 +68,7 @@ nlohmann::json VerifyReport::to_json() const {
   j["oracle_mismatches"] = oracle_mismatches;
   j["contact_edge_violations"] = contact_edge_violations;
   j["overlaps"] = overlaps;
+  if (cylinder) j["padded_seam_contacts"] = padded_seam_contacts;
   j["energy_balance_error"] = energy_balance_error;
   j["max_overlap_engine"] = max_overlap_engine;
   j["kernel_solves"] = kernel_solves;

@@ -59,6 +59,11 @@ struct VerifyReport {
   std::uint64_t oracle_deferred = 0, oracle_unplaced = 0;
   std::uint64_t pop_mismatches = 0;  // step applied another event than the one checked as the pop
   std::uint64_t contact_edge_violations = 0, overlaps = 0;
+  // A cylinder (one periodic direction, docs/periodic.md): pairs within the contact
+  // tolerance across the padded seam, over the state checks (an invariant: the walls keep
+  // them 2 r_max apart). Written only for a cylinder.
+  bool cylinder = false;
+  std::uint64_t padded_seam_contacts = 0;
   double energy_balance_error = 0;   // max over the checks, exact ledger
   std::uint64_t kernel_solves = 0;   // slots the algebraic kernel decided (cheap proofs failed)
   std::uint64_t filter_decided = 0;  // slots the double filter settled (plus an exact bracket)

@@ -123,6 +123,9 @@ struct ShadowVerifier<T>::State {
   Dyadic now_d;
   Dyadic gx_half, gy_half;
   bool static_wall[4] = {true, true, true, true};
+  // The walls that exist: all four in the walled box, none on the torus, two on a cylinder
+  // (the walled direction's; the engine's schedule_wall loops over the same).
+  bool wall_exists[4] = {true, true, true, true};
   Dyadic e0, d0, w0;              // the exact ledger at the start
   std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
   std::uint64_t last_hooked = 0;
@@ -169,8 +172,10 @@ struct ShadowVerifier<T>::State {
     shadow.resize(Insp::queue(e).slots());
     gx_half = to_dyadic(Insp::gravity(e).x) * Dyadic(0.5);
     gy_half = to_dyadic(Insp::gravity(e).y) * Dyadic(0.5);
-    for (std::uint32_t k = 0; k < 4; ++k)
+    for (std::uint32_t k = 0; k < 4; ++k) {
       static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
+      wall_exists[k] = !(k < 2 ? e.periodic_x() : e.periodic_y());
+    }
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
       rep.wall_note =
           "moving walls: each contact time is checked against an MPFI enclosure of the first contact "
@@ -247,9 +252,11 @@ struct ShadowVerifier<T>::State {
            s < tds.twin(s);
   }
   bool is_wall_slot(std::uint32_t s) const { return s >= Insp::wall_slot0(engine); }
+  /// Whether there are walls: not on the torus (a cylinder has two).
+  bool has_walls() const { return !engine.periodic() || engine.periodic_x() != engine.periodic_y(); }
   /// Whether the slot holds a certificate (on the torus the wall slots hold none).
   bool slot_live(std::uint32_t s) const {
-    return is_wall_slot(s) ? !engine.periodic() : !Insp::triangulated(engine) || edge_slot_live(s);
+    return is_wall_slot(s) ? has_walls() : !Insp::triangulated(engine) || edge_slot_live(s);
   }
 
   /// For findings on the torus: " (across the seam: ...)" when the slot's certificate
@@ -411,9 +418,10 @@ struct ShadowVerifier<T>::State {
       d[k] = {conv(m.x) + vx * dt + gxh * dt * dt, conv(m.y) + vy * dt + gyh * dt * dt,
               vx + N(2.0) * gxh * dt, vy + N(2.0) * gyh * dt, conv(in.r[k])};
       // The image the engine shifts to (image_of), shifted exactly here: the engine's
-      // rounding of p + c L is part of what is checked.
-      if (in.cell[k].x != 0) d[k].x = d[k].x + conv(T(in.cell[k].x)) * conv(Insp::width(engine));
-      if (in.cell[k].y != 0) d[k].y = d[k].y + conv(T(in.cell[k].y)) * conv(Insp::height(engine));
+      // rounding of p + c L is part of what is checked. The periods are the box's on the
+      // torus, a cylinder's walled one padded.
+      if (in.cell[k].x != 0) d[k].x = d[k].x + conv(T(in.cell[k].x)) * conv(engine.period_x());
+      if (in.cell[k].y != 0) d[k].y = d[k].y + conv(T(in.cell[k].y)) * conv(engine.period_y());
     }
     std::vector<C> out;
     const auto want = [&](int i) { return only < 0 || only == i; };
@@ -437,7 +445,7 @@ struct ShadowVerifier<T>::State {
                               {h - a.r - a.y, -a.vy, -gyh}};
         int index = 0;
         for (std::uint32_t k = 0; k < 4; ++k) {
-          if (!static_wall[k]) continue;
+          if (!static_wall[k] || !wall_exists[k]) continue;
           if (want(index))
             add(EventKind::disc_wall, k, Mode::wall, Poly{gaps[k][0], gaps[k][1], gaps[k][2]}, true);
           ++index;
@@ -909,7 +917,7 @@ struct ShadowVerifier<T>::State {
         if (pairs[s].first == i || pairs[s].second == i || pairs[s].first == j || pairs[s].second == j)
           out.push_back(s);
     }
-    if (engine.periodic()) return;  // no walls
+    if (!has_walls()) return;  // the torus
     out.push_back(w0 + i);
     out.push_back(w0 + j);
   }
@@ -956,7 +964,7 @@ struct ShadowVerifier<T>::State {
     pending.clear();
     ++rep.oracle_checks;
     const std::vector<RationalDisc> dq = engine.discs_exact(tc);
-    if (engine.periodic()) periodic_state_check(dq);
+    if (engine.periodic()) periodic_state_check(dq, tc);
     if (Insp::triangulated(engine) && !engine.periodic()) {
       if (!engine.triangulation_is_valid(nullptr, tc)) {
         ++rep.oracle_mismatches;
@@ -992,12 +1000,26 @@ struct ShadowVerifier<T>::State {
     return true;
   }
   /// The whole-state checks on the torus (verify/periodic_checks.hpp).
-  void periodic_state_check(const std::vector<RationalDisc>& dq) {
-    const PeriodicStateCheck c = check_periodic_state(engine.tds(), engine.corner_cells(), dq, config_width(),
-                                                      config_height(), opt.contact_tolerance);
+  void periodic_state_check(const std::vector<RationalDisc>& dq, const T& tc) {
+    // A cylinder: the torus with the walled direction's period padded (the engine's
+    // periods), and its two walls where the engine places them at tc.
+    std::optional<CylinderWalls> cyl;
+    if (has_walls()) {
+      const bool along_y = engine.periodic_x();
+      const std::uint32_t lo = along_y ? 2 : 0, hi = lo + 1;
+      const number::Rational size(along_y ? config_height() : config_width());
+      cyl = CylinderWalls{along_y ? triangulation::Cell{0, 1} : triangulation::Cell{1, 0},
+                          to_rational(to_dyadic(engine.wall_offset(lo, tc))),
+                          size + to_rational(to_dyadic(engine.wall_offset(hi, tc)))};
+      rep.cylinder = true;
+    }
+    const PeriodicStateCheck c =
+        check_periodic_state(engine.tds(), engine.corner_cells(), dq, Traits::to_double(engine.period_x()),
+                             Traits::to_double(engine.period_y()), opt.contact_tolerance, cyl ? &*cyl : nullptr);
     rep.oracle_mismatches += c.oracle_mismatches;
     rep.contact_edge_violations += c.contact_edge_violations;
     rep.overlaps += c.overlaps;
+    rep.padded_seam_contacts += c.padded_seam_contacts;
     for (const PeriodicStateCheck::Item& x : c.named) find(x.kind, x.discs, x.what, 1, true);
   }
   double config_width() const { return Insp::config(engine).width; }
@@ -1193,10 +1215,6 @@ VerifyReport ShadowVerifier<T>::report() const {
 
 template <class T>
 VerifyReport verify_run(const kinetic::EngineConfig& config, const RunSpec& spec) {
-  if (config.periodic_x != config.periodic_y)
-    throw kinetic::UnsupportedScene(
-        "periodic in one direction only (a cylinder): the verifier checks the torus (periodic in x and "
-        "y) and the walled box, not yet the cylinder's wall slots and padded seam (docs/periodic.md)");
   double base = -1, base_events = 0;
   if (spec.baseline) {
     kinetic::Engine<T> plain(config);

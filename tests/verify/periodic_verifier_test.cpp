@@ -1,7 +1,8 @@
-// The shadow verifier on the flat torus (docs/verifier.md, "Periodic boundaries"): clean
-// periodic runs hold every invariant (on every number type, and the shipped periodic
-// scenes), the whole-state checks agree with brute force over every image, and faults
-// planted across the seam are found and named as across it.
+// The shadow verifier on the flat torus and on the cylinder (docs/verifier.md, "Periodic
+// boundaries"): clean periodic runs hold every invariant (on every number type, and the
+// shipped periodic scenes), the whole-state checks agree with brute force over every
+// image, and faults planted across the seam (and, on the cylinder, at a wall and across
+// the padded seam) are found and named.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +10,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "kinetic/engine_scenes.hpp"
 #include "kinetri/kinetic/engine_inspector.hpp"
@@ -166,20 +170,6 @@ TEST(PeriodicVerifier, ShippedPeriodicScenesAreClean) {
     EXPECT_EQ(r.events_checked, 1500u) << name;
     EXPECT_GE(r.oracle_checks, 3u) << name;
   }
-}
-
-// The cylinder (one periodic direction) has wall slots and a padded seam that the periodic
-// branch does not model: refused with a message, never verified as if it were a torus.
-TEST(PeriodicVerifier, RefusesTheCylinder) {
-  const auto scene = scene::read_scene(std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "scenes" /
-                                       "periodic-x-channel.json");
-  ASSERT_TRUE(scene) << scene.error().format();
-  const EngineConfig c = kinetic::engine_config(scene.value());
-  ASSERT_TRUE(c.periodic_x && !c.periodic_y);
-  RunSpec spec;
-  spec.max_events = 10;
-  EXPECT_THROW(verify_run<double>(c, spec), kinetic::UnsupportedScene);
-  EXPECT_THROW(horizon_run(c, HorizonRunSpec{}), kinetic::UnsupportedScene);
 }
 
 TEST(PeriodicChecks, OracleAgreesWithTheTorusAndSeesTheSeam) {
@@ -409,6 +399,357 @@ TEST(PeriodicHorizon, FollowsCollisionsAcrossTheSeamAndMoreBitsGoFurther) {
   EXPECT_GT(across, 5u);
   // The double run stays within (its own rounding of) the enclosures of the exact times.
   EXPECT_LE(r53.worst_outside, 1e-12);
+}
+
+// --- the cylinder (periodic in one direction: the torus with the walled direction padded) ---
+
+/// A jittered lattice gas of nx x ny discs in a width x height box periodic in x (or in y),
+/// walls along the other direction (as tests/kinetic/periodic_cylinder_test.cpp): shifted
+/// by half a lattice cell along the periodic axis and wrapped, so discs straddle the seam
+/// at t = 0; zero total momentum.
+EngineConfig cylinder_gas(bool periodic_x, int nx, int ny, double width, double height, double r_min,
+                          double r_max, double speed, std::uint64_t seed) {
+  EngineConfig c;
+  c.width = width;
+  c.height = height;
+  (periodic_x ? c.periodic_x : c.periodic_y) = true;
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1p-53; };
+  const double cw = width / nx, ch = height / ny;
+  double px = 0, py = 0, m = 0;
+  for (int row = 0; row < ny; ++row)
+    for (int col = 0; col < nx; ++col) {
+      const double r = r_min + (r_max - r_min) * uniform();
+      double x = (col + 0.5) * cw + (2 * uniform() - 1) * (cw / 2 - r) * 0.9;
+      double y = (row + 0.5) * ch + (2 * uniform() - 1) * (ch / 2 - r) * 0.9;
+      if (periodic_x) x = std::fmod(x + cw / 2, width);
+      else y = std::fmod(y + ch / 2, height);
+      const double angle = 2 * M_PI * uniform();
+      c.discs.push_back({x, y, r, r * r, speed * std::cos(angle), speed * std::sin(angle)});
+      px += r * r * speed * std::cos(angle), py += r * r * speed * std::sin(angle), m += r * r;
+    }
+  for (kinetic::DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
+  return c;
+}
+
+/// The configuration mirrored about the diagonal: periodic in the other direction, the
+/// walls of one direction those of the other.
+EngineConfig transposed(EngineConfig c) {
+  std::swap(c.width, c.height);
+  std::swap(c.gx, c.gy);
+  std::swap(c.periodic_x, c.periodic_y);
+  std::swap(c.walls[0], c.walls[2]);
+  std::swap(c.walls[1], c.walls[3]);
+  for (kinetic::DiscInit& d : c.discs) std::swap(d.x, d.y), std::swap(d.vx, d.vy);
+  return c;
+}
+
+EngineConfig shipped_channel() {
+  const auto scene = scene::read_scene(std::filesystem::path(KINETRI_SOURCE_DIR) / "data" / "scenes" /
+                                       "periodic-x-channel.json");
+  EXPECT_TRUE(scene) << scene.error().format();
+  return kinetic::engine_config(scene.value());
+}
+
+/// The walled (padded) direction of a cylinder, as a lattice cell.
+Cell padded_of(const EngineConfig& c) { return c.periodic_x ? Cell{0, 1} : Cell{1, 0}; }
+bool along(const Cell& q, const Cell& pad) { return q.x * pad.x + q.y * pad.y != 0; }
+/// Whether slot h's quadrilateral reads an image across the padded seam.
+bool across_padded(const Engine<double>& e, triangulation::HalfEdge h, const Cell& pad) {
+  Cell q[4];
+  triangulation::quad_cells(e.tds(), e.corner_cells(), h, q);
+  return along(q[1], pad) || along(q[2], pad) || along(q[3], pad);
+}
+
+struct CylinderEvents {
+  std::uint64_t collisions_across = 0, collisions_across_pad = 0, flips_across_pad = 0, walls = 0;
+};
+/// The seam and wall events of a plain run (the verified run is the same run: same hash).
+CylinderEvents cylinder_events(const EngineConfig& c, std::uint64_t events, std::uint64_t* hash) {
+  CylinderEvents s;
+  const Cell pad = padded_of(c);
+  Engine<double> plain(c);
+  plain.run(kForever, events, [&](const Engine<double>& e, const Event<double>& ev) {
+    if (ev.kind == EventKind::disc_disc) {
+      const Cell o = triangulation::edge_offset(e.corner_cells(), ev.slot);
+      if (along(o, pad)) ++s.collisions_across_pad;
+      else if (!(o == Cell{})) ++s.collisions_across;
+    }
+    if (ev.kind == EventKind::flip && across_padded(e, ev.slot, pad)) ++s.flips_across_pad;
+    if (ev.kind == EventKind::disc_wall) ++s.walls;
+  });
+  *hash = plain.event_hash();
+  return s;
+}
+
+void expect_clean_cylinder(const EngineConfig& c, std::uint64_t events, std::uint64_t oracle_every,
+                           const std::string& name) {
+  std::uint64_t plain_hash = 0;
+  const CylinderEvents ev = cylinder_events(c, events, &plain_hash);
+  EXPECT_GT(ev.collisions_across, 5u) << name;
+  EXPECT_GT(ev.walls, 10u) << name;
+  EXPECT_EQ(ev.collisions_across_pad, 0u) << name;
+  std::printf("[%s] %llu events: %llu collisions across the seam, %llu flips across the padded seam, %llu "
+              "wall impacts\n",
+              name.c_str(), static_cast<unsigned long long>(events),
+              static_cast<unsigned long long>(ev.collisions_across),
+              static_cast<unsigned long long>(ev.flips_across_pad), static_cast<unsigned long long>(ev.walls));
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options(oracle_every));
+  v.run(kForever, events);
+  const VerifyReport r = v.report();
+  EXPECT_TRUE(r.broken().empty()) << name << broken_list(r);
+  EXPECT_EQ(engine.event_hash(), plain_hash) << name << ": the verifier changed the simulation";
+  EXPECT_EQ(r.events_checked, events) << name;
+  EXPECT_TRUE(r.cylinder) << name;
+  EXPECT_EQ(r.padded_seam_contacts, 0u) << name;
+  EXPECT_GE(r.oracle_checks, events / oracle_every) << name;
+  EXPECT_GT(r.collision_times.checked, 5u) << name;
+  EXPECT_GE(r.wall_times.checked, ev.walls) << name;  // every wall impact popped was checked
+  EXPECT_LT(r.collision_times.max_rel_error, 1e-10) << name;
+  EXPECT_LT(r.wall_times.max_rel_error, 1e-10) << name;
+  EXPECT_LT(r.energy_balance_error, 1e-12) << name;
+  EXPECT_NE(r.to_json().dump().find("padded_seam_contacts"), std::string::npos) << name;
+}
+
+TEST(CylinderVerifier, ShippedChannelAndItsTransposeAreClean) {
+  const EngineConfig c = shipped_channel();
+  ASSERT_TRUE(c.periodic_x && !c.periodic_y);
+  expect_clean_cylinder(c, 3000, 500, "periodic-x-channel");
+  const EngineConfig t = transposed(c);
+  ASSERT_TRUE(t.periodic_y && !t.periodic_x);
+  expect_clean_cylinder(t, 3000, 500, "periodic-y-channel");
+  // The torus's and the walled box's reports do not carry the cylinder's counter.
+  EXPECT_EQ(verify(periodic_gas(36, 0.04, 0.06, 5), 50, 25).to_json().dump().find("padded_seam"),
+            std::string::npos);
+}
+
+TEST(CylinderVerifier, SmallCylindersFlipAcrossThePaddedSeamAndAreClean) {
+  // Few rows between the walls: the padded seam's edges flip often.
+  expect_clean_cylinder(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, 50, "x 8 x 4");
+  expect_clean_cylinder(cylinder_gas(false, 4, 8, 1.0, 1.6, 0.04, 0.05, 1.0, 4), 3000, 50, "y 4 x 8");
+  std::uint64_t hash = 0;
+  EXPECT_GT(cylinder_events(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, &hash).flips_across_pad,
+            5u);
+}
+
+TEST(CylinderVerifier, GravityAndAShakenFloorAreVerified) {
+  // A bed under gravity on an oscillating floor: the pad includes the amplitude, the
+  // floor's contacts are checked against the certified (MPFI) enclosure.
+  EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 10);
+  for (kinetic::DiscInit& d : c.discs) d.y = 0.1 + d.y * 0.85;
+  c.gy = -9.81;
+  c.walls[2].normal = {0.02, 20, 0};
+  const VerifyReport r = verify(c, 3000, 50);
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_EQ(r.padded_seam_contacts, 0u);
+  EXPECT_GT(r.wall_times.checked, 10u);
+  EXPECT_GT(r.wall_times.computed, r.wall_moving_unchecked);
+  EXPECT_NE(r.wall_note.find("MPFI"), std::string::npos);
+  EXPECT_LT(r.energy_balance_error, 1e-12);  // balanced by the floor's work
+  // The transposed bed, gravity towards the left wall (static).
+  EngineConfig t = transposed(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 11));
+  t.gx = -2;
+  const VerifyReport rt = verify(t, 3000, 100);
+  EXPECT_TRUE(rt.broken().empty()) << broken_list(rt);
+  EXPECT_GT(rt.wall_times.checked, 10u);
+}
+
+TEST(CylinderVerifier, EveryNumberTypeIsVerifiedOnTheCylinder) {
+  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 5);
+  const VerifyReport rl = verify<long double>(c, 600, 100);
+  EXPECT_TRUE(rl.broken().empty()) << broken_list(rl);
+  const VerifyReport rq = verify<number::Float128>(c, 300, 100);
+  EXPECT_TRUE(rq.broken().empty()) << broken_list(rq);
+  number::set_mpfr_bits(200);
+  const VerifyReport rm = verify<number::Mpfr>(transposed(c), 300, 100);
+  EXPECT_TRUE(rm.broken().empty()) << broken_list(rm);
+  EXPECT_GT(rl.wall_times.checked + rq.wall_times.checked + rm.wall_times.checked, 0u);
+  EXPECT_LT(rl.collision_times.max_rel_error, 1e-15);
+  EXPECT_LT(rq.collision_times.max_rel_error, 1e-28);
+  EXPECT_LT(rm.collision_times.max_rel_error, 1e-40);
+}
+
+TEST(CylinderVerifier, TradeAndExtremesEntryPointAcceptsTheCylinder) {
+  // verify_run is what `kinetri verify`, `trade` and `extremes` call.
+  RunSpec spec;
+  spec.max_events = 300;
+  spec.options.oracle_every = 100;
+  const VerifyReport r = verify_run<double>(shipped_channel(), spec);
+  EXPECT_TRUE(r.broken().empty()) << broken_list(r);
+  EXPECT_EQ(r.events_checked, 300u);
+}
+
+TEST(PeriodicChecks, CylinderWallsAndThePaddedSeamAreChecked) {
+  const EngineConfig c = cylinder_gas(true, 8, 5, 1.6, 1.0, 0.04, 0.05, 1.0, 8);
+  Engine<double> e(c);
+  e.run(kForever, 1000);
+  std::vector<RationalDisc> d = e.discs_exact(e.check_time());
+  const double lx = e.period_x(), ly = e.period_y();
+  ASSERT_GT(ly, 1.0);  // padded
+  const CylinderWalls walls{Cell{0, 1}, number::Rational(0), number::Rational(1)};
+  const PeriodicStateCheck clean = check_periodic_state(e.tds(), e.corner_cells(), d, lx, ly, 1e-9, &walls);
+  EXPECT_EQ(clean.oracle_mismatches, 0u);
+  EXPECT_EQ(clean.contact_edge_violations + clean.overlaps + clean.padded_seam_contacts, 0u);
+  EXPECT_EQ(clean.oracle.cgal_edges, 3u * 40u);
+  EXPECT_GT(clean.oracle.seam_edges, 10u);  // across both seams
+  // The lowest disc is moved below the floor until it overlaps the image of the highest
+  // across the padded seam: a wall overlap and a contact across the padded seam, both named.
+  std::uint32_t lo = 0, hi = 0;
+  for (std::uint32_t i = 0; i < d.size(); ++i) {
+    if (d[i].y < d[lo].y) lo = i;
+    if (d[i].y > d[hi].y) hi = i;
+  }
+  d[lo].x = d[hi].x;
+  d[lo].y = d[hi].y - number::Rational(ly) + (d[lo].r + d[hi].r) * number::Rational(999) / 1000;
+  const PeriodicStateCheck bad = check_periodic_state(e.tds(), e.corner_cells(), d, lx, ly, 1e-9, &walls);
+  EXPECT_EQ(bad.padded_seam_contacts, 1u);
+  EXPECT_GE(bad.wall_overlaps, 1u);
+  EXPECT_GE(bad.overlaps, 2u);  // the wall and the image across the padded seam
+  bool seam = false, wall = false;
+  for (const auto& x : bad.named) {
+    seam = seam || (x.kind == "padded_seam" && x.what.find("padded seam") != std::string::npos);
+    wall = wall || (x.kind == "overlap" && x.what.find("bottom wall") != std::string::npos);
+  }
+  EXPECT_TRUE(seam);
+  EXPECT_TRUE(wall);
+  // The pair is the one moved, at the image across the padded seam.
+  ASSERT_EQ(bad.pairs.padded_seam.size(), 1u);
+  EXPECT_EQ(std::set<std::uint32_t>({bad.pairs.padded_seam[0].i, bad.pairs.padded_seam[0].j}),
+            std::set<std::uint32_t>({lo, hi}));
+}
+
+// --- faults planted on the cylinder: across the periodic seam, at a wall, across the padded seam ---
+
+TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
+  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 13);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event < 100 || planted) return;
+    const auto first = earliest_real(e, EventKind::disc_disc);
+    const auto flip = earliest_real(e, EventKind::flip);
+    const auto wall = earliest_real(e, EventKind::disc_wall);
+    if (!first || (flip && flip->time < first->time) || (wall && wall->time < first->time)) return;
+    if (triangulation::edge_offset(e.corner_cells(), first->slot) == Cell{}) return;
+    ASSERT_TRUE(Insp::set_event_time(e, first->slot, e.now() + (first->time - e.now()) * (1 + 1e-4)));
+    planted = event;
+  };
+  const VerifyReport r = verify(c, 1500, 500, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GT(r.collision_times.max_rel_error, 1e-9);
+  bool named = false;
+  for (const Finding& f : r.worst)
+    named = named || (f.event == planted + 1 && f.value > 1e-9 &&
+                      f.what.find("across the seam") != std::string::npos);
+  EXPECT_TRUE(named) << "the moved seam collision is not among the worst";
+}
+
+TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
+  for (const bool px : {true, false}) {
+    EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 17);
+    if (!px) c = transposed(c);
+    std::uint64_t planted = 0;
+    std::uint32_t slot = 0;
+    FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+      if (phase != FaultPhase::before_step || event < 100) return;
+      const auto& q = Insp::queue(e);
+      if (!planted) {
+        // The next event, once it is a wall impact, is dropped: the disc passes the wall.
+        const auto wall = earliest_real(e, EventKind::disc_wall);
+        if (!wall || !(wall->time == q.top().time) || !Insp::erase_event(e, wall->slot)) return;
+        planted = event;
+        slot = wall->slot;
+        return;
+      }
+      // Rescheduled by its next collision the impact comes at once: keep dropping it for a
+      // while, so that the disc is past the wall at state checks.
+      if (event < planted + 20 && q.contains(slot) && !Insp::is_recheck(q.at(slot))) Insp::erase_event(e, slot);
+    };
+    const VerifyReport r = verify(c, 400, 1, hook);
+    ASSERT_GT(planted, 0u) << px;
+    EXPECT_GE(r.wall_times.missed, 1u) << px << broken_list(r);
+    EXPECT_GE(r.overlaps, 1u) << px << broken_list(r);
+    EXPECT_TRUE(names(r, 0, "exact overlap with the", " wall")) << px << broken_list(r);
+    EXPECT_TRUE(names(r, 0, px ? "bottom" : "left", "") || names(r, 0, px ? "top" : "right", ""))
+        << px << broken_list(r);
+  }
+}
+
+TEST(CylinderVerifierFaults, PaddedSeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam) {
+  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 19);
+  const Cell pad = padded_of(c);
+  std::uint64_t planted = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::after_step || event < 200 || planted) return;
+    // A valid edge across the padded seam (a recheck pending) is made to fail now.
+    const auto& q = Insp::queue(e);
+    for (std::uint32_t s = 0; s < q.slots() && !planted; ++s)
+      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0 && across_padded(e, s, pad)) {
+        Insp::set_event(e, {e.now(), EventKind::flip, s, 0});
+        planted = event;
+      }
+  };
+  const VerifyReport r = verify(c, 500, 100, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.predicates.wrong_sign, 1u);
+  EXPECT_TRUE(names(r, planted, "wrong predicate sign", "across the seam")) << broken_list(r);
+}
+
+TEST(CylinderVerifierFaults, SkippedPaddedSeamFlipIsMissedAndTheOracleSeesIt) {
+  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 23);
+  const Cell pad = padded_of(c);
+  std::uint64_t planted = 0;
+  std::uint32_t slot = 0;
+  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
+    if (phase != FaultPhase::before_step || event < 100) return;
+    const auto& q = Insp::queue(e);
+    if (!planted) {
+      const auto flip = earliest_real(e, EventKind::flip);
+      if (flip && across_padded(e, flip->slot, pad) && Insp::erase_event(e, flip->slot)) {
+        planted = event;
+        slot = flip->slot;
+      }
+      return;
+    }
+    if (event < planted + 40 && q.contains(slot) && q.at(slot).kind == EventKind::flip &&
+        !Insp::is_recheck(q.at(slot)))
+      Insp::erase_event(e, slot);
+  };
+  const VerifyReport r = verify(c, 800, 5, hook);
+  ASSERT_GT(planted, 0u);
+  EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "missed", "across the seam")) << broken_list(r);
+  EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
+  EXPECT_TRUE(names(r, 0, "torus triangulation is not valid", "")) << broken_list(r);
+}
+
+// --- the interval shadow (kinetri horizon) on the cylinder ---
+
+TEST(CylinderHorizon, FollowsCollisionsAcrossTheSeamAndWallImpacts) {
+  for (const bool px : {true, false}) {
+    EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 29);
+    if (!px) c = transposed(c);
+    HorizonRunSpec spec;
+    spec.max_events = 400000;
+    const HorizonReport r = horizon_run(c, spec);
+    ASSERT_TRUE(r.reached) << px << ": no horizon in " << r.events << " events";
+    std::printf("cylinder horizon (periodic in %s): t = %g s after %llu impacts (%s)\n", px ? "x" : "y",
+                r.horizon_time, static_cast<unsigned long long>(r.impacts), r.horizon_reason.c_str());
+    // Every impact before the horizon was recomputed: collisions across the seam (on the
+    // partner's image) and impacts on both walls.
+    std::uint64_t impacts = 0, across = 0, walls = 0;
+    Engine<double> plain(c);
+    plain.run(kForever, r.horizon_event - 1, [&](const Engine<double>& e, const Event<double>& ev) {
+      if (ev.kind == EventKind::disc_wall) ++impacts, ++walls;
+      if (ev.kind != EventKind::disc_disc) return;
+      ++impacts;
+      if (!(triangulation::edge_offset(e.corner_cells(), ev.slot) == Cell{})) ++across;
+    });
+    EXPECT_EQ(r.impacts, impacts) << px;
+    EXPECT_GT(across, 5u) << px;
+    EXPECT_GT(walls, 5u) << px;
+    EXPECT_LE(r.worst_outside, 1e-12) << px;
+  }
 }
 
 }  // namespace
