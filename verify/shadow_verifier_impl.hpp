@@ -126,6 +126,7 @@ struct ShadowVerifier<T>::State {
   // The walls that exist: all four in the walled box, none on the torus, two on a cylinder
   // (the walled direction's; the engine's schedule_wall loops over the same).
   bool wall_exists[4] = {true, true, true, true};
+  triangulation::Cell padded;  // a cylinder's walled direction ({0, 1} periodic in x); {0, 0} otherwise
   Dyadic e0, d0, w0;              // the exact ledger at the start
   std::uint64_t event_index = 0;  // the event being processed (1-based), 0 at the start
   std::uint64_t last_hooked = 0;
@@ -176,6 +177,8 @@ struct ShadowVerifier<T>::State {
       static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
       wall_exists[k] = !(k < 2 ? e.periodic_x() : e.periodic_y());
     }
+    if (e.periodic_x() != e.periodic_y())
+      padded = e.periodic_x() ? triangulation::Cell{0, 1} : triangulation::Cell{1, 0};
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
       rep.wall_note =
           "moving walls: each contact time is checked against an MPFI enclosure of the first contact "
@@ -469,6 +472,11 @@ struct ShadowVerifier<T>::State {
         break;
       case Input::Type::pair: break;
     }
+    // Across a cylinder's padded seam the engine seeks no contact (schedule_periodic_edge):
+    // the free-flight contact of those images lies beyond a wall impact of one of the two
+    // discs, which reschedules the edge first (checked at its wall slot); the state checks
+    // count any pair near contact there (padded_seam_contacts). The certificate is the flip's.
+    if (in.type == Input::Type::power && in.cell[1].x * padded.x + in.cell[1].y * padded.y != 0) return out;
     const int contact_index = in.type == Input::Type::pair ? 0 : 1;
     if (want(contact_index))
       add(EventKind::disc_disc, 0, Mode::contact, polynomial::contact_polynomial(d[0], d[1]), true);
@@ -1015,7 +1023,8 @@ struct ShadowVerifier<T>::State {
     }
     const PeriodicStateCheck c =
         check_periodic_state(engine.tds(), engine.corner_cells(), dq, Traits::to_double(engine.period_x()),
-                             Traits::to_double(engine.period_y()), opt.contact_tolerance, cyl ? &*cyl : nullptr);
+                             Traits::to_double(engine.period_y()), opt.contact_tolerance,
+                             cyl ? &*cyl : nullptr);
     rep.oracle_mismatches += c.oracle_mismatches;
     rep.contact_edge_violations += c.contact_edge_violations;
     rep.overlaps += c.overlaps;

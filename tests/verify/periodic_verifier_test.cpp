@@ -647,7 +647,10 @@ TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
   for (const Finding& f : r.worst)
     named = named || (f.event == planted + 1 && f.value > 1e-9 &&
                       f.what.find("across the seam") != std::string::npos);
-  EXPECT_TRUE(named) << "the moved seam collision is not among the worst";
+  std::string listed;
+  for (const Finding& f : r.worst)
+    listed += "\n  event " + std::to_string(f.event) + " " + f.kind + " " + std::to_string(f.value) + ": " + f.what;
+  EXPECT_TRUE(named) << "the moved seam collision (event " << planted + 1 << ") is not among the worst:" << listed;
 }
 
 TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
