@@ -630,6 +630,7 @@ TEST(PeriodicChecks, CylinderWallsAndThePaddedSeamAreChecked) {
 TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
   const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 13);
   std::uint64_t planted = 0;
+  std::set<std::uint32_t> pair;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
     if (phase != FaultPhase::after_step || event < 100 || planted) return;
     const auto first = earliest_real(e, EventKind::disc_disc);
@@ -639,18 +640,23 @@ TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
     if (triangulation::edge_offset(e.corner_cells(), first->slot) == Cell{}) return;
     ASSERT_TRUE(Insp::set_event_time(e, first->slot, e.now() + (first->time - e.now()) * (1 + 1e-4)));
     planted = event;
+    pair = {e.tds().origin(first->slot), e.tds().target(first->slot)};
   };
   const VerifyReport r = verify(c, 1500, 500, hook);
   ASSERT_GT(planted, 0u);
   EXPECT_GT(r.collision_times.max_rel_error, 1e-9);
+  // Named when it is popped (later than planted + 1 when the move passes other events),
+  // by its edge's two discs (then the quadrilateral's apexes).
   bool named = false;
   for (const Finding& f : r.worst)
-    named = named || (f.event == planted + 1 && f.value > 1e-9 &&
+    named = named || (f.event > planted && f.value > 1e-9 && f.kind == "disc_disc" &&
+                      f.discs.size() >= 2 && std::set<std::uint32_t>({f.discs[0], f.discs[1]}) == pair &&
                       f.what.find("across the seam") != std::string::npos);
   std::string listed;
   for (const Finding& f : r.worst)
     listed += "\n  event " + std::to_string(f.event) + " " + f.kind + " " + std::to_string(f.value) + ": " + f.what;
-  EXPECT_TRUE(named) << "the moved seam collision (event " << planted + 1 << ") is not among the worst:" << listed;
+  EXPECT_TRUE(named) << "the moved seam collision (planted at event " << planted << ") is not among the worst:"
+                     << listed;
 }
 
 TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
