@@ -404,7 +404,8 @@ PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const tri
   for (std::size_t k = 0; k < out.oracle.hidden.size() && k < 3; ++k)
     out.named.push_back(
         {"oracle", {out.oracle.hidden[k]}, "CGAL hides this disc (it overlaps another or an image)"});
-  out.pairs = check_periodic_pairs(tds, corners, unwrapped, lx, ly, tol, cylinder ? cylinder->padded : Cell{});
+  out.pairs =
+      check_periodic_pairs(tds, corners, unwrapped, lx, ly, tol, cylinder ? cylinder->padded : Cell{});
   out.contact_edge_violations = out.pairs.contact_violations.size();
   out.overlaps = out.pairs.overlaps.size();
   out.padded_seam_contacts = out.pairs.padded_seam.size();
@@ -420,10 +421,11 @@ PeriodicStateCheck check_periodic_state(const triangulation::Tds& tds, const tri
     out.wall_overlaps = past.size();
     out.overlaps += past.size();
     const bool along_y = cylinder->padded.y != 0;
+    const char* lower = along_y ? "bottom" : "left";
+    const char* upper = along_y ? "top" : "right";
     for (std::size_t k = 0; k < past.size() && k < 3; ++k)
       out.named.push_back({"overlap", {past[k].first},
-                           std::string("exact overlap with the ") +
-                               (past[k].second == 0 ? (along_y ? "bottom" : "left") : (along_y ? "top" : "right")) +
+                           std::string("exact overlap with the ") + (past[k].second == 0 ? lower : upper) +
                                " wall (the cylinder's walls where the engine places them)"});
   }
   for (std::size_t k = 0; k < out.pairs.contact_violations.size() && k < 3; ++k) {

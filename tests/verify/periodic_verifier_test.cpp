@@ -493,7 +493,8 @@ void expect_clean_cylinder(const EngineConfig& c, std::uint64_t events, std::uin
               "wall impacts\n",
               name.c_str(), static_cast<unsigned long long>(events),
               static_cast<unsigned long long>(ev.collisions_across),
-              static_cast<unsigned long long>(ev.flips_across_pad), static_cast<unsigned long long>(ev.walls));
+              static_cast<unsigned long long>(ev.flips_across_pad),
+              static_cast<unsigned long long>(ev.walls));
   Engine<double> engine(c);
   ShadowVerifier<double> v(engine, options(oracle_every));
   v.run(kForever, events);
@@ -535,8 +536,8 @@ TEST(CylinderVerifier, SmallCylindersFlipAcrossThePaddedSeamAndAreClean) {
   expect_clean_cylinder(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, 50, "x 8 x 4");
   expect_clean_cylinder(cylinder_gas(false, 4, 8, 1.0, 1.6, 0.04, 0.05, 1.0, 4), 3000, 50, "y 4 x 8");
   std::uint64_t hash = 0;
-  EXPECT_GT(cylinder_events(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, &hash).flips_across_pad,
-            5u);
+  const EngineConfig small = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3);
+  EXPECT_GT(cylinder_events(small, 3000, &hash).flips_across_pad, 5u);
 }
 
 TEST(CylinderVerifier, GravityAndAShakenFloorAreVerified) {
@@ -654,9 +655,10 @@ TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
                       f.what.find("across the seam") != std::string::npos);
   std::string listed;
   for (const Finding& f : r.worst)
-    listed += "\n  event " + std::to_string(f.event) + " " + f.kind + " " + std::to_string(f.value) + ": " + f.what;
-  EXPECT_TRUE(named) << "the moved seam collision (planted at event " << planted << ") is not among the worst:"
-                     << listed;
+    listed += "\n  event " + std::to_string(f.event) + " " + f.kind + " " + std::to_string(f.value) + ": " +
+              f.what;
+  EXPECT_TRUE(named) << "the moved seam collision (planted at event " << planted
+                     << ") is not among the worst:" << listed;
 }
 
 TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
@@ -678,7 +680,8 @@ TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
       }
       // Rescheduled by its next collision the impact comes at once: keep dropping it for a
       // while, so that the disc is past the wall at state checks.
-      if (event < planted + 20 && q.contains(slot) && !Insp::is_recheck(q.at(slot))) Insp::erase_event(e, slot);
+      if (event < planted + 20 && q.contains(slot) && !Insp::is_recheck(q.at(slot)))
+        Insp::erase_event(e, slot);
     };
     const VerifyReport r = verify(c, 400, 1, hook);
     ASSERT_GT(planted, 0u) << px;
