@@ -654,7 +654,10 @@ Outcome simulate(const RunOptions& opt, const scene::Scene& s, RunState run, con
     const kinetic::CertifiedStats& cs = engine.certified_stats();
     j["certified"] = {{"filtered", cs.filtered}, {"exact_slots", cs.exact_slots}, {"close_calls", cs.close_calls},
                       {"exact_orders", cs.exact_orders}, {"known_ties", cs.known_ties},
-                      {"tightened", cs.tightened}, {"uncertified_walls", cs.uncertified_walls}};
+                      {"tightened", cs.tightened}, {"uncertified_walls", cs.uncertified_walls},
+                      {"exact_contact", cs.exact_contact}, {"exact_certificate", cs.exact_certificate},
+                      {"exact_overlap", cs.exact_overlap}, {"exact_near_event", cs.exact_near_event},
+                      {"exact_wall", cs.exact_wall}, {"still_hulls", cs.still_hulls}};
   }
   if (!engine.error().empty()) j["error"] = engine.error();
   if (!opt.quiet) {

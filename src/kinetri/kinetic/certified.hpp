@@ -90,6 +90,12 @@ Ball power_ball(const CertDisc& p, const CertDisc& q, const CertDisc& r, const C
 std::optional<Ball> power_ball_comoving(const CertDisc& p, const CertDisc& q, const CertDisc& r, const CertDisc& s);
 /// orient_polynomial(a, b, c) with error bounds (the hull certificates).
 Ball orient_ball(const CertDisc& a, const CertDisc& b, const CertDisc& c);
+/// The same lowered to degree 1 when the three discs' velocities along an axis are equal
+/// and exact (the t^2 coefficient is then exactly 0, which the bound cannot see: discs
+/// dropped from rest that bounce on a floor keep vx = 0 exactly); nullopt otherwise. Tried
+/// only where orient_ball leaves the decision uncertain, so that every enclosure the
+/// filter decides stays the one orient_ball gives.
+std::optional<Ball> orient_ball_still(const CertDisc& a, const CertDisc& b, const CertDisc& c);
 
 /// polynomial::collision_time of discs a and b decided for the exact state: none
 /// (receding or missing), a root in (lo, hi), "now" (lo == hi == 0: approaching and in

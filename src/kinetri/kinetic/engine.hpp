@@ -75,6 +75,13 @@ struct CertifiedStats {
   std::uint64_t exact_until = 0;        // events compared exactly with the run's end time
   std::uint64_t tightened = 0;          // popped events whose wide enclosure was made exact
   std::uint64_t uncertified_walls = 0;  // moving-wall contacts (transcendental; not certified)
+  // Why holders went to exact arithmetic (they sum to exact_slots):
+  std::uint64_t exact_contact = 0;      // an edge's or a pair's contact the filter left uncertain
+  std::uint64_t exact_certificate = 0;  // an edge's flip or hull certificate left uncertain
+  std::uint64_t exact_overlap = 0;      // an edge's contact and certificate enclosures overlap
+  std::uint64_t exact_near_event = 0;   // an answer inside the applied event's enclosure
+  std::uint64_t exact_wall = 0;         // a wall slot left uncertain (a touch, walls that tie)
+  std::uint64_t still_hulls = 0;        // hull certificates decided once lowered to degree 1 (orient_ball_still)
 };
 
 /// The energy ledger at one instant: E = kinetic + rotational + potential, and the sums

@@ -148,9 +148,15 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       if (bound > 0) recheck = bound;
     }
     if (recheck >= 0) {
-      if (contact.outcome == Outcome::uncertain) return schedule_exact(slot, just_flipped);
+      if (contact.outcome == Outcome::uncertain) {
+        ++cstats_.exact_contact;
+        return schedule_exact(slot, just_flipped);
+      }
       if (contact.outcome == Outcome::root && contact.hi <= recheck) {
-        if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) return schedule_exact(slot, just_flipped);
+        if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) {
+          ++cstats_.exact_near_event;
+          return schedule_exact(slot, just_flipped);
+        }
         ++cstats_.filtered;
         return;
       }
@@ -174,25 +180,41 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
         // Co-moving discs: the exact certificate has lower degree than the bound can see.
         if (const std::optional<certified::Ball> lower = certified::power_ball_comoving(c0, c1, c2, cmoving(d[3])))
           cert = failure_of(*lower);
+      } else if (cert.outcome == Outcome::uncertain) {
+        // A hull certificate whose t^2 coefficient is exactly 0 (velocities equal and exact
+        // along an axis): linear, which the degree-2 bound cannot see.
+        if (const std::optional<certified::Ball> lower = certified::orient_ball_still(c0, c1, c2)) {
+          cert = failure_of(*lower);
+          if (cert.outcome != Outcome::uncertain) ++cstats_.still_hulls;
+        }
       }
     }
-    if (cert.outcome == Outcome::uncertain || contact.outcome == Outcome::uncertain)
+    if (cert.outcome == Outcome::uncertain || contact.outcome == Outcome::uncertain) {
+      ++(contact.outcome == Outcome::uncertain ? cstats_.exact_contact : cstats_.exact_certificate);
       return schedule_exact(slot, just_flipped);
+    }
     const bool has_contact = contact.outcome == Outcome::root, has_cert = cert.outcome == Outcome::root;
     // The plain rule: the contact when it is strictly earlier, else the certificate.
     if (!has_contact && !has_cert) {
       ++cstats_.filtered;
       queue_.erase(slot);
     } else if (has_contact && (!has_cert || contact.hi < cert.lo)) {
-      if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) return schedule_exact(slot, just_flipped);
+      if (!set_relative(slot, EventKind::disc_disc, 0, contact.lo, contact.hi)) {
+        ++cstats_.exact_near_event;
+        return schedule_exact(slot, just_flipped);
+      }
       ++cstats_.filtered;
     } else if (has_cert && (!has_contact || cert.hi <= contact.lo)) {
-      if (!set_relative(slot, kind, 0, cert.lo, cert.hi)) return schedule_exact(slot, just_flipped);
+      if (!set_relative(slot, kind, 0, cert.lo, cert.hi)) {
+        ++cstats_.exact_near_event;
+        return schedule_exact(slot, just_flipped);
+      }
       ++cstats_.filtered;
       // first_failure proved the certificate positive on [0, lo] (the flip at lo then
       // leaves the new diagonal's certificate negative).
       if (proven && cert.lo > 0) flags_[slot] |= kProven;
     } else {
+      ++cstats_.exact_overlap;
       schedule_exact(slot, just_flipped);
     }
   } else {
@@ -205,9 +227,16 @@ void Engine<T>::schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std
   if constexpr (std::is_same_v<T, double>) {
     begin_slot(slot, false);
     const certified::Failure f = certified::contact(cmoving(i), cmoving(j));
-    if (f.outcome == certified::Outcome::uncertain) return schedule_exact(slot, false);
-    if (f.outcome == certified::Outcome::none) queue_.erase(slot);
-    else if (!set_relative(slot, EventKind::disc_disc, 0, f.lo, f.hi)) return schedule_exact(slot, false);
+    if (f.outcome == certified::Outcome::uncertain) {
+      ++cstats_.exact_contact;
+      return schedule_exact(slot, false);
+    }
+    if (f.outcome == certified::Outcome::none) {
+      queue_.erase(slot);
+    } else if (!set_relative(slot, EventKind::disc_disc, 0, f.lo, f.hi)) {
+      ++cstats_.exact_near_event;
+      return schedule_exact(slot, false);
+    }
     ++cstats_.filtered;
   } else {
     (void)slot, (void)i, (void)j;
@@ -289,21 +318,31 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
         uncertain = true;
       }
     }
-    if (uncertain) return schedule_exact(slot, false);
+    if (uncertain) {
+      ++cstats_.exact_wall;
+      return schedule_exact(slot, false);
+    }
     if (recheck < inf && (best.outcome == Outcome::none || recheck <= best.hi)) {
       // The search ran out first (or within the best's enclosure): search on from there,
       // or from the best's lower end, whichever comes first.
       const double at = best.outcome == Outcome::none ? recheck : std::min(recheck, best.lo);
-      if (!beyond_event(at)) return schedule_exact(slot, false);
+      if (!beyond_event(at)) {
+        ++cstats_.exact_near_event;
+        return schedule_exact(slot, false);
+      }
       queue_.set({std::max(now_, certified::next_down(now_ + at)), EventKind::disc_wall, slot, kWallRecheck});
       upper_[slot] = inf;
     } else if (best.outcome == Outcome::root) {
       if (best.lo == best.hi && best.lo > 0) {
         // A moving-wall point: scheduled as the plain engine would.
-        if (!beyond_event(best.lo)) return schedule_exact(slot, false);
+        if (!beyond_event(best.lo)) {
+          ++cstats_.exact_near_event;
+          return schedule_exact(slot, false);
+        }
         queue_.set({now_ + best.lo, EventKind::disc_wall, slot, best_wall});
         upper_[slot] = now_ + best.lo;
       } else if (!set_relative(slot, EventKind::disc_wall, best_wall, best.lo, best.hi)) {
+        ++cstats_.exact_near_event;
         return schedule_exact(slot, false);
       }
     } else {
