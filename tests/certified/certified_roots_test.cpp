@@ -279,5 +279,66 @@ TEST(CertifiedBalls, EngineCertificatesContainTheExactOnes) {
   std::cout << "[balls] largest e_k / |c_k| of a power certificate: " << worst_ratio << "\n";
 }
 
+// Hull certificates of discs whose velocities along an axis are equal and exact (vx = 0
+// after a drop from rest, no horizontal gravity): exactly linear, and orient_ball_still says
+// so; its answers are the exact ones (CGAL), and it decides where orient_ball cannot.
+TEST(CertifiedBalls, StillAxisHullCertificatesAreLinear) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int decided = 0, rescued = 0, roots = 0;
+  const int trials = 3000;
+  for (int trial = 0; trial < trials; ++trial) {
+    const bool gravity = trial % 2 == 0;
+    State s = random_state(rng, 3, trial % 3 == 0 ? 0.5 : 1e-3, trial % 5 == 0 ? 1e-6 : 1.0, gravity, false);
+    // Along x (gravity is (0.3 U, -9.81) in random_state: make it vertical) or along y
+    // without gravity: one common velocity.
+    const bool along_x = gravity || trial % 4 == 1;
+    if (gravity) s.g.x = 0;
+    const double common = trial % 3 == 0 ? 0.0 : U(rng);
+    for (Motion<double>& m : s.motion) (along_x ? m.vx : m.vy) = common;
+    if (trial % 7 == 0) {
+      // Nearly collinear along the other axis, as discs on a floor: the degree-2 bound
+      // is then often uncertain.
+      for (Motion<double>& m : s.motion) (along_x ? m.y : m.x) = 0.25 + 1e-12 * U(rng);
+    }
+    const CertDisc c[3] = {cert_at_now(s, 0), cert_at_now(s, 1), cert_at_now(s, 2)};
+    const polynomial::MovingDisc<Rational> x[3] = {exact_at_now(s, 0), exact_at_now(s, 1), exact_at_now(s, 2)};
+    const RPoly exact = polynomial::orient_polynomial(x[0], x[1], x[2]);
+    ASSERT_LE(exact.degree(), 1) << trial;
+    const std::optional<Ball> still = kinetic::certified::orient_ball_still(c[0], c[1], c[2]);
+    const Ball full = kinetic::certified::orient_ball(c[0], c[1], c[2]);
+    if (full.n <= 1) {
+      ASSERT_FALSE(still.has_value()) << trial;  // already lowered (co-moving discs)
+      continue;
+    }
+    ASSERT_TRUE(still.has_value()) << trial;
+    ASSERT_EQ(still->n, 1) << trial;
+    expect_contains(*still, exact, "still orient", trial);
+    const pc::Failure f = pc::first_failure(*still);
+    if (f.outcome == Outcome::uncertain) continue;
+    ++decided;
+    rescued += pc::first_failure(full).outcome == Outcome::uncertain;
+    ASSERT_EQ(number::sign_of(exact[0]), Sign::positive) << trial;
+    const std::optional<Algebraic> F = failure(exact, Rational(0), false);
+    ASSERT_EQ(F.has_value(), f.outcome == Outcome::root) << trial;
+    if (F) {
+      ++roots;
+      ASSERT_LT(cmp(point(Rational(f.lo)), *F), 0) << trial;
+      ASSERT_LT(cmp(*F, point(Rational(f.hi))), 0) << trial;
+    }
+  }
+  // Different velocities along both axes: nothing to lower.
+  State s = random_state(rng, 3, 0.5, 1.0, false, false);
+  s.motion[0].vx = 0.5;
+  s.motion[1].vx = 0.25;
+  s.motion[1].vy = 0.125;
+  s.motion[2].vy = 0.375;
+  EXPECT_FALSE(kinetic::certified::orient_ball_still(cert_at_now(s, 0), cert_at_now(s, 1), cert_at_now(s, 2)));
+  std::cout << "[still hulls] decided " << decided << "/" << trials << " (" << roots << " with a root), "
+            << rescued << " of them uncertain on the degree-2 ball\n";
+  EXPECT_GT(decided, trials / 2);
+  EXPECT_GT(rescued, 0);
+}
+
 }  // namespace
 }  // namespace kinetri::certified_test
