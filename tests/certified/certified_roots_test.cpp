@@ -302,7 +302,8 @@ TEST(CertifiedBalls, StillAxisHullCertificatesAreLinear) {
       for (Motion<double>& m : s.motion) (along_x ? m.y : m.x) = 0.25 + 1e-12 * U(rng);
     }
     const CertDisc c[3] = {cert_at_now(s, 0), cert_at_now(s, 1), cert_at_now(s, 2)};
-    const polynomial::MovingDisc<Rational> x[3] = {exact_at_now(s, 0), exact_at_now(s, 1), exact_at_now(s, 2)};
+    const polynomial::MovingDisc<Rational> x[3] = {exact_at_now(s, 0), exact_at_now(s, 1),
+                                                    exact_at_now(s, 2)};
     const RPoly exact = polynomial::orient_polynomial(x[0], x[1], x[2]);
     ASSERT_LE(exact.degree(), 1) << trial;
     const std::optional<Ball> still = kinetic::certified::orient_ball_still(c[0], c[1], c[2]);
@@ -333,7 +334,8 @@ TEST(CertifiedBalls, StillAxisHullCertificatesAreLinear) {
   s.motion[1].vx = 0.25;
   s.motion[1].vy = 0.125;
   s.motion[2].vy = 0.375;
-  EXPECT_FALSE(kinetic::certified::orient_ball_still(cert_at_now(s, 0), cert_at_now(s, 1), cert_at_now(s, 2)));
+  EXPECT_FALSE(
+      kinetic::certified::orient_ball_still(cert_at_now(s, 0), cert_at_now(s, 1), cert_at_now(s, 2)));
   std::cout << "[still hulls] decided " << decided << "/" << trials << " (" << roots << " with a root), "
             << rescued << " of them uncertain on the degree-2 ball\n";
   EXPECT_GT(decided, trials / 2);

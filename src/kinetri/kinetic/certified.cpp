@@ -125,8 +125,10 @@ std::optional<Ball> orient_ball_still(const CertDisc& ca, const CertDisc& cb, co
   // 0, computed and exact, so the t^2 coefficient U_b V_c - V_b U_c is exactly 0; the
   // computed one is 0 V_c - V_b 0 = 0, which lower_degree checks (it keeps the degree
   // otherwise). The other coefficients' bounds stand as they are.
-  const bool x_still = ca.m.v.x == cb.m.v.x && cb.m.v.x == cc.m.v.x && ca.e.dvx == 0 && cb.e.dvx == 0 && cc.e.dvx == 0;
-  const bool y_still = ca.m.v.y == cb.m.v.y && cb.m.v.y == cc.m.v.y && ca.e.dvy == 0 && cb.e.dvy == 0 && cc.e.dvy == 0;
+  const bool x_still =
+      ca.m.v.x == cb.m.v.x && cb.m.v.x == cc.m.v.x && ca.e.dvx == 0 && cb.e.dvx == 0 && cc.e.dvx == 0;
+  const bool y_still =
+      ca.m.v.y == cb.m.v.y && cb.m.v.y == cc.m.v.y && ca.e.dvy == 0 && cb.e.dvy == 0 && cc.e.dvy == 0;
   if (!x_still && !y_still) return std::nullopt;
   Ball b = orient_ball(ca, cb, cc);
   if (b.n <= 1) return std::nullopt;
