@@ -81,7 +81,7 @@ struct CertifiedStats {
   std::uint64_t exact_overlap = 0;      // an edge's contact and certificate enclosures overlap
   std::uint64_t exact_near_event = 0;   // an answer inside the applied event's enclosure
   std::uint64_t exact_wall = 0;         // a wall slot left uncertain (a touch, walls that tie)
-  std::uint64_t still_hulls = 0;        // hull certificates decided once lowered to degree 1 (orient_ball_still)
+  std::uint64_t still_hulls = 0;        // hull certificates decided at degree 1 (orient_ball_still)
 };
 
 /// The energy ledger at one instant: E = kinetic + rotational + potential, and the sums
