@@ -235,5 +235,28 @@ TEST(DegenerateHull, Finding5dImpactMovesAChainDiscOffItsLine) {
   expect_clean_on(finding5d(), 300, 1e9, {false, true, true, true});
 }
 
+// Finding 7 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 3, 4 and 7 on
+// y = x, moving along it relative to each other (4 at rest, 3 and 7 with velocity along
+// the line) under gravity, so their orientation is identically zero; disc 0 starts on the
+// line and leaves it, the other discs are near it.
+EngineConfig finding7() {
+  EngineConfig c;
+  c.width = 0x1.1281d22997cfap+0;
+  c.height = 0x1.1681d22997cfap+0;
+  c.gy = -0x1p-5;
+  c.discs = {{0x1.00bp+0, 0x1.00bp+0, 0x1.92p-6, 1, -0x1.8p-7, 0x1.04p-5},
+             {0x1.04ap+0, 0x1.05fp+0, 0x1.2p-10, 2, 0x1.ap-7, -0x1.ap-8},
+             {0x1.026p+0, 0x1.07ap+0, 0x1.44p-9, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.0885454530ep+0, 0x1.0885454530ep+0, 0x1.aad30ep-7, 1, -0x1.88p-6, -0x1.88p-6},
+             {0x1.10d65f0c728fap+0, 0x1.10d65f0c728fap+0, 0x1.ab731d254p-8, 2, 0x0p+0, 0x0p+0},
+             {0x1.058818180fep+0, 0x1.0ac818180fep+0, 0x1.5801fcp-10, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.2bp-4, 0x1.4acp-2, 0x1p-9, 1, 0x1.08p-6, 0x1.08p-6},
+             {0x1.4acp-2, 0x1.4acp-2, 0x1p-9, 2, 0x1.08p-6, 0x1.08p-6}};
+  return c;
+}
+TEST(DegenerateHull, Finding7CollinearChainWithAnInteriorDisc) {
+  expect_clean_on(finding7(), 300, 1e9, {true, true, true, true});
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic

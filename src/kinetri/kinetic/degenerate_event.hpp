@@ -312,11 +312,20 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     // reads "fails now" although it is exactly positive just after the event would flip
     // at once, the flip would find the same degeneracy and rebuild the same triangulation,
     // for ever. Such an edge gets its exact failure (rounded up), or its contact if earlier.
+    // The same search also catches a certificate that is exactly positive just after the
+    // event but fails a rounding-sized time later (finding 7: an impact leaves a disc of a
+    // collinear chain off the chain's line by the rounding of its new position, on the
+    // inner side, moving out: the rebuilt hull edge over it fails ~1e-15 later). Scheduled
+    // as "just flipped", T's search takes that root for the event's own and skips it, and
+    // the face stays clockwise until some later rebuild. So a failure within the window of
+    // degenerate_event_time is taken from the exact certificate whenever it is earlier.
+    const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
     tds_.for_each_edge([&](HalfEdge k) {
       const HalfEdge slot = edge_slot(k);
-      if (!queue_.contains(slot)) return;
-      const Event<T> ev = queue_.at(slot);
-      if ((ev.kind != EventKind::flip && ev.kind != EventKind::hull) || ev.data != 0 || now_ < ev.time) return;
+      const bool queued = queue_.contains(slot);
+      const std::optional<Event<T>> ev = queued ? std::optional<Event<T>>(queue_.at(slot)) : std::nullopt;
+      const bool fails_now =
+          ev && (ev->kind == EventKind::flip || ev->kind == EventKind::hull) && ev->data == 0 && !(now_ < ev->time);
       VertexId v[4];
       const EventKind kind = edge_certificate(slot, v);
       const polynomial::RationalPolynomial c =
@@ -325,6 +334,7 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
       polynomial::ExactTime from = t_event;
       const std::optional<polynomial::ExactTime> f =
           c.is_zero() ? std::nullopt : polynomial::exact_failure_after(c, from, false);
+      if (!fails_now && (!f || polynomial::enclose(*f, number::Rational(0)).second > window)) return;
       std::optional<T> when;
       if (f) {
         // now_ plus the failure's upper end, rounded. Several exact events of one instant
@@ -342,6 +352,7 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
           up *= 2;
           when = T(now_ + Traits::from_double(up));
         }
+        if (!fails_now && ev && !(*when < ev->time)) return;  // T's own event comes first
       }
       const VertexId u = tds_.origin(slot), w = tds_.target(slot);
       if (u != kInfinite && w != kInfinite) {
