@@ -254,7 +254,11 @@ EngineConfig finding7() {
              {0x1.4acp-2, 0x1.4acp-2, 0x1p-9, 2, 0x1.08p-6, 0x1.08p-6}};
   return c;
 }
-TEST(DegenerateHull, Finding7CollinearChainWithAnInteriorDisc) {
+TEST(DegenerateHull, Finding7ImpactLeavesAChainDiscJustOffItsLine) {
+  // Before the fix, double and mpfr-256 alike: at t = 0.0824 an impact sends chain disc 3
+  // off the line, outwards, from a position rounded just inside it; the rebuild after the
+  // impact makes 7-4 a hull edge over 3, whose certificate fails ~1e-15 later, a root the
+  // rebuilt edges' "just flipped" search skipped: face (7, 4, 3) clockwise until t = 0.97.
   expect_clean_on(finding7(), 300, 1e9, {true, true, true, true});
 }
 
