@@ -259,7 +259,21 @@ TEST(DegenerateHull, Finding7ImpactLeavesAChainDiscJustOffItsLine) {
   // off the line, outwards, from a position rounded just inside it; the rebuild after the
   // impact makes 7-4 a hull edge over 3, whose certificate fails ~1e-15 later, a root the
   // rebuilt edges' "just flipped" search skipped: face (7, 4, 3) clockwise until t = 0.97.
-  expect_clean_on(finding7(), 300, 1e9, {true, true, true, true});
+  // long double, float128 and certified mode round the impact differently and take no
+  // rebuild here; they must stay clean all the same.
+  const auto clean_without_rebuild = [](auto o, const std::string& name) {
+    EXPECT_EQ(o.error, "") << name;
+    EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
+    EXPECT_GT(o.checked, o.events / 2) << name;
+  };
+  clean_without_rebuild(run_checked<long double>(finding7(), 300, 1e9), "long double");
+  clean_without_rebuild(run_checked<number::Float128>(finding7(), 300, 1e9), "float128");
+  EngineConfig certified = finding7();
+  certified.certified = true;
+  clean_without_rebuild(run_checked<double>(certified, 300, 1e9), "double (certified)");
+  expect_clean<double>(finding7(), 300, 1e9, true);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(finding7(), 300, 1e9, true);
 }
 
 }  // namespace
