@@ -322,10 +322,10 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
     tds_.for_each_edge([&](HalfEdge k) {
       const HalfEdge slot = edge_slot(k);
-      const bool queued = queue_.contains(slot);
-      const std::optional<Event<T>> ev = queued ? std::optional<Event<T>>(queue_.at(slot)) : std::nullopt;
-      const bool fails_now =
-          ev && (ev->kind == EventKind::flip || ev->kind == EventKind::hull) && ev->data == 0 && !(now_ < ev->time);
+      const std::optional<Event<T>> ev =
+          queue_.contains(slot) ? std::optional<Event<T>>(queue_.at(slot)) : std::nullopt;
+      const bool fails_now = ev && (ev->kind == EventKind::flip || ev->kind == EventKind::hull) &&
+                             ev->data == 0 && !(now_ < ev->time);
       VertexId v[4];
       const EventKind kind = edge_certificate(slot, v);
       const polynomial::RationalPolynomial c =
