@@ -253,5 +253,46 @@ TEST(DegenerateHull, Finding5dImpactMovesAChainDiscOffItsLine) {
   expect_clean_on(finding5d(), 300, 1e9, {false, true, true, true});
 }
 
+// Finding 7 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 3, 4 and 7 on
+// y = x, moving along it relative to each other (4 at rest, 3 and 7 with velocity along
+// the line) under gravity, so their orientation is identically zero; disc 0 starts on the
+// line and leaves it, the other discs are near it.
+EngineConfig finding7() {
+  EngineConfig c;
+  c.width = 0x1.1281d22997cfap+0;
+  c.height = 0x1.1681d22997cfap+0;
+  c.gy = -0x1p-5;
+  c.discs = {{0x1.00bp+0, 0x1.00bp+0, 0x1.92p-6, 1, -0x1.8p-7, 0x1.04p-5},
+             {0x1.04ap+0, 0x1.05fp+0, 0x1.2p-10, 2, 0x1.ap-7, -0x1.ap-8},
+             {0x1.026p+0, 0x1.07ap+0, 0x1.44p-9, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.0885454530ep+0, 0x1.0885454530ep+0, 0x1.aad30ep-7, 1, -0x1.88p-6, -0x1.88p-6},
+             {0x1.10d65f0c728fap+0, 0x1.10d65f0c728fap+0, 0x1.ab731d254p-8, 2, 0x0p+0, 0x0p+0},
+             {0x1.058818180fep+0, 0x1.0ac818180fep+0, 0x1.5801fcp-10, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.2bp-4, 0x1.4acp-2, 0x1p-9, 1, 0x1.08p-6, 0x1.08p-6},
+             {0x1.4acp-2, 0x1.4acp-2, 0x1p-9, 2, 0x1.08p-6, 0x1.08p-6}};
+  return c;
+}
+TEST(DegenerateHull, Finding7ImpactLeavesAChainDiscJustOffItsLine) {
+  // Before the fix, double and mpfr-256 alike: at t = 0.0824 an impact sends chain disc 3
+  // off the line, outwards, from a position rounded just inside it; the rebuild after the
+  // impact makes 7-4 a hull edge over 3, whose certificate fails ~1e-15 later, a root the
+  // rebuilt edges' "just flipped" search skipped: face (7, 4, 3) clockwise until t = 0.97.
+  // long double, float128 and certified mode round the impact differently and take no
+  // rebuild here; they must stay clean all the same.
+  const auto clean_without_rebuild = [](auto o, const std::string& name) {
+    EXPECT_EQ(o.error, "") << name;
+    EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
+    EXPECT_GT(o.checked, o.events / 2) << name;
+  };
+  clean_without_rebuild(run_checked<long double>(finding7(), 300, 1e9), "long double");
+  clean_without_rebuild(run_checked<number::Float128>(finding7(), 300, 1e9), "float128");
+  EngineConfig certified = finding7();
+  certified.certified = true;
+  clean_without_rebuild(run_checked<double>(certified, 300, 1e9), "double (certified)");
+  expect_clean<double>(finding7(), 300, 1e9, true);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(finding7(), 300, 1e9, true);
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic
