@@ -294,5 +294,32 @@ TEST(DegenerateHull, Finding7ImpactLeavesAChainDiscJustOffItsLine) {
   expect_clean<number::Mpfr>(finding7(), 300, 1e9, true);
 }
 
+// Finding 8 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1 and 2 on y = x
+// moving together along it, e = 0.5, no gravity; hull vertex 6, next to the chain's first
+// disc 0, crosses the chain's line at t ~ 142.3, beyond the chain's end.
+EngineConfig finding8() {
+  EngineConfig c;
+  c.width = c.height = 0x1.1b87fdbffcp-2;
+  c.restitution = 0.5;
+  c.discs = {{0x1.168p-2, 0x1.168p-2, 0x1p-11, 1, -0x1p-22, -0x1p-22},
+             {0x1.177ffffffep-2, 0x1.177ffffffep-2, 0x1.3fffp-11, 2, -0x1p-22, -0x1p-22},
+             {0x1.18bffefffb8p-2, 0x1.18bffefffb8p-2, 0x1.8ffd8001p-11, 3, -0x1p-22, -0x1p-22},
+             {0x1.15920ffffep-2, 0x1.17200fap-2, 0x1.f01cp-13, 1, 0x0p+0, 0x1.8p-21},
+             {0x1.3e8p-4, 0x1.bd1p-3, 0x1.56p-9, 2, 0x1.7p-17, -0x1.ecp-16},
+             {0x1.579p-3, 0x1.d34p-3, 0x1.688p-6, 1, -0x1p-20, -0x1.28p-16},
+             {0x1.0c084300058p-2, 0x1.124041800d8p-2, 0x1.4p-14, 2, 0x1.8cp-16, -0x1.4p-16}};
+  return c;
+}
+TEST(DegenerateHull, Finding8HullVertexCrossesTheLineOfTheChainNextToIt) {
+  // Before the fix, double and mpfr-256 alike: at the crossing the hull turns at 0 and at
+  // 1 vanish together; the spoke flip at 0 left the turn at 1 reflex just after, and T
+  // scheduled the spoke flip at 1 a rounding later (double: 1.3e-12), a check in between
+  // saw "face (1, 0, 6) is not counterclockwise" or "the hull is not convex" at 1. Now the
+  // first hull event rebuilds: 0 and 1 leave the hull together.
+  expect_clean<double>(finding8(), 300, 1e9, true);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(finding8(), 300, 1e9, true);
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic

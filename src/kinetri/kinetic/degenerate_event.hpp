@@ -12,7 +12,9 @@
 //
 // Detection stays off the common path: a flip that would duplicate an edge (already
 // tested), or an interior flip whose new faces a double filter cannot prove
-// counterclockwise and the exact test finds flat or clockwise just after the event.
+// counterclockwise and the exact test finds flat or clockwise just after the event, or a
+// hull or spoke flip whose new hull turns the filter cannot prove convex and the exact
+// test finds reflex just after it (finding 8).
 // Member definitions of Engine<T>; included by engine_impl.hpp.
 #pragma once
 
@@ -180,19 +182,83 @@ bool Engine<T>::face_proven_ccw(VertexId p, VertexId q, VertexId r) const {
 
 template <class T>
 bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
-  // Interior flips only: a hull or spoke flip creates no finite face other than the one
-  // whose orientation is the event's own (negated) certificate.
   const HalfEdge g = tds_.twin(h);
   const VertexId u = tds_.origin(h), w = tds_.target(h), a = tds_.apex(h), b = tds_.apex(g);
-  if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) return false;
   const auto proven_ccw = [&](VertexId p, VertexId q, VertexId r) { return face_proven_ccw(p, q, r); };
+  const auto decide = [&](auto&& wrong) {
+    // The filter cannot tell (a nearly flat new face or turn): decide exactly just after the event.
+    const std::vector<degenerate::ExactDisc> d = exact_states();
+    polynomial::ExactTime t;
+    if (!degenerate_event_time(h, d, t)) return false;  // error_ is set; the caller stops
+    const degenerate::JustAfterGeometry geometry(d, t);
+    return wrong(geometry);
+  };
+  if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) {
+    // A hull or spoke flip creates no finite face other than the one whose orientation is
+    // the event's own (negated) certificate, but it makes new hull turns at the ends of
+    // the new hull edges, and these may fail at the event's very instant (finding 8: a
+    // hull vertex crossing the line of a permanently collinear hull chain next to it: at
+    // the crossing the turns at the chain's first two discs vanish together, the spoke
+    // flip at the first makes the turn at the second reflex just after, and T schedules
+    // that second hull event a rounding later, the hull reflex or a face clockwise in
+    // between). The new turns as (previous, vertex, next), from the structure before the
+    // flip; a permanently flat turn is allowed (a chain's middle vertex), reflex is not.
+    // A hull edge flip also turns the two finite faces at its new hull edges into hull
+    // edge certificates, which vanish at the same instant when the joining disc and the
+    // next one are both on the crossing disc's line (the disc crossing the chain's line
+    // outwards: the chain's first two discs join the hull together).
+    VertexId turns[4][3];
+    int count = 2;
+    if (u == kInfinite || w == kInfinite) {
+      // Spoke x -> inf with apices na = apex, pb = apex of the twin: x leaves the hull,
+      // pb -> na becomes a hull edge.
+      const HalfEdge k = w == kInfinite ? h : g;
+      const VertexId x = tds_.origin(k), na = tds_.apex(k), pb = tds_.apex(tds_.twin(k));
+      if (na == kInfinite || pb == kInfinite || na == pb) return false;
+      VertexId na_next = kInfinite, pb_prev = kInfinite;
+      tds_.for_each_outgoing(na, [&](HalfEdge s) {
+        if (tds_.target(s) == kInfinite) na_next = tds_.apex(s);
+      });
+      tds_.for_each_outgoing(pb, [&](HalfEdge s) {
+        if (tds_.target(s) == kInfinite) pb_prev = tds_.apex(tds_.twin(s));
+      });
+      if (na_next == kInfinite || pb_prev == kInfinite || na_next == x || pb_prev == x) return false;
+      turns[0][0] = pb, turns[0][1] = na, turns[0][2] = na_next;
+      turns[1][0] = pb_prev, turns[1][1] = pb, turns[1][2] = na;
+    } else {
+      // Hull edge s -> e of the finite face (s, e, c): c joins the hull between s and e.
+      const HalfEdge f = a == kInfinite ? g : h;
+      const VertexId s = tds_.origin(f), e = tds_.target(f), c = tds_.apex(f);
+      if (c == kInfinite) return false;
+      VertexId s_prev = kInfinite, e_next = kInfinite;
+      tds_.for_each_outgoing(s, [&](HalfEdge k) {
+        if (tds_.target(k) == kInfinite) s_prev = tds_.apex(tds_.twin(k));
+      });
+      tds_.for_each_outgoing(e, [&](HalfEdge k) {
+        if (tds_.target(k) == kInfinite) e_next = tds_.apex(k);
+      });
+      if (s_prev == kInfinite || e_next == kInfinite || s_prev == c || e_next == c) return false;
+      const VertexId y = tds_.apex(tds_.twin(triangulation::prev(f))), x = tds_.apex(tds_.twin(triangulation::next(f)));
+      if (x == kInfinite || y == kInfinite) return false;  // an ear: resolved to the spoke flip
+      turns[0][0] = s_prev, turns[0][1] = s, turns[0][2] = c;
+      turns[1][0] = c, turns[1][1] = e, turns[1][2] = e_next;
+      turns[2][0] = s, turns[2][1] = c, turns[2][2] = y;  // new hull edge s -> c
+      turns[3][0] = c, turns[3][1] = e, turns[3][2] = x;  // new hull edge c -> e
+      count = 4;
+    }
+    bool proven = true;
+    for (int k = 0; k < count && proven; ++k) proven = proven_ccw(turns[k][0], turns[k][1], turns[k][2]);
+    if (proven) return false;
+    return decide([&](const degenerate::JustAfterGeometry& geometry) {
+      for (int k = 0; k < count; ++k)
+        if (geometry.orient(turns[k][0], turns[k][1], turns[k][2]) == Sign::negative) return true;
+      return false;
+    });
+  }
   if (proven_ccw(b, w, a) && proven_ccw(a, u, b)) return false;
-  // The filter cannot tell (a nearly flat new face): decide exactly just after the event.
-  const std::vector<degenerate::ExactDisc> d = exact_states();
-  polynomial::ExactTime t;
-  if (!degenerate_event_time(h, d, t)) return false;  // error_ is set; the caller stops
-  degenerate::JustAfterGeometry geometry(d, t);
-  return geometry.orient(b, w, a) != Sign::positive || geometry.orient(a, u, b) != Sign::positive;
+  return decide([&](const degenerate::JustAfterGeometry& geometry) {
+    return geometry.orient(b, w, a) != Sign::positive || geometry.orient(a, u, b) != Sign::positive;
+  });
 }
 
 template <class T>
