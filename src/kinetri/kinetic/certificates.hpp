@@ -31,7 +31,8 @@ polynomial::DiscView<T> disc_view(const MovingDisc<T>& m) {
   return {m.p.x, m.p.y, m.v.x, m.v.y, m.r};
 }
 
-#if defined(__GNUC__) && defined(__x86_64__)
+// GCC only: __builtin_shuffle is GCC's (clang builds, e.g. .ci/fuzz, take the scalar path, the same bits).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define KINETRI_POWER_AVX2 1
 namespace detail {
 /// Whether this CPU runs AVX2 (asked once).
