@@ -963,22 +963,23 @@ struct ShadowVerifier<T>::State {
       } else {
         const bool slot_event =
             e.exists && e.kind == ev.kind && (ev.kind != EventKind::disc_wall || e.data == ev.data);
+        // The queue's time changed after it was checked (a corrupted queue): measure it.
+        const auto measure_requeued = [&](const ExactTime& exact) {
+          const double err = relative_error(te, exact);
+          RootStats& st = stats(kind_class(ev.kind));
+          ++st.checked;
+          st.max_rel_error = std::max(st.max_rel_error, err);
+          find(kinetic::to_string(ev.kind), slot_discs(s),
+               "popped at a time other than the one checked when it was scheduled (relative error)" +
+                   across(s),
+               err, false);
+        };
         if (slot_event && !e.bounded_below) {
           ref.lo = e.lo;
           ref.hi = e.hi;
           ref.exact = e.d->exact;
           ref.entry = &e;
-          if (!as_checked) {
-            // The queue's time changed after it was checked (a corrupted queue): measure it.
-            const double err = relative_error(te, ensure_exact(e));
-            RootStats& st = stats(kind_class(ev.kind));
-            ++st.checked;
-            st.max_rel_error = std::max(st.max_rel_error, err);
-            find(kinetic::to_string(ev.kind), slot_discs(s),
-                 "popped at a time other than the one checked when it was scheduled (relative error)" +
-                     across(s),
-                 err, false);
-          }
+          if (!as_checked) measure_requeued(ensure_exact(e));
         } else {
           // The popped component's own exact time.
           const std::vector<Component>& comps = comps_of(e);
@@ -997,16 +998,7 @@ struct ShadowVerifier<T>::State {
             ref.lo = blo;
             ref.hi = bhi;
             ref.exact = own;
-            if (!as_checked) {
-              const double err = relative_error(te, own);
-              RootStats& st = stats(kind_class(ev.kind));
-              ++st.checked;
-              st.max_rel_error = std::max(st.max_rel_error, err);
-              find(kinetic::to_string(ev.kind), slot_discs(s),
-                   "popped at a time other than the one checked when it was scheduled (relative error)" +
-                       across(s),
-                   err, false);
-            }
+            if (!as_checked) measure_requeued(own);
           }
         }
       }
