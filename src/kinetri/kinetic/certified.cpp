@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "kinetri/kinetic/certificates.hpp"
@@ -39,22 +40,6 @@ DiscError disc_error(const Motion<double>& m, double t, const Vec2<double>& g) {
   e.dvy = g.y == 0 ? 0 : kUp * 4 * u * (std::fabs(m.vy) + std::fabs(g.y * dt));
   return e;
 }
-
-namespace {
-
-/// Coefficients of 2 L(t)^2 + W L(t), L(t) = (P + V t)^2: the majorant of one product
-/// X_i(t) Y_j(t) Z_k(t) of the power determinant (Z = X^2 + Y^2 - W + 2(XU + YV) t +
-/// (U^2 + V^2) t^2 is majorized by 2 L(t) + W).
-void power_majorant(double P, double V, double W, double m[5]) {
-  const double a = P * P, b = P * V, c = V * V;
-  m[0] = a * (2 * a + W);
-  m[1] = 2 * b * (4 * a + W);
-  m[2] = c * (12 * a + W);
-  m[3] = 8 * b * c;
-  m[4] = 2 * c * c;
-}
-
-}  // namespace
 
 namespace {
 Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc);
@@ -137,38 +122,84 @@ std::optional<Ball> orient_ball_still(const CertDisc& ca, const CertDisc& cb, co
   return b;
 }
 
+namespace {
+
+// Two doubles side by side (SSE2 on x86-64, plain scalar code elsewhere): power_ball's
+// bound runs its two sets of magnitudes through the same operations in lanes. Every lane
+// operation is the IEEE operation the scalar code did, so the bounds are the same bit for
+// bit (tests/certified: PowerBallBoundsAreTheScalarOnes compares them with a copy of the
+// scalar formula).
+typedef double Lanes2 __attribute__((vector_size(16)));
+typedef long long Mask2 __attribute__((vector_size(16)));
+inline Lanes2 load2(const double* p) {
+  Lanes2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline Lanes2 abs2(Lanes2 v) {
+  const Mask2 m = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return reinterpret_cast<Lanes2>(reinterpret_cast<Mask2>(v) & m);
+}
+/// std::max per lane (a < b ? b : a; maxpd(b, a) on SSE2, the same for NaN and zeros).
+inline Lanes2 max2(Lanes2 a, Lanes2 b) { return a < b ? b : a; }
+
+}  // namespace
+
 Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, const CertDisc& cs) {
   const MovingDisc<double>& s = cs.m;
-  Ball out;
-  out.n = 4;
-  {
-    // The operations of polynomial::power_polynomial in the same order (flip_coefficients;
-    // the rounding analysis is that of its longest path: 11 roundings), negated.
-    double d[5];
-    flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
-    for (int k = 0; k <= 4; ++k) out.c[k] = -d[k];
-  }
-  // Semi-static majorants over the three rows relative to s (a second pass: fewer live
-  // registers than gathering them above): |X|, |Y| <= P, |U|, |V| <= V, |W| <= W.
-  double P = 0, V = 0, W = 0;
-  for (const MovingDisc<double>* d : {&cp.m, &cq.m, &cr.m}) {
-    P = std::max(P, std::max(std::fabs(d->p.x - s.p.x), std::fabs(d->p.y - s.p.y)));
-    V = std::max(V, std::max(std::fabs(d->v.x - s.v.x), std::fabs(d->v.y - s.v.y)));
-    W = std::max(W, std::fabs((d->r - s.r) * (d->r + s.r)));
-  }
-  const double dp = std::max(std::max(cp.e.dp, cq.e.dp), cr.e.dp) + cs.e.dp;
-  const double dv = std::max(std::max(dv_of(cp.e), dv_of(cq.e)), dv_of(cr.e)) + dv_of(cs.e);
+  // The operations of polynomial::power_coefficients in the same order (flip_coefficients;
+  // the rounding analysis is that of its longest path: 11 roundings), negated below. The
+  // AVX2 kernel is called directly: flip_coefficients' own dispatch cost a third as much
+  // again.
+  double d[5];
+#ifdef KINETRI_POWER_AVX2
+  if (detail::have_avx2()) detail::power_coefficients_avx2(cp.m, cq.m, cr.m, cs.m, d);
+  else flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
+#else
+  flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
+#endif
+  // Semi-static majorants over the three rows relative to s: |X|, |Y| <= P, |U|, |V| <= V,
+  // |W| <= W (each the largest of its magnitudes; a maximum of finite doubles is the same
+  // whatever the order, so lanes (x, y) are reduced first).
+  const Lanes2 sp = load2(&s.p.x), sv = load2(&s.v.x);
+  Lanes2 mp = abs2(load2(&cp.m.p.x) - sp), mv = abs2(load2(&cp.m.v.x) - sv);
+  mp = max2(max2(mp, abs2(load2(&cq.m.p.x) - sp)), abs2(load2(&cr.m.p.x) - sp));
+  mv = max2(max2(mv, abs2(load2(&cq.m.v.x) - sv)), abs2(load2(&cr.m.v.x) - sv));
+  const Lanes2 rr = {cp.m.r, cq.m.r};
+  const Lanes2 wpq = abs2((rr - s.r) * (rr + s.r));
+  const double P = std::max(mp[0], mp[1]), V = std::max(mv[0], mv[1]);
+  const double W = std::max(std::max(wpq[0], wpq[1]), std::fabs((cr.m.r - s.r) * (cr.m.r + s.r)));
+  // dp = max dp + dp_s, dv = max (dvx, dvy) + dv_s: lanes (dp, dvx) and (dvx, dvy).
+  const Lanes2 e0 = max2(max2(load2(&cp.e.dp), load2(&cq.e.dp)), load2(&cr.e.dp));
+  const Lanes2 e1 = max2(max2(load2(&cp.e.dvx), load2(&cq.e.dvx)), load2(&cr.e.dvx));
+  const double dp = e0[0] + cs.e.dp;
+  const double dv = std::max(e1[0], e1[1]) + dv_of(cs.e);
   // Upper bounds of P + dP, V + dV, W + dW (dP = dp + u P: the subtraction's rounding).
-  const double P1 = kUp * (P * (1 + 2 * u) + dp), V1 = kUp * (V * (1 + 2 * u) + dv), W1 = kUp * W * (1 + 8 * u);
-  double m0[5], m1[5];
-  power_majorant(P, V, W, m0);
-  power_majorant(P1, V1, W1, m1);
-  // Six products, each majorized by power_majorant: the inputs are within dP, dV, dW of
+  const Lanes2 pv = {P, V}, dpv = {dp, dv};
+  const Lanes2 pv1 = kUp * (pv * (1 + 2 * u) + dpv);
+  const double W1 = kUp * W * (1 + 8 * u);
+  // The coefficients of 2 L(t)^2 + W L(t), L(t) = (P + V t)^2: the majorant of one product
+  // X_i(t) Y_j(t) Z_k(t) of the power determinant (Z = X^2 + Y^2 - W + 2(XU + YV) t +
+  // (U^2 + V^2) t^2 is majorized by 2 L(t) + W); at (P, V, W) in lane 0 (m0), at (P1, V1,
+  // W1) in lane 1 (m1).
+  const Lanes2 Pl = {P, pv1[0]}, Vl = {V, pv1[1]}, Wl = {W, W1};
+  const Lanes2 a = Pl * Pl, b = Pl * Vl, c = Vl * Vl;
+  const Lanes2 m[5] = {a * (2 * a + Wl), 2 * b * (4 * a + Wl), c * (12 * a + Wl), 8 * b * c, 2 * c * c};
+  // Six products, each majorized by the majorant: the inputs are within dP, dV, dW of
   // the exact ones, so the exact coefficient is within 6 (m1 - m0) of the value at the
   // computed inputs, and the rounding adds 6 16u m0. The majorants carry about gamma_6
   // each and the difference rounds: 6 kUp (m1 (1 + 64u) - m0) covers all of it.
   constexpr double k1 = 6 * kUp * (1 + 64 * u), k0 = 6 * kUp;
-  for (int k = 0; k <= 4; ++k) out.e[k] = k1 * m1[k] - k0 * m0[k];
+  const Lanes2 k = {k0, k1};
+  // The ball is filled only now, every field at once: declared before the kernel's call,
+  // its zero initialization was stored and then overwritten (a dozen stores a call).
+  Ball out;
+  out.n = 4;
+  for (int j = 0; j <= 4; ++j) {
+    const Lanes2 q = k * m[j];
+    out.c[j] = -d[j];
+    out.e[j] = q[1] - q[0];
+  }
   return out;
 }
 
@@ -176,10 +207,19 @@ namespace {
 
 Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc) {
   const MovingDisc<double>&a = ca.m, &b = cb.m, &c = cc.m;
-  const polynomial::Polynomial<double> o = orient_certificate(a, b, c);
+  // orient_certificate(a, b, c) = X_b Y_c - Y_b X_c over Polynomial<double>, spelled out
+  // (the generic products and their degree bookkeeping cost about as much as the bound):
+  // a product's coefficient k is 0 + the sum of its terms x_i y_j (i + j = k) in the order
+  // of i, each term present or, when its factor was trimmed away as an exact zero, a
+  // signed zero that leaves the sum as it is (0 + -0 = +0 under round to nearest). So the
+  // doubles are the same bit for bit (tests/certified/bit_identity_test.cpp).
+  const double xb0 = b.p.x - a.p.x, xb1 = b.v.x - a.v.x, yb0 = b.p.y - a.p.y, yb1 = b.v.y - a.v.y;
+  const double xc0 = c.p.x - a.p.x, xc1 = c.v.x - a.v.x, yc0 = c.p.y - a.p.y, yc1 = c.v.y - a.v.y;
   Ball out;
   out.n = 2;
-  for (int k = 0; k <= 2; ++k) out.c[k] = o[k];
+  out.c[0] = (0.0 + xb0 * yc0) - (0.0 + yb0 * xc0);
+  out.c[1] = ((0.0 + xb0 * yc1) + xb1 * yc0) - ((0.0 + yb0 * xc1) + yb1 * xc0);
+  out.c[2] = (0.0 + xb1 * yc1) - (0.0 + yb1 * xc1);
   const double P = std::max(std::max(std::fabs(b.p.x - a.p.x), std::fabs(b.p.y - a.p.y)),
                             std::max(std::fabs(c.p.x - a.p.x), std::fabs(c.p.y - a.p.y)));
   const double V = std::max(std::max(std::fabs(b.v.x - a.v.x), std::fabs(b.v.y - a.v.y)),
@@ -227,8 +267,10 @@ Failure contact(const CertDisc& ca, const CertDisc& cb) {
   // put its smaller root in (lo, hi) (a quadratic has no room for two more). Horner's
   // rounding on a quadratic: gamma_4 times the sum on absolute values (5u kept).
   const double b2 = 2 * bb, eb2 = 2 * eb_, abb = std::fabs(b2), aaa = std::fabs(aa), ac = std::fabs(c);
-  const auto value = [&](double x) { return c + x * (b2 + x * aa); };
-  const auto bound = [&](double x) {
+  // value and bound are templates: lo and hi are evaluated side by side in two lanes (the
+  // same operations per lane as on one double).
+  const auto value = [&](auto x) { return c + x * (b2 + x * aa); };
+  const auto bound = [&](auto x) {
     return kUp * (ec + x * (eb2 + x * ea_) + 5 * u * (ac + x * (abb + x * aaa))) + kTiny;
   };
   const double slope = std::fabs(b2 + 2 * aa * t);
@@ -236,7 +278,9 @@ Failure contact(const CertDisc& ca, const CertDisc& cb) {
   for (int attempt = 0; attempt < 4; ++attempt, delta *= 16) {
     const double lo = t - delta, hi = t + delta;
     if (!(lo > 0) || !std::isfinite(hi)) return {};
-    if (value(lo) > bound(lo) && -value(hi) > bound(hi)) return {Outcome::root, lo, hi};
+    const Lanes2 x = {lo, hi};
+    const Lanes2 v = value(x), e = bound(x);
+    if (v[0] > e[0] && -v[1] > e[1]) return {Outcome::root, lo, hi};
   }
   return {};
 }

@@ -17,8 +17,10 @@
 
 namespace kinetri::kinetic {
 
+// Always inlined, as moving(): GCC kept it a call (about 70 lookups an event, most of
+// them cache hits, where the call costs more than the lookup).
 template <class T>
-const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
+[[gnu::always_inline]] inline const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
   if constexpr (std::is_same_v<T, double>) {
     if (ccache_stamp_[v] != stamp_) {
       ccache_[v] = certified::cert_disc(motion_[v], r_[v], now_, g_);
@@ -65,8 +67,10 @@ bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t d
   }
 }
 
+// Always inlined: a call per scheduled edge (its four ids go through memory) cost more
+// than these few branches.
 template <class T>
-EventKind Engine<T>::edge_certificate(HalfEdge slot, VertexId d[4]) const {
+[[gnu::always_inline]] inline EventKind Engine<T>::edge_certificate(HalfEdge slot, VertexId d[4]) const {
   const HalfEdge tw = tds_.twin(slot);
   const VertexId u = tds_.origin(slot), w = tds_.target(slot);
   const VertexId a = tds_.apex(slot), b = tds_.apex(tw);

@@ -88,6 +88,32 @@ bool positive(const Bernstein& m, int depth) {
   return positive(left, depth - 1) && positive(right, depth - 1);
 }
 
+/// sign_at(p, lo) == before && sign_at(p, hi) == -before, with lo and hi evaluated side by
+/// side in two lanes: per lane the operations of evaluate and sign_at, so the answer is
+/// theirs (tests/certified/bit_identity_test.cpp compares the two).
+bool signs_at(const Ball& p, double lo, double hi, Sign before) {
+  typedef double Lanes2 __attribute__((vector_size(16)));
+  typedef long long Mask2 __attribute__((vector_size(16)));
+  const Mask2 mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  const auto abs2 = [&](Lanes2 v) { return reinterpret_cast<Lanes2>(reinterpret_cast<Mask2>(v) & mask); };
+  const int n = p.n;
+  const Lanes2 x = {lo, hi}, ax = abs2(x);
+  Lanes2 v = {p.c[n], p.c[n]}, s = {p.e[n], p.e[n]};
+  double a0 = std::fabs(p.c[n]);
+  Lanes2 a = {a0, a0};
+  for (int i = n - 1; i >= 0; --i) {
+    v = v * x + p.c[i];
+    a = a * ax + std::fabs(p.c[i]);
+    s = s * ax + p.e[i];
+  }
+  const Lanes2 err = kUp * (s + (2 * n + 1) * u * a) + kTiny;
+  const auto sign = [](double value, double bound) {
+    if (std::fabs(value) > bound) return value > 0 ? Sign::positive : Sign::negative;
+    return Sign::zero;
+  };
+  return sign(v[0], err[0]) == before && sign(v[1], err[1]) == -before;
+}
+
 Polynomial<double> as_polynomial(const Ball& p) {
   return Polynomial<double>{p.c[0], p.c[1], p.c[2], p.c[3], p.c[4]};
 }
@@ -117,11 +143,14 @@ Ball normalized(const Ball& p) {
   Ball q = p;
   while (q.n > 0 && q.c[q.n] == 0 && q.e[q.n] == 0) --q.n;
   double m = 0;
-  for (int k = 0; k <= q.n; ++k) m = std::max({m, std::fabs(q.c[k]), q.e[k]});
+  for (int k = 0; k <= q.n; ++k) m = std::max(m, std::max(std::fabs(q.c[k]), q.e[k]));
   if (!(m > 0) || !std::isfinite(m)) return q;
   // 2^-ex with m = f 2^ex, 0.5 <= f < 1, built from its bits (m is normal: ex in
-  // [-1021, 1024], so 2^-ex is a normal double).
-  const int ex = std::ilogb(m) + 1;
+  // [-1021, 1024], so 2^-ex is a normal double). ex = ilogb(m) + 1 read from the biased
+  // exponent E (no libm call): E - 1022 for a normal m; E = 0 (subnormal m) is ex < -1021.
+  const int biased = static_cast<int>((std::bit_cast<std::uint64_t>(m) >> 52) & 0x7ff);
+  if (biased == 0) return q;
+  const int ex = biased - 1022;
   if (ex < -1021 || ex > 1022) return q;
   const double factor = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - ex) << 52);
   for (int k = 0; k <= q.n; ++k) {
@@ -223,7 +252,7 @@ bool enclose_crossing(const Ball& p, double r, Sign before, double& lo, double& 
   for (int attempt = 0; attempt < 4; ++attempt, delta *= 16) {
     lo = r - delta;
     hi = r + delta;
-    if (sign_at(p, lo) == before && sign_at(p, hi) == -before) return true;
+    if (signs_at(p, lo, hi, before)) return true;
   }
   return false;
 }
@@ -239,7 +268,7 @@ double positive_until(const Ball& p) {
   int m = 0;
   for (int k = 1; k <= p.n; ++k) {
     const double v = p.e[k] - p.c[k];
-    if (v > 0) {
+    if (!(v <= 0)) {  // a NaN coefficient or bound counts as unbounded below (then 0)
       neg[k] = v * (1 + 0x1p-51);
       if (!std::isfinite(neg[k])) return 0;
       ++m;
@@ -251,8 +280,18 @@ double positive_until(const Ball& p) {
   const double quarter = c0 / (4.0 * m);
   if (neg[1] > 0) bound = std::min(bound, quarter / neg[1]);
   if (neg[2] > 0) bound = std::min(bound, std::sqrt(quarter / neg[2]));
-  if (neg[3] > 0) bound = std::min(bound, std::cbrt(quarter / neg[3]));
   if (neg[4] > 0) bound = std::min(bound, std::sqrt(std::sqrt(quarter / neg[4])));
+  if (neg[3] > 0) {
+    // The cube root (a libm call, the dearest step here) last, and skipped when it cannot
+    // be the least: with b = bound, cube = fl(b b b) >= b^3 (1 - u)^2 when it is normal, so
+    // x > 1.0001 cube means cbrt(x) > b 1.0001^(1/3) (1 - u) > b (1 + 3e-5), and libm's
+    // cbrt (within a few ulps) is then above b: the minimum is the same double either way
+    // (the same bound as before, bit for bit; CertifiedFilter.PositiveUntilSkipsOnlyLargerCubeRoots
+    // compares both). A subnormal or zero cube (b < 2^-340) is no such bound: computed then.
+    const double x = quarter / neg[3];
+    const double cube = bound * bound * bound;
+    if (!(cube >= 0x1p-1000 && x > 1.0001 * cube)) bound = std::min(bound, std::cbrt(x));
+  }
   bound *= 1 - 0x1p-40;
   for (int step = 0; step < 6 && q(2 * bound) > c0 / 4; ++step) bound *= 2;
   return std::isfinite(bound) ? bound : 0;
