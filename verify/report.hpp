@@ -52,6 +52,9 @@ struct VerifyReport {
   /// Moving walls (docs/verifier.md, "Moving walls"): what the certified enclosures decided
   /// beyond the contact times, and what they could not decide (counted, never passed).
   struct {
+    // Whether the scene has a moving wall (an active normal oscillation of a wall that
+    // exists): the figures below are then printed by `kinetri verify` (not in the JSON).
+    bool present = false;
     // Whole-state checks: disc-wall gaps decided, discs certainly past a moving wall by more
     // than the tolerance (also counted in `overlaps`), gaps whose enclosure straddles the
     // tolerance, and the largest certified depth inside a moving wall (tolerated or not).

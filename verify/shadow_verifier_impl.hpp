@@ -179,11 +179,16 @@ struct ShadowVerifier<T>::State {
     gx_half = to_dyadic(Insp::gravity(e).x) * Dyadic(0.5);
     gy_half = to_dyadic(Insp::gravity(e).y) * Dyadic(0.5);
     for (std::uint32_t k = 0; k < 4; ++k) {
-      static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero;
+      // Static as the engine simulates it (schedule_wall, wall_offset): no amplitude or no
+      // frequency; with f = 0 the wall rests on its line whatever A and the phase (the
+      // scene format's rule, Oscillation::active).
+      static_wall[k] = number::sign_of(Insp::wall_amplitude(e, k)) == Sign::zero ||
+                       number::sign_of(Insp::wall_omega(e, k)) == Sign::zero;
       wall_exists[k] = !(k < 2 ? e.periodic_x() : e.periodic_y());
       motion[k] = {!static_wall[k] && wall_exists[k], to_rational(to_dyadic(Insp::wall_amplitude(e, k))),
                    to_rational(to_dyadic(Insp::wall_omega(e, k))), to_rational(to_dyadic(Insp::wall_phase(e, k)))};
     }
+    for (std::uint32_t k = 0; k < 4; ++k) rep.moving_walls.present = rep.moving_walls.present || motion[k].moving;
     if (e.periodic_x() != e.periodic_y())
       padded = e.periodic_x() ? triangulation::Cell{0, 1} : triangulation::Cell{1, 0};
     if (!(static_wall[0] && static_wall[1] && static_wall[2] && static_wall[3]))
