@@ -50,6 +50,34 @@ TEST(VerifyCommand, CleanSceneExitsZeroWithEveryField) {
   fs::remove(report);
 }
 
+TEST(VerifyCommand, SummaryPrintsTheMovingWallFiguresOfTheReport) {
+  // A shaken box: the summary carries the report's moving_walls object, figure for figure.
+  const fs::path report = temp("seed-vertical.json");
+  const auto r = testing::run_kinetri("verify '" + (kData / "scenes" / "seed-vertical.json").string() +
+                                      "' --max-events 150 --oracle-every 50 --no-baseline --report '" +
+                                      report.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json m = read_json(report)["moving_walls"];
+  const auto n = [&](const char* key) { return std::to_string(m[key].get<std::uint64_t>()); };
+  EXPECT_GT(m["overlap_checks"].get<std::uint64_t>(), 0u) << m.dump();
+  EXPECT_GT(m["claims_checked"].get<std::uint64_t>(), 0u) << m.dump();
+  for (const std::string& line :
+       {"  moving walls    overlaps " + n("overlaps") + " in " + n("overlap_checks") + " gap checks (" +
+            n("overlaps_undecided") + " undecided, max depth ",
+        "), claims " + n("claims_checked") + " checked (" + n("claims_undecided") + " undecided)\n",
+        "                  order " + n("order_compared") + " comparisons with an enclosure (" +
+            n("order_undecided") + " undecided), " + n("order_unchecked") + " pops unchecked\n"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << "missing: " << line << "\nin:\n" << r.out;
+  fs::remove(report);
+  // Static walls: no such line.
+  const auto s = testing::run_kinetri("verify '" + (kData / "scenes" / "default.json").string() +
+                                      "' --max-events 100 --no-baseline --report '" + report.string() + "'");
+  EXPECT_EQ(s.exit_code, 0) << s.out << s.err;
+  EXPECT_NE(s.out.find("  state checks    "), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("moving walls"), std::string::npos) << s.out;
+  fs::remove(report);
+}
+
 TEST(VerifyCommand, BrokenInvariantExitsOneAndItsCommandReproducesIt) {
   // The exactly co-circular grid: double's signs of zero are noise (a finding).
   const fs::path scene = kData / "extremes" / "cocircular-grid.json";

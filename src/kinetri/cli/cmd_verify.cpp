@@ -57,8 +57,17 @@ void print_report(const verify::VerifyReport& r, const std::string& scene) {
             << " exact ties, " << r.unscheduled << " unscheduled certificates\n"
             << "  state checks    " << r.oracle_checks << ": oracle mismatches " << r.oracle_mismatches
             << ", contact-edge violations " << r.contact_edge_violations << ", overlaps " << r.overlaps
-            << "\n"
-            << "  energy balance  " << short_number(r.energy_balance_error) << " (exact ledger)\n"
+            << "\n";
+  if (r.moving_walls.present) {
+    // The certified enclosures' checks beyond the contact times (report "moving_walls").
+    const auto& m = r.moving_walls;
+    std::cout << "  moving walls    overlaps " << m.overlaps << " in " << m.overlap_checks << " gap checks ("
+              << m.overlaps_undecided << " undecided, max depth " << short_number(m.max_depth) << "), claims "
+              << m.claims_checked << " checked (" << m.claims_undecided << " undecided)\n"
+              << "                  order " << m.order_compared << " comparisons with an enclosure ("
+              << m.order_undecided << " undecided), " << m.order_unchecked << " pops unchecked\n";
+  }
+  std::cout << "  energy balance  " << short_number(r.energy_balance_error) << " (exact ledger)\n"
             << "  kernel solves   " << r.kernel_solves << "\n"
             << "  time            verify " << r.seconds << " s";
   if (r.baseline_seconds >= 0) {
