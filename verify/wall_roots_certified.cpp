@@ -128,16 +128,54 @@ struct Model {
     if (w > 0) period = Interval(2) * number::NumberTraits<Interval>::pi() / iw;
   }
 
-  Interval sin_term(const Interval& x) const {  // sin(w x + phi)
+  /// sin(w x) and cos(w x) over x, computed once for every term that needs them at x (the
+  /// certified sin and cos at 160 bits are most of a search's cost).
+  struct Trig {
+    Interval sn, cs;
+  };
+  Trig trig(const Interval& x) const {
     const Interval wx = iw * x;
-    return meet(Interval(boost::multiprecision::sin(wx) * ic + boost::multiprecision::cos(wx) * is),
-                rho_range);
+    const Mpfr lo = left(wx), hi = right(wx);
+    // One correctly rounded sin_cos per end (MPFR: within half an ulp, so one ulp either
+    // side encloses) instead of MPFI's directed sin and cos at both ends with their
+    // quadrant reductions. On an interval narrower than pi a function whose derivative has
+    // one certain sign at both ends is monotone (the derivative's zeros are pi apart, and
+    // it would need two of them to come back to its sign): its range is the hull of the
+    // ends' enclosures. Otherwise (an extremum may lie inside) MPFI's sin or cos.
+    Mpfr s[2], c[2];
+    Interval is_[2], ic_[2];
+    const int ends = lo == hi ? 1 : 2;
+    for (int k = 0; k < ends; ++k) {
+      mpfr_sin_cos(s[k].backend().data(), c[k].backend().data(), (k ? hi : lo).backend().data(), MPFR_RNDN);
+      is_[k] = widened(s[k]);
+      ic_[k] = widened(c[k]);
+    }
+    if (ends == 1) return {is_[0], ic_[0]};
+    const bool narrow = hi - lo < 3;
+    const auto same_sign = [](const Interval& a, const Interval& b) {
+      const int sa = sign(a);
+      return sa != 0 && sa == sign(b);
+    };
+    Trig t;
+    t.sn = narrow && same_sign(ic_[0], ic_[1]) ? join(is_[0], is_[1]) : Interval(boost::multiprecision::sin(wx));
+    t.cs = narrow && same_sign(is_[0], is_[1]) ? join(ic_[0], ic_[1]) : Interval(boost::multiprecision::cos(wx));
+    return t;
   }
-  Interval cos_term(const Interval& x) const {  // cos(w x + phi)
-    const Interval wx = iw * x;
-    return meet(Interval(boost::multiprecision::cos(wx) * ic - boost::multiprecision::sin(wx) * is),
-                rho_range);
+  /// [x - 1 ulp, x + 1 ulp]: encloses the exact value of a result rounded to nearest.
+  static Interval widened(const Mpfr& x) {
+    Mpfr a = x, b = x;
+    mpfr_nextbelow(a.backend().data());
+    mpfr_nextabove(b.backend().data());
+    return hull(a, b);
   }
+  Interval sin_term(const Trig& t) const {  // sin(w x + phi)
+    return meet(Interval(t.sn * ic + t.cs * is), rho_range);
+  }
+  Interval cos_term(const Trig& t) const {  // cos(w x + phi)
+    return meet(Interval(t.cs * ic - t.sn * is), rho_range);
+  }
+  Interval sin_term(const Interval& x) const { return sin_term(trig(x)); }
+  Interval cos_term(const Interval& x) const { return cos_term(trig(x)); }
   Interval q_at(const Interval& x) const { return (ic2 * x + ic1) * x + ic0; }
   /// The range of the quadratic over [xa, xb]: its values at the ends and at the vertex.
   Interval q_range(const Mpfr& xa, const Mpfr& xb) const {
@@ -149,12 +187,15 @@ struct Model {
     return r;
   }
   Interval dq(const Interval& x) const { return two_c2 * x + ic1; }
+  Interval gap_at(const Interval& x, const Trig& t) const { return q_at(x) - ia * sin_term(t); }
   Interval gap_at(const Mpfr& t) const {
     const Interval x = iv(t);
-    return q_at(x) - ia * sin_term(x);
+    return gap_at(x, trig(x));
   }
-  Interval slope(const Interval& x) const { return dq(x) - aw * cos_term(x); }
-  Interval bend(const Interval& x) const { return two_c2 + aw2 * sin_term(x); }
+  Interval slope(const Interval& x, const Trig& t) const { return dq(x) - aw * cos_term(t); }
+  Interval slope(const Interval& x) const { return slope(x, trig(x)); }
+  Interval bend(const Trig& t) const { return two_c2 + aw2 * sin_term(t); }
+  Interval bend(const Interval& x) const { return bend(trig(x)); }
   Interval derivative(int k, const Interval& x) const {
     if (k == 1) return slope(x);
     if (k == 2) return bend(x);
@@ -168,9 +209,10 @@ struct Model {
     const Mpfr m = mid(x);
     const Interval xm = x - iv(m);
     const Interval im = iv(m);
-    slope_out = meet(slope(x), Interval(slope(im) + bend(x) * xm));
-    const Interval centred = gap_at(m) + slope_out * xm;
-    const Interval natural = q_range(xa, xb) - ia * sin_term(x);
+    const Trig tx = trig(x), tm = trig(im);
+    slope_out = meet(slope(x, tx), Interval(slope(im, tm) + bend(tx) * xm));
+    const Interval centred = gap_at(im, tm) + slope_out * xm;
+    const Interval natural = q_range(xa, xb) - ia * sin_term(tx);
     gap = meet(centred, natural);
   }
 };
@@ -347,9 +389,11 @@ class Search {
       ++pieces_;
       const Interval x = hull(lo, hi);
       const Mpfr m = mid(x);
-      const Interval gm = m_.gap_at(m);
-      const Interval xm = x - iv(m);
-      const Interval d = meet(m_.slope(x), Interval(m_.slope(iv(m)) + m_.bend(x) * xm));
+      const Interval im = iv(m);
+      const Model::Trig tx = m_.trig(x), tm = m_.trig(im);
+      const Interval gm = m_.gap_at(im, tm);
+      const Interval xm = x - im;
+      const Interval d = meet(m_.slope(x, tx), Interval(m_.slope(im, tm) + m_.bend(tx) * xm));
       Mpfr nlo = lo, nhi = hi;
       if (sign(d) < 0) {
         const Interval y = meet(x, Interval(iv(m) - gm / d));
