@@ -156,9 +156,10 @@ struct Model {
       const int sa = sign(a);
       return sa != 0 && sa == sign(b);
     };
+    namespace bmp = boost::multiprecision;
     Trig t;
-    t.sn = narrow && same_sign(ic_[0], ic_[1]) ? join(is_[0], is_[1]) : Interval(boost::multiprecision::sin(wx));
-    t.cs = narrow && same_sign(is_[0], is_[1]) ? join(ic_[0], ic_[1]) : Interval(boost::multiprecision::cos(wx));
+    t.sn = narrow && same_sign(ic_[0], ic_[1]) ? join(is_[0], is_[1]) : Interval(bmp::sin(wx));
+    t.cs = narrow && same_sign(is_[0], is_[1]) ? join(ic_[0], ic_[1]) : Interval(bmp::cos(wx));
     return t;
   }
   /// [x - 1 ulp, x + 1 ulp]: encloses the exact value of a result rounded to nearest.
