@@ -16,40 +16,13 @@
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/measure/pressure.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/periodic_scenes.hpp"
 
 namespace kinetri::kinetic {
 namespace {
 
-enum class Axis { x, y };
-
-/// A jittered lattice gas of nx x ny discs in a width x height box, periodic along `axis`
-/// with walls along the other: shifted by half a lattice cell along the periodic axis and
-/// wrapped, so a column (or row) of discs straddles the seam at t = 0; zero total momentum.
-EngineConfig cylinder_gas(Axis axis, int nx, int ny, double width, double height, double r_min, double r_max,
-                          double speed, std::uint64_t seed) {
-  EngineConfig c;
-  c.width = width;
-  c.height = height;
-  (axis == Axis::x ? c.periodic_x : c.periodic_y) = true;
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1p-53; };
-  const double cw = width / nx, ch = height / ny;
-  double px = 0, py = 0, m = 0;
-  for (int row = 0; row < ny; ++row)
-    for (int col = 0; col < nx; ++col) {
-      const double r = r_min + (r_max - r_min) * uniform();
-      const double rx = cw / 2 - r, ry = ch / 2 - r;  // > 0 required
-      double x = (col + 0.5) * cw + (2 * uniform() - 1) * rx * 0.9;
-      double y = (row + 0.5) * ch + (2 * uniform() - 1) * ry * 0.9;
-      if (axis == Axis::x) x = std::fmod(x + cw / 2, width);
-      else y = std::fmod(y + ch / 2, height);
-      const double angle = 2 * M_PI * uniform();
-      c.discs.push_back({x, y, r, r * r, speed * std::cos(angle), speed * std::sin(angle)});
-      px += r * r * speed * std::cos(angle), py += r * r * speed * std::sin(angle), m += r * r;
-    }
-  for (DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
-  return c;
-}
+using testing::Axis;  // tests/support/periodic_scenes.hpp
+using testing::cylinder_gas;
 
 struct SeamCounts {
   std::uint64_t checked = 0, flips_across = 0, flips_across_pad = 0, flips_straddling = 0, collisions_across = 0,
@@ -74,10 +47,7 @@ SeamCounts expect_cylinder_invariants(const EngineConfig& config, std::uint64_t 
   EXPECT_TRUE(engine.triangulation_is_valid(&why)) << why.str();
   const Ledger<T> l0 = engine.ledger();
   const Vec2<T> p0 = engine.momentum();
-  double pscale = 0;
-  for (std::uint32_t i = 0; i < engine.size(); ++i)
-    pscale += Tr::to_double(engine.mass(i)) * std::hypot(Tr::to_double(engine.velocity(i).x),
-                                                         Tr::to_double(engine.velocity(i).y));
+  const double pscale = testing::momentum_scale(engine);
   const double size = px ? config.width : config.height;
   auto along = [&](const Cell& c) { return px ? c.x : c.y; };   // the periodic component
   auto across = [&](const Cell& c) { return px ? c.y : c.x; };  // the padded one
@@ -86,18 +56,14 @@ SeamCounts expect_cylinder_invariants(const EngineConfig& config, std::uint64_t 
     const double c = Tr::to_double(px ? p.x : p.y), r = Tr::to_double(e.radius(i));
     return c < r || c > size - r;
   };
-  std::uint64_t seen = 0;
-  engine.run(1e9, events, [&](const Engine<T>& e, const Event<T>& ev) {
-    ++seen;
+  sc.checked = testing::run_checking_periodic_state(engine, events, check_every, [&](const Engine<T>& e,
+                                                                                     const Event<T>& ev) {
     const triangulation::HalfEdge h = ev.slot;
     if (ev.kind == EventKind::flip) {
-      Cell q[4];
-      triangulation::quad_cells(e.tds(), e.corner_cells(), h, q);
-      if (along(q[1]) || along(q[2]) || along(q[3])) ++sc.flips_across;
-      if (across(q[1]) || across(q[2]) || across(q[3])) ++sc.flips_across_pad;
-      const triangulation::VertexId v[4] = {e.tds().origin(h), e.tds().target(h), e.tds().apex(h),
-                                            e.tds().apex(e.tds().twin(h))};
-      for (auto x : v)
+      const testing::FlipQuad f = testing::flip_quad(e, h);
+      if (along(f.cells[1]) || along(f.cells[2]) || along(f.cells[3])) ++sc.flips_across;
+      if (across(f.cells[1]) || across(f.cells[2]) || across(f.cells[3])) ++sc.flips_across_pad;
+      for (auto x : f.discs)
         if (straddles(e, x)) {
           ++sc.flips_straddling;
           break;
@@ -114,18 +80,7 @@ SeamCounts expect_cylinder_invariants(const EngineConfig& config, std::uint64_t 
     } else {
       ADD_FAILURE() << "a cylinder had a hull event";
     }
-    if (seen % check_every) return;
-    const T t = e.check_time();
-    if (!(t > e.now())) return;
-    ++sc.checked;
-    std::ostringstream out;
-    ASSERT_TRUE(e.triangulation_is_valid(&out, t)) << "after event " << seen << ": " << out.str();
-    ASSERT_TRUE(e.contact_edge_violations(1e-9, t).empty()) << "after event " << seen;
-    ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen;
   });
-  EXPECT_EQ(engine.counts().total, events) << engine.error();
-  EXPECT_TRUE(engine.error().empty()) << engine.error();
-  EXPECT_GT(sc.checked, events / check_every / 2);
   // Energy: conserved with static walls, and balanced by the walls' work when they move.
   const Ledger<T> l1 = engine.ledger();
   const double e0 = Tr::to_double(l0.total()), e1 = Tr::to_double(l1.total());

@@ -10,26 +10,12 @@
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/periodic_scenes.hpp"
 
 namespace kinetri::kinetic {
 namespace {
 
-/// A jittered lattice gas made periodic: shifted by half a lattice cell and wrapped, so a
-/// column and a row of discs straddle the seams at t = 0; zero total momentum.
-EngineConfig periodic_gas(int n, double side, double r_min, double r_max, double speed, std::uint64_t seed) {
-  EngineConfig c = testing::lattice_gas(n, side, r_min, r_max, speed, seed);
-  c.periodic_x = c.periodic_y = true;
-  const double k = std::ceil(std::sqrt(static_cast<double>(n)));
-  const double shift = 0.5 * side / k;
-  double px = 0, py = 0, m = 0;
-  for (DiscInit& d : c.discs) {
-    d.x = std::fmod(d.x + shift, side);
-    d.y = std::fmod(d.y + shift, side);
-    px += d.mass * d.vx, py += d.mass * d.vy, m += d.mass;
-  }
-  for (DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
-  return c;
-}
+using testing::periodic_gas;  // tests/support/periodic_scenes.hpp
 
 template <class T>
 bool straddles(const Engine<T>& e, std::uint32_t i, double side) {
@@ -54,23 +40,16 @@ SeamCounts expect_periodic_invariants(const EngineConfig& config, std::uint64_t 
   EXPECT_TRUE(engine.triangulation_is_valid(&why)) << why.str();
   const Ledger<T> l0 = engine.ledger();
   const Vec2<T> p0 = engine.momentum();
-  double pscale = 0;
-  for (std::uint32_t i = 0; i < engine.size(); ++i)
-    pscale += Tr::to_double(engine.mass(i)) * std::hypot(Tr::to_double(engine.velocity(i).x),
-                                                         Tr::to_double(engine.velocity(i).y));
+  const double pscale = testing::momentum_scale(engine);
   const double side = config.width;
-  std::uint64_t seen = 0;
-  engine.run(1e9, events, [&](const Engine<T>& e, const Event<T>& ev) {
-    ++seen;
+  sc.checked = testing::run_checking_periodic_state(engine, events, check_every, [&](const Engine<T>& e,
+                                                                                     const Event<T>& ev) {
     using triangulation::Cell;
     const triangulation::HalfEdge h = ev.slot;
     if (ev.kind == EventKind::flip) {
-      triangulation::Cell q[4];
-      triangulation::quad_cells(e.tds(), e.corner_cells(), h, q);
-      if (!(q[1] == Cell{}) || !(q[2] == Cell{}) || !(q[3] == Cell{})) ++sc.flips_across;
-      const triangulation::VertexId v[4] = {e.tds().origin(h), e.tds().target(h), e.tds().apex(h),
-                                            e.tds().apex(e.tds().twin(h))};
-      for (auto x : v)
+      const testing::FlipQuad f = testing::flip_quad(e, h);
+      if (!(f.cells[1] == Cell{}) || !(f.cells[2] == Cell{}) || !(f.cells[3] == Cell{})) ++sc.flips_across;
+      for (auto x : f.discs)
         if (straddles(e, x, side)) {
           ++sc.flips_straddling;
           break;
@@ -81,18 +60,7 @@ SeamCounts expect_periodic_invariants(const EngineConfig& config, std::uint64_t 
       ADD_FAILURE() << "a periodic scene had a " << (ev.kind == EventKind::hull ? "hull" : "wall")
                     << " event";
     }
-    if (seen % check_every) return;
-    const T t = e.check_time();
-    if (!(t > e.now())) return;
-    ++sc.checked;
-    std::ostringstream out;
-    ASSERT_TRUE(e.triangulation_is_valid(&out, t)) << "after event " << seen << ": " << out.str();
-    ASSERT_TRUE(e.contact_edge_violations(1e-9, t).empty()) << "after event " << seen;
-    ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen;
   });
-  EXPECT_EQ(engine.counts().total, events) << engine.error();
-  EXPECT_TRUE(engine.error().empty()) << engine.error();
-  EXPECT_GT(sc.checked, events / check_every / 2);
   const Ledger<T> l1 = engine.ledger();
   const double e0 = Tr::to_double(l0.total());
   EXPECT_NEAR(Tr::to_double(l1.total()), e0, 1e-11 * e0);

@@ -11,6 +11,7 @@
 #include "kinetic/engine_scenes.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/verify_support.hpp"
 
 namespace kinetri::verify {
 namespace {
@@ -92,19 +93,8 @@ TEST(IntervalShadow, HeadOnCollisionsStayDetermined) {
 // by orders of magnitude on the way, and 113 bits push the horizon later than 53 do.
 TEST(IntervalShadow, ChaoticGasHasAHorizonThatMoreBitsPushLater) {
   const EngineConfig c = kinetic::testing::lattice_gas(40, 1.0, 0.03, 0.05, 1.0, 7);
-  HorizonRunSpec spec;
-  spec.max_events = 400000;
-  spec.bits = 53;
-  const HorizonReport r53 = horizon_run(c, spec);
-  spec.bits = 113;
-  const HorizonReport r113 = horizon_run(c, spec);
-  ASSERT_TRUE(r53.reached) << "no horizon in " << r53.events << " events";
-  ASSERT_TRUE(r113.reached) << "no horizon in " << r113.events << " events";
-  std::printf("horizon: 53 bits t = %g s after %llu impacts (%s); 113 bits t = %g s after %llu impacts\n",
-              r53.horizon_time, static_cast<unsigned long long>(r53.impacts), r53.horizon_reason.c_str(),
-              r113.horizon_time, static_cast<unsigned long long>(r113.impacts));
-  EXPECT_GT(r113.horizon_time, r53.horizon_time);
-  EXPECT_GT(r113.impacts, r53.impacts);
+  HorizonReport r53, r113;
+  ASSERT_NO_FATAL_FAILURE(testing::horizons_53_and_113(c, "horizon", r53, r113));
   ASSERT_GE(r53.samples.size(), 2u);
   EXPECT_GT(r53.samples.back().max_width, 1e6 * r53.samples[1].max_width);  // widths grow by orders
   EXPECT_EQ(r53.final_width.size(), 40u);

@@ -15,10 +15,12 @@
 #include <limits>
 #include <string>
 
+#include "kinetic/engine_scenes.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/verify_support.hpp"
 #include "verify/shadow_verifier.hpp"
 #include "verify/state_checks.hpp"
 
@@ -40,14 +42,7 @@ kinetic::EngineConfig seed_config(const std::string& name, bool certified) {
 
 VerifyReport verify(const kinetic::EngineConfig& c, std::uint64_t events, const FaultHook<double>& hook = {},
                     std::uint64_t oracle_every = 100) {
-  kinetic::Engine<double> engine(c);
-  VerifyOptions o;
-  o.oracle_every = oracle_every;
-  o.command = "kinetri verify test";
-  ShadowVerifier<double> v(engine, o);
-  if (hook) v.set_fault_hook(hook);
-  v.run(kForever, events);
-  return v.report();
+  return testing::verify(c, events, oracle_every, hook);
 }
 
 /// The slot of the earliest queued moving-wall contact (not a recheck), if any.
@@ -226,6 +221,49 @@ TEST(MovingWallVerify, DiscLetIntoAMovingWallIsAnOverlap) {
   std::cout << "[moving walls] erased contact of disc " << disc << " (wall " << wall << ", event " << planted
             << "): overlaps " << r.moving_walls.overlaps << ", max depth " << r.moving_walls.max_depth
             << ", wall_times.missed " << r.wall_times.missed << "\n";
+}
+
+TEST(MovingWallVerify, WallWithAmplitudeButNoFrequencyIsStaticAsInTheEngine) {
+  // A = 2 cm, f = 0 and a phase: no motion (docs/scene-format.md, "Walls"; the engine's
+  // schedule_wall and wall_offset), the wall on its line. The verifier models what the
+  // engine simulates: the floor is a static wall, so the run is verified exactly as with
+  // A = 0 (the same checks, figure for figure) and no moving-wall check is made.
+  kinetic::EngineConfig still = kinetic::testing::lattice_gas(49, 1.0, 0.03, 0.05, 1.0, 7, -9.81);
+  still.restitution = 0.8;
+  kinetic::EngineConfig idle = still;
+  idle.walls[2].normal = {0.02, 0.0, 1.0};
+  idle.walls[3].normal = {0.01, 0.0, 0.0};
+  for (const kinetic::EngineConfig* c : {&still, &idle}) {
+    kinetic::Engine<double> probe(*c);
+    for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(probe.wall_offset(k, 0.3), 0.0) << k;
+  }
+  std::uint64_t hash[2];
+  for (int i = 0; i < 2; ++i) {
+    kinetic::Engine<double> plain(i ? idle : still);
+    plain.run(kForever, 1500);
+    hash[i] = plain.event_hash();
+  }
+  ASSERT_EQ(hash[0], hash[1]) << "the engine does not simulate A != 0, f = 0 as a static wall";
+  const VerifyReport a = verify(still, 1500), b = verify(idle, 1500);
+  std::string broken;
+  for (const std::string& x : b.broken()) broken += " " + x;
+  EXPECT_TRUE(b.broken().empty()) << broken;
+  EXPECT_GT(b.wall_times.checked, 20u);  // the floor is hit
+  EXPECT_FALSE(b.moving_walls.present);
+  EXPECT_TRUE(b.wall_note.empty()) << b.wall_note;
+  EXPECT_EQ(b.wall_moving_unchecked, 0u);
+  EXPECT_EQ(b.moving_walls.claims_checked, 0u);
+  EXPECT_EQ(b.moving_walls.overlap_checks, 0u);
+  EXPECT_EQ(b.moving_walls.order_compared, 0u);
+  EXPECT_EQ(b.events_checked, a.events_checked);
+  EXPECT_EQ(b.slots_checked, a.slots_checked);
+  EXPECT_EQ(b.predicates.checked, a.predicates.checked);
+  EXPECT_EQ(b.wall_times.checked, a.wall_times.checked);
+  EXPECT_EQ(b.wall_times.computed, a.wall_times.computed);
+  EXPECT_EQ(b.wall_times.max_rel_error, a.wall_times.max_rel_error);
+  EXPECT_EQ(b.collision_times.checked, a.collision_times.checked);
+  EXPECT_EQ(b.overlaps, a.overlaps);
+  EXPECT_EQ(b.energy_balance_error, a.energy_balance_error);
 }
 
 }  // namespace

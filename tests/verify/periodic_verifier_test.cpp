@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <random>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +18,8 @@
 #include "kinetri/kinetic/engine_inspector.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/periodic_scenes.hpp"
+#include "support/verify_support.hpp"
 #include "verify/interval_shadow.hpp"
 #include "verify/periodic_checks.hpp"
 #include "verify/shadow_verifier.hpp"
@@ -34,45 +35,15 @@ using triangulation::Cell;
 using Insp = kinetic::EngineInspector<double>;
 constexpr double kForever = std::numeric_limits<double>::infinity();
 
-/// A jittered lattice gas made periodic (as tests/kinetic/periodic_test.cpp): shifted by
-/// half a lattice cell and wrapped, so discs straddle the seams at t = 0.
+using testing::broken_list;
+using testing::earliest_real;
+using testing::options;
+using testing::verify;
+
+/// The shared jittered lattice gas made periodic (tests/support/periodic_scenes.hpp) in the
+/// unit box at speed 1: discs straddle the seams at t = 0.
 EngineConfig periodic_gas(int n, double r_min, double r_max, std::uint64_t seed) {
-  EngineConfig c = kinetic::testing::lattice_gas(n, 1.0, r_min, r_max, 1.0, seed);
-  c.periodic_x = c.periodic_y = true;
-  const double shift = 0.5 / std::ceil(std::sqrt(static_cast<double>(n)));
-  double px = 0, py = 0, m = 0;
-  for (kinetic::DiscInit& d : c.discs) {
-    d.x = std::fmod(d.x + shift, 1.0);
-    d.y = std::fmod(d.y + shift, 1.0);
-    px += d.mass * d.vx, py += d.mass * d.vy, m += d.mass;
-  }
-  for (kinetic::DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
-  return c;
-}
-
-VerifyOptions options(std::uint64_t oracle_every) {
-  VerifyOptions o;
-  o.oracle_every = oracle_every;
-  o.command = "kinetri verify test";
-  return o;
-}
-
-template <class T = double>
-VerifyReport verify(const EngineConfig& c, std::uint64_t events, std::uint64_t oracle_every,
-                    const FaultHook<T>& hook = {}) {
-  Engine<T> engine(c);
-  ShadowVerifier<T> v(engine, options(oracle_every));
-  if (hook) v.set_fault_hook(hook);
-  v.run(kForever, events);
-  return v.report();
-}
-
-std::string broken_list(const VerifyReport& r) {
-  std::string s;
-  for (const auto& b : r.broken()) s += b + " ";
-  for (const auto& f : r.worst)
-    if (f.violation) s += "\n  event " + std::to_string(f.event) + " " + f.kind + ": " + f.what;
-  return s;
+  return kinetic::testing::periodic_gas(n, 1.0, r_min, r_max, 1.0, seed);
 }
 
 /// Whether slot h's certificate reads a shifted image (the engine's image_of).
@@ -80,17 +51,6 @@ bool across_seam(const Engine<double>& e, triangulation::HalfEdge h) {
   Cell q[4];
   triangulation::quad_cells(e.tds(), e.corner_cells(), h, q);
   return !(q[1] == Cell{}) || !(q[2] == Cell{}) || !(q[3] == Cell{});
-}
-
-/// The earliest queued event that is not a recheck, of one kind.
-std::optional<Event<double>> earliest_real(const Engine<double>& e, EventKind kind) {
-  const auto& q = Insp::queue(e);
-  std::optional<Event<double>> best;
-  for (std::uint32_t s = 0; s < q.slots(); ++s) {
-    if (!q.contains(s) || Insp::is_recheck(q.at(s)) || q.at(s).kind != kind) continue;
-    if (!best || kinetic::EventQueue<double>::less(q.at(s), *best)) best = q.at(s);
-  }
-  return best;
 }
 
 struct SeamEvents {
@@ -248,16 +208,17 @@ TEST(PeriodicChecks, NearPairsAgreeWithBruteForceOverEveryImage) {
 
 // --- faults planted across the seam ---
 
-TEST(PeriodicVerifierFaults, SeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam) {
-  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 11);
+/// After event 200, the first valid edge (a recheck pending: its certificate is positive)
+/// whose slot `pick` accepts is made to fail now, as if the power test on the shifted
+/// images had come out negative: a wrong sign, named at its event as across the seam.
+template <class Pick>
+void expect_turned_around_flip_named(const EngineConfig& c, Pick pick) {
   std::uint64_t planted = 0;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
     if (phase != FaultPhase::after_step || event < 200 || planted) return;
-    // A valid edge across the seam (a recheck pending: its certificate is positive) is
-    // made to fail now, as if the power test on the shifted images had come out negative.
     const auto& q = Insp::queue(e);
     for (std::uint32_t s = 0; s < q.slots() && !planted; ++s)
-      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0 && across_seam(e, s)) {
+      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0 && pick(e, s)) {
         Insp::set_event(e, {e.now(), EventKind::flip, s, 0});
         planted = event;
       }
@@ -266,6 +227,11 @@ TEST(PeriodicVerifierFaults, SeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam)
   ASSERT_GT(planted, 0u);
   EXPECT_GE(r.predicates.wrong_sign, 1u);
   EXPECT_TRUE(names(r, planted, "wrong predicate sign", "across the seam")) << broken_list(r);
+}
+
+TEST(PeriodicVerifierFaults, SeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam) {
+  // A valid edge across the seam.
+  expect_turned_around_flip_named(periodic_gas(49, 0.03, 0.05, 11), across_seam);
 }
 
 TEST(PeriodicVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
@@ -315,15 +281,20 @@ TEST(PeriodicVerifierFaults, SeamCollisionSwappedWithAFlipIsAnOrderInversion) {
   EXPECT_TRUE(names(r, 0, "order inversion", "across the seam")) << broken_list(r);
 }
 
-TEST(PeriodicVerifierFaults, SkippedSeamFlipIsMissedAndTheOracleSeesIt) {
-  const EngineConfig c = periodic_gas(49, 0.03, 0.05, 19);
+/// From event 100, the earliest flip whose slot `pick` accepts is erased from the queue: a
+/// missed flip, named as across the seam, and an illegal edge the state checks (every 5
+/// events) see. The report, for the caller's further checks; call it through
+/// ASSERT_NO_FATAL_FAILURE.
+template <class Pick>
+void expect_skipped_flip_missed_and_seen(const EngineConfig& c, std::uint64_t events, Pick pick,
+                                         VerifyReport& r) {
   std::uint64_t planted = 0;
   std::uint32_t slot = 0;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
     if (phase != FaultPhase::before_step || event < 100) return;
     if (!planted) {
       const auto flip = earliest_real(e, EventKind::flip);
-      if (flip && across_seam(e, flip->slot) && Insp::erase_event(e, flip->slot)) {
+      if (flip && pick(e, flip->slot) && Insp::erase_event(e, flip->slot)) {
         planted = event;
         slot = flip->slot;
       }
@@ -337,12 +308,18 @@ TEST(PeriodicVerifierFaults, SkippedSeamFlipIsMissedAndTheOracleSeesIt) {
         !Insp::is_recheck(q.at(slot)))
       Insp::erase_event(e, slot);
   };
-  const VerifyReport r = verify(c, 600, 5, hook);
+  r = verify(c, events, 5, hook);
   ASSERT_GT(planted, 0u);
   EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
   EXPECT_TRUE(names(r, 0, "missed", "across the seam")) << broken_list(r);
   EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
   EXPECT_TRUE(names(r, 0, "torus triangulation is not valid", "")) << broken_list(r);
+}
+
+TEST(PeriodicVerifierFaults, SkippedSeamFlipIsMissedAndTheOracleSeesIt) {
+  VerifyReport r;
+  ASSERT_NO_FATAL_FAILURE(
+      expect_skipped_flip_missed_and_seen(periodic_gas(49, 0.03, 0.05, 19), 600, across_seam, r));
   EXPECT_TRUE(names(r, 0, "3 x 3 periodic copies", "")) << broken_list(r);
 }
 
@@ -373,19 +350,8 @@ TEST(PeriodicVerifierFaults, SkippedSeamCollisionIsAnOverlapAcrossTheSeam) {
 
 TEST(PeriodicHorizon, FollowsCollisionsAcrossTheSeamAndMoreBitsGoFurther) {
   const EngineConfig c = periodic_gas(49, 0.03, 0.05, 29);
-  HorizonRunSpec spec;
-  spec.max_events = 400000;
-  spec.bits = 53;
-  const HorizonReport r53 = horizon_run(c, spec);
-  spec.bits = 113;
-  const HorizonReport r113 = horizon_run(c, spec);
-  ASSERT_TRUE(r53.reached) << "no horizon in " << r53.events << " events";
-  ASSERT_TRUE(r113.reached) << "no horizon in " << r113.events << " events";
-  std::printf("periodic horizon: 53 bits t = %g s after %llu impacts (%s); 113 bits t = %g s, %llu impacts\n",
-              r53.horizon_time, static_cast<unsigned long long>(r53.impacts), r53.horizon_reason.c_str(),
-              r113.horizon_time, static_cast<unsigned long long>(r113.impacts));
-  EXPECT_GT(r113.horizon_time, r53.horizon_time);
-  EXPECT_GT(r113.impacts, r53.impacts);
+  HorizonReport r53, r113;
+  ASSERT_NO_FATAL_FAILURE(testing::horizons_53_and_113(c, "periodic horizon", r53, r113));
   // Every collision before the horizon was recomputed, those across the seam included
   // (on the partner's shifted image: on the raw positions they would not even touch).
   std::uint64_t collisions = 0, across = 0;
@@ -403,34 +369,8 @@ TEST(PeriodicHorizon, FollowsCollisionsAcrossTheSeamAndMoreBitsGoFurther) {
 
 // --- the cylinder (periodic in one direction: the torus with the walled direction padded) ---
 
-/// A jittered lattice gas of nx x ny discs in a width x height box periodic in x (or in y),
-/// walls along the other direction (as tests/kinetic/periodic_cylinder_test.cpp): shifted
-/// by half a lattice cell along the periodic axis and wrapped, so discs straddle the seam
-/// at t = 0; zero total momentum.
-EngineConfig cylinder_gas(bool periodic_x, int nx, int ny, double width, double height, double r_min,
-                          double r_max, double speed, std::uint64_t seed) {
-  EngineConfig c;
-  c.width = width;
-  c.height = height;
-  (periodic_x ? c.periodic_x : c.periodic_y) = true;
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1p-53; };
-  const double cw = width / nx, ch = height / ny;
-  double px = 0, py = 0, m = 0;
-  for (int row = 0; row < ny; ++row)
-    for (int col = 0; col < nx; ++col) {
-      const double r = r_min + (r_max - r_min) * uniform();
-      double x = (col + 0.5) * cw + (2 * uniform() - 1) * (cw / 2 - r) * 0.9;
-      double y = (row + 0.5) * ch + (2 * uniform() - 1) * (ch / 2 - r) * 0.9;
-      if (periodic_x) x = std::fmod(x + cw / 2, width);
-      else y = std::fmod(y + ch / 2, height);
-      const double angle = 2 * M_PI * uniform();
-      c.discs.push_back({x, y, r, r * r, speed * std::cos(angle), speed * std::sin(angle)});
-      px += r * r * speed * std::cos(angle), py += r * r * speed * std::sin(angle), m += r * r;
-    }
-  for (kinetic::DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
-  return c;
-}
+using kinetic::testing::Axis;
+using kinetic::testing::cylinder_gas;
 
 /// The configuration mirrored about the diagonal: periodic in the other direction, the
 /// walls of one direction those of the other.
@@ -533,17 +473,17 @@ TEST(CylinderVerifier, ShippedChannelAndItsTransposeAreClean) {
 
 TEST(CylinderVerifier, SmallCylindersFlipAcrossThePaddedSeamAndAreClean) {
   // Few rows between the walls: the padded seam's edges flip often.
-  expect_clean_cylinder(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, 50, "x 8 x 4");
-  expect_clean_cylinder(cylinder_gas(false, 4, 8, 1.0, 1.6, 0.04, 0.05, 1.0, 4), 3000, 50, "y 4 x 8");
+  expect_clean_cylinder(cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3), 3000, 50, "x 8 x 4");
+  expect_clean_cylinder(cylinder_gas(Axis::y, 4, 8, 1.0, 1.6, 0.04, 0.05, 1.0, 4), 3000, 50, "y 4 x 8");
   std::uint64_t hash = 0;
-  const EngineConfig small = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3);
+  const EngineConfig small = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 3);
   EXPECT_GT(cylinder_events(small, 3000, &hash).flips_across_pad, 5u);
 }
 
 TEST(CylinderVerifier, GravityAndAShakenFloorAreVerified) {
   // A bed under gravity on an oscillating floor: the pad includes the amplitude, the
   // floor's contacts are checked against the certified (MPFI) enclosure.
-  EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 10);
+  EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 10);
   for (kinetic::DiscInit& d : c.discs) d.y = 0.1 + d.y * 0.85;
   c.gy = -9.81;
   c.walls[2].normal = {0.02, 20, 0};
@@ -555,7 +495,7 @@ TEST(CylinderVerifier, GravityAndAShakenFloorAreVerified) {
   EXPECT_NE(r.wall_note.find("MPFI"), std::string::npos);
   EXPECT_LT(r.energy_balance_error, 1e-12);  // balanced by the floor's work
   // The transposed bed, gravity towards the left wall (static).
-  EngineConfig t = transposed(cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 11));
+  EngineConfig t = transposed(cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 11));
   t.gx = -2;
   const VerifyReport rt = verify(t, 3000, 100);
   EXPECT_TRUE(rt.broken().empty()) << broken_list(rt);
@@ -563,7 +503,7 @@ TEST(CylinderVerifier, GravityAndAShakenFloorAreVerified) {
 }
 
 TEST(CylinderVerifier, EveryNumberTypeIsVerifiedOnTheCylinder) {
-  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 5);
+  const EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 5);
   const VerifyReport rl = verify<long double>(c, 600, 100);
   EXPECT_TRUE(rl.broken().empty()) << broken_list(rl);
   const VerifyReport rq = verify<number::Float128>(c, 300, 100);
@@ -588,7 +528,7 @@ TEST(CylinderVerifier, TradeAndExtremesEntryPointAcceptsTheCylinder) {
 }
 
 TEST(PeriodicChecks, CylinderWallsAndThePaddedSeamAreChecked) {
-  const EngineConfig c = cylinder_gas(true, 8, 5, 1.6, 1.0, 0.04, 0.05, 1.0, 8);
+  const EngineConfig c = cylinder_gas(Axis::x, 8, 5, 1.6, 1.0, 0.04, 0.05, 1.0, 8);
   Engine<double> e(c);
   e.run(kForever, 1000);
   std::vector<RationalDisc> d = e.discs_exact(e.check_time());
@@ -629,7 +569,7 @@ TEST(PeriodicChecks, CylinderWallsAndThePaddedSeamAreChecked) {
 // --- faults planted on the cylinder: across the periodic seam, at a wall, across the padded seam ---
 
 TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
-  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 13);
+  const EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 13);
   std::uint64_t planted = 0;
   std::set<std::uint32_t> pair;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
@@ -663,7 +603,7 @@ TEST(CylinderVerifierFaults, SeamCollisionTimeMovedIsMeasuredAndNamed) {
 
 TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
   for (const bool px : {true, false}) {
-    EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 17);
+    EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 17);
     if (!px) c = transposed(c);
     std::uint64_t planted = 0;
     std::uint32_t slot = 0;
@@ -694,58 +634,26 @@ TEST(CylinderVerifierFaults, SkippedWallImpactIsMissedAndAnOverlapWithTheWall) {
 }
 
 TEST(CylinderVerifierFaults, PaddedSeamPredicateTurnedAroundIsAWrongSignAcrossTheSeam) {
-  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 19);
+  // A valid edge across the padded seam.
+  const EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 19);
   const Cell pad = padded_of(c);
-  std::uint64_t planted = 0;
-  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
-    if (phase != FaultPhase::after_step || event < 200 || planted) return;
-    // A valid edge across the padded seam (a recheck pending) is made to fail now.
-    const auto& q = Insp::queue(e);
-    for (std::uint32_t s = 0; s < q.slots() && !planted; ++s)
-      if (q.contains(s) && q.at(s).kind == EventKind::flip && q.at(s).data != 0 && across_padded(e, s, pad)) {
-        Insp::set_event(e, {e.now(), EventKind::flip, s, 0});
-        planted = event;
-      }
-  };
-  const VerifyReport r = verify(c, 500, 100, hook);
-  ASSERT_GT(planted, 0u);
-  EXPECT_GE(r.predicates.wrong_sign, 1u);
-  EXPECT_TRUE(names(r, planted, "wrong predicate sign", "across the seam")) << broken_list(r);
+  expect_turned_around_flip_named(
+      c, [&](const Engine<double>& e, std::uint32_t s) { return across_padded(e, s, pad); });
 }
 
 TEST(CylinderVerifierFaults, SkippedPaddedSeamFlipIsMissedAndTheOracleSeesIt) {
-  const EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 23);
+  const EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 23);
   const Cell pad = padded_of(c);
-  std::uint64_t planted = 0;
-  std::uint32_t slot = 0;
-  FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
-    if (phase != FaultPhase::before_step || event < 100) return;
-    const auto& q = Insp::queue(e);
-    if (!planted) {
-      const auto flip = earliest_real(e, EventKind::flip);
-      if (flip && across_padded(e, flip->slot, pad) && Insp::erase_event(e, flip->slot)) {
-        planted = event;
-        slot = flip->slot;
-      }
-      return;
-    }
-    if (event < planted + 40 && q.contains(slot) && q.at(slot).kind == EventKind::flip &&
-        !Insp::is_recheck(q.at(slot)))
-      Insp::erase_event(e, slot);
-  };
-  const VerifyReport r = verify(c, 800, 5, hook);
-  ASSERT_GT(planted, 0u);
-  EXPECT_GE(r.flip_roots.missed, 1u) << broken_list(r);
-  EXPECT_TRUE(names(r, 0, "missed", "across the seam")) << broken_list(r);
-  EXPECT_GE(r.oracle_mismatches, 1u) << broken_list(r);
-  EXPECT_TRUE(names(r, 0, "torus triangulation is not valid", "")) << broken_list(r);
+  VerifyReport r;
+  expect_skipped_flip_missed_and_seen(
+      c, 800, [&](const Engine<double>& e, std::uint32_t s) { return across_padded(e, s, pad); }, r);
 }
 
 // --- the interval shadow (kinetri horizon) on the cylinder ---
 
 TEST(CylinderHorizon, FollowsCollisionsAcrossTheSeamAndWallImpacts) {
   for (const bool px : {true, false}) {
-    EngineConfig c = cylinder_gas(true, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 29);
+    EngineConfig c = cylinder_gas(Axis::x, 8, 4, 1.6, 1.0, 0.04, 0.05, 1.0, 29);
     if (!px) c = transposed(c);
     HorizonRunSpec spec;
     spec.max_events = 400000;

@@ -11,6 +11,7 @@
 
 #include "kinetic/engine_scenes.hpp"
 #include "kinetri/kinetic/engine_inspector.hpp"
+#include "support/verify_support.hpp"
 
 namespace kinetri::verify {
 namespace {
@@ -22,56 +23,38 @@ using kinetic::EventKind;
 using Insp = kinetic::EngineInspector<double>;
 constexpr double kForever = std::numeric_limits<double>::infinity();
 
-VerifyOptions options(std::uint64_t oracle_every = 250) {
-  VerifyOptions o;
-  o.oracle_every = oracle_every;
-  o.command = "kinetri verify test";
-  return o;
-}
+using testing::broken_list;
+using testing::earliest_real;
+
+VerifyOptions options(std::uint64_t oracle_every = 250) { return testing::options(oracle_every); }
 
 template <class T = double>
 VerifyReport verify(const EngineConfig& c, std::uint64_t events, const FaultHook<T>& hook = {},
                     std::uint64_t oracle_every = 250) {
-  Engine<T> engine(c);
-  ShadowVerifier<T> v(engine, options(oracle_every));
-  if (hook) v.set_fault_hook(hook);
+  return testing::verify<T>(c, events, oracle_every, hook);
+}
+
+/// A verified run and a plain run of the same events, with both event hashes (the
+/// verifier is an observer: they must agree).
+struct VerifiedAndPlain {
+  VerifyReport report;
+  std::uint64_t hash = 0, plain_hash = 0;
+};
+VerifiedAndPlain verified_and_plain(const EngineConfig& c, std::uint64_t events) {
+  Engine<double> plain(c);
+  plain.run(kForever, events);
+  Engine<double> engine(c);
+  ShadowVerifier<double> v(engine, options());
   v.run(kForever, events);
-  return v.report();
-}
-
-std::string broken_list(const VerifyReport& r) {
-  std::string s;
-  for (const auto& b : r.broken()) s += b + " ";
-  for (const auto& f : r.worst)
-    if (f.violation) s += "\n  event " + std::to_string(f.event) + " " + f.kind + ": " + f.what;
-  return s;
-}
-
-/// The earliest queued event that is not a recheck, of one of the kinds (any if empty).
-std::optional<Event<double>> earliest_real(const Engine<double>& e,
-                                           std::initializer_list<EventKind> kinds = {}) {
-  const auto& q = Insp::queue(e);
-  std::optional<Event<double>> best;
-  for (std::uint32_t s = 0; s < q.slots(); ++s) {
-    if (!q.contains(s)) continue;
-    const Event<double>& ev = q.at(s);
-    if (Insp::is_recheck(ev)) continue;
-    if (kinds.size() && std::find(kinds.begin(), kinds.end(), ev.kind) == kinds.end()) continue;
-    if (!best || kinetic::EventQueue<double>::less(ev, *best)) best = ev;
-  }
-  return best;
+  return {v.report(), engine.event_hash(), plain.event_hash()};
 }
 
 TEST(ShadowVerifier, CleanGasHoldsEveryInvariantAndChangesNothing) {
   const EngineConfig c = kinetic::testing::lattice_gas(80, 1.0, 0.01, 0.04, 1.0, 7);
-  Engine<double> plain(c);
-  plain.run(kForever, 3000);
-  Engine<double> engine(c);
-  ShadowVerifier<double> v(engine, options());
-  v.run(kForever, 3000);
-  const VerifyReport r = v.report();
+  const VerifiedAndPlain run = verified_and_plain(c, 3000);
+  const VerifyReport& r = run.report;
   EXPECT_TRUE(r.broken().empty()) << broken_list(r);
-  EXPECT_EQ(engine.event_hash(), plain.event_hash()) << "the verifier changed the simulation";
+  EXPECT_EQ(run.hash, run.plain_hash) << "the verifier changed the simulation";
   EXPECT_EQ(r.events_checked, 3000u);
   EXPECT_GT(r.rechecks_checked, 0u);
   EXPECT_GT(r.predicates.checked, 10000u);
@@ -88,14 +71,10 @@ TEST(ShadowVerifier, CleanGasHoldsEveryInvariantAndChangesNothing) {
 TEST(ShadowVerifier, CleanGasUnderGravityHoldsEveryInvariant) {
   // Bounces on the floor: the wall gap turns valid after a contact (after_turning_valid).
   const EngineConfig c = kinetic::testing::lattice_gas(50, 1.0, 0.01, 0.03, 1.0, 11, -9.81);
-  Engine<double> plain(c);
-  plain.run(kForever, 3000);
-  Engine<double> engine(c);
-  ShadowVerifier<double> v(engine, options());
-  v.run(kForever, 3000);
-  const VerifyReport r = v.report();
+  const VerifiedAndPlain run = verified_and_plain(c, 3000);
+  const VerifyReport& r = run.report;
   EXPECT_TRUE(r.broken().empty()) << broken_list(r);
-  EXPECT_EQ(engine.event_hash(), plain.event_hash());
+  EXPECT_EQ(run.hash, run.plain_hash);
   EXPECT_GT(r.wall_times.checked, 100u);
   EXPECT_LT(r.energy_balance_error, 1e-12);
 }
@@ -301,10 +280,7 @@ TEST(ShadowVerifier, MovingWallContactsAreCheckedAgainstCertifiedEnclosures) {
   EngineConfig c = kinetic::testing::lattice_gas(30, 1.0, 0.01, 0.03, 1.0, 29, -9.81);
   c.walls[2].normal = {0.002, 20.0, 0.0};
   c.restitution = 1;
-  Engine<double> engine(c);
-  ShadowVerifier<double> v(engine, options());
-  v.run(kForever, 1500);
-  const VerifyReport r = v.report();
+  const VerifyReport r = verify(c, 1500);
   std::cout << "[moving floor] moving-wall times computed " << r.wall_times.computed << ", popped "
             << r.wall_times.checked << ", max error " << r.wall_times.max_rel_error_computed << ", unchecked "
             << r.wall_moving_unchecked << "\n";
