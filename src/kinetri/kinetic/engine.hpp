@@ -389,6 +389,16 @@ class Engine {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> periodic_contact_edge_violations(
       double tolerance, const std::optional<T>& t) const;
   double periodic_max_overlap(const std::optional<T>& t) const;
+  /// Certified mode on the torus: the cells of edge slot's certificate discs, in
+  /// edge_certificate's order (all zero without periodic boundaries); true when the edge
+  /// crosses a cylinder's padded seam (no contact is sought there).
+  bool certificate_cells(triangulation::HalfEdge slot, triangulation::Cell q[4]) const;
+  /// cmoving(v) at its image in cell c: the cached entry itself for c = 0, else `store`,
+  /// shifted by c times the periods in double with the shift's roundings in the bound.
+  const certified::CertDisc& cimage(triangulation::VertexId v, const triangulation::Cell& c,
+                                    certified::CertDisc& store) const;
+  /// An exact state shifted exactly to its image in cell c (c times the double periods).
+  void shift_exact(polynomial::MovingDisc<number::Rational>& d, const triangulation::Cell& c) const;
   // Certified mode
   bool certified_ = false;
   std::vector<double> upper_, origin_;
@@ -429,6 +439,7 @@ class Engine {
     EventKind kind = EventKind::flip;
     std::uint32_t slot = 0, data = 0, i = 0, j = 0;
     triangulation::VertexId d[4] = {0, 0, 0, 0};
+    triangulation::Cell q[4] = {};  // periodic: the images' cells of d (flips), of j (q[1], collisions)
     Motion<T> mi{}, mj{};
     double origin = 0, time = 0;
     bool just_flipped = false;

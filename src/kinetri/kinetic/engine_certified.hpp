@@ -121,14 +121,23 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
         return just_flipped ? pc::failure_after_turning_valid(c, negative_now) : Failure{Outcome::root, 0, 0};
       return Failure{};
     };
-    const certified::CertDisc& c0 = cmoving(d[0]);
-    const certified::CertDisc& c1 = cmoving(d[1]);
-    const certified::CertDisc& c2 = cmoving(d[2]);
+    // On the torus, the quadrilateral's images (periodic_impl.hpp; no contact across a
+    // cylinder's padded seam).
+    triangulation::Cell q[4];
+    certified::CertDisc im[4];
+    const bool padded_seam = periodic_ && certificate_cells(slot, q);
+    const auto disc = [&](int k) -> const certified::CertDisc& {
+      return periodic_ ? cimage(d[k], q[k], im[k]) : cmoving(d[k]);
+    };
+    const certified::CertDisc& c0 = disc(0);
+    const certified::CertDisc& c1 = disc(1);
+    const certified::CertDisc& c2 = disc(2);
     // A finite edge's discs are d[0], d[1] (in some order; the contact is symmetric).
     Failure contact{Outcome::none};
-    if (tds_.origin(slot) != kInfinite && tds_.target(slot) != kInfinite) contact = certified::contact(c0, c1);
+    if (tds_.origin(slot) != kInfinite && tds_.target(slot) != kInfinite && !padded_seam)
+      contact = certified::contact(c0, c1);
     const certified::Ball c = kind == EventKind::hull ? certified::orient_ball(c0, c1, c2)
-                                                      : certified::power_ball(c0, c1, c2, cmoving(d[3]));
+                                                      : certified::power_ball(c0, c1, c2, disc(3));
     Failure cert;
     double recheck = -1;  // >= 0: the certificate certainly has no failure on [0, recheck]
     if (kind == EventKind::flip && rechecks_left > 0) {
@@ -178,7 +187,7 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       cert = failure_of(c);
       if (cert.outcome == Outcome::uncertain && kind == EventKind::flip) {
         // Co-moving discs: the exact certificate has lower degree than the bound can see.
-        if (const std::optional<certified::Ball> lower = certified::power_ball_comoving(c0, c1, c2, cmoving(d[3])))
+        if (const std::optional<certified::Ball> lower = certified::power_ball_comoving(c0, c1, c2, disc(3)))
           cert = failure_of(*lower);
       } else if (cert.outcome == Outcome::uncertain) {
         // A hull certificate whose t^2 coefficient is exactly 0 (velocities equal and exact
@@ -265,7 +274,7 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
                                {width_ - d.r - d.p.x, -d.v.x, -g_.x * half},
                                {d.p.y - d.r, d.v.y, g_.y * half},
                                {height_ - d.r - d.p.y, -d.v.y, -g_.y * half}};
-    for (std::uint32_t k = 0; k < 4; ++k) {
+    for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {  // the walls that exist (a cylinder has two)
       if (amp_[k] == 0 || omega_[k] == 0) {  // A = 0 or f = 0: a static wall (the scene format's rule)
         const Failure f = certified::static_wall(cd, k, config_.width, config_.height, g_);
         if (f.outcome == Outcome::uncertain) uncertain = true;
@@ -382,7 +391,7 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event_from(std::u
       const std::uint32_t i = slot - wall_slot0_;
       const polynomial::MovingDisc<Rational> d = X(i);
       std::optional<ExactEvent> best;
-      for (std::uint32_t k = 0; k < 4; ++k) {
+      for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {
         std::optional<ExactTime> t;
         ExactTime from = t0;
         if (amp_[k] == 0 || omega_[k] == 0) t = certified::exact_static_wall(d, k, config_.width, config_.height, gx, gy, from);
@@ -400,19 +409,28 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event_from(std::u
     }
     VertexId v[4];
     const EventKind kind = edge_certificate(slot, v);
+    triangulation::Cell q[4];  // the torus's images (all 0 otherwise), exactly shifted
+    const bool padded_seam = certificate_cells(slot, q);
+    const auto XI = [&](int k) {
+      polynomial::MovingDisc<Rational> m = X(v[k]);
+      shift_exact(m, q[k]);
+      return m;
+    };
     polynomial::RationalPolynomial c;
     if (kind == EventKind::hull) {
       c = polynomial::orient_polynomial(X(v[0]), X(v[1]), X(v[2]));
     } else {
-      c = -polynomial::power_polynomial(X(v[0]), X(v[1]), X(v[2]), X(v[3]));
+      c = -polynomial::power_polynomial(XI(0), XI(1), XI(2), XI(3));
     }
     ExactTime from = t0;
     std::optional<ExactTime> fail = polynomial::exact_failure_after(c, from, just_flipped);
     const VertexId u = tds_.origin(slot), w = tds_.target(slot);
     std::optional<ExactTime> touch;
-    if (u != kInfinite && w != kInfinite) {
+    if (u != kInfinite && w != kInfinite && !padded_seam) {
       ExactTime from_contact = t0;
-      touch = certified::exact_contact(X(u), X(w), from_contact);
+      polynomial::MovingDisc<Rational> xw = X(w);
+      shift_exact(xw, q[1]);  // w = v[1] on the torus
+      touch = certified::exact_contact(X(u), xw, from_contact);
     }
     if (touch && (!fail || polynomial::compare(*touch, *fail) < 0)) return ExactEvent{EventKind::disc_disc, 0, *touch};
     if (fail) return ExactEvent{kind, 0, *fail};
@@ -438,14 +456,19 @@ polynomial::ExactTime* Engine<T>::event_time_exact() {
       ExactTime from = ExactTime::point(Rational(p.origin) - now);
       if (p.kind == EventKind::flip || p.kind == EventKind::hull) {
         // Flips change no motion: the certificate from the current state.
-        const auto X = [&](VertexId v) { return certified::exact_moving(motion_[v], r_[v], now, gx, gy); };
+        const auto X = [&](int k) {  // on the torus, the images the flip's certificate had
+          polynomial::MovingDisc<Rational> m = certified::exact_moving(motion_[p.d[k]], r_[p.d[k]], now, gx, gy);
+          shift_exact(m, p.q[k]);
+          return m;
+        };
         const polynomial::RationalPolynomial c =
-            p.kind == EventKind::hull ? polynomial::orient_polynomial(X(p.d[0]), X(p.d[1]), X(p.d[2]))
-                                      : -polynomial::power_polynomial(X(p.d[0]), X(p.d[1]), X(p.d[2]), X(p.d[3]));
+            p.kind == EventKind::hull ? polynomial::orient_polynomial(X(0), X(1), X(2))
+                                      : -polynomial::power_polynomial(X(0), X(1), X(2), X(3));
         t = polynomial::exact_failure_after(c, from, p.just_flipped);
       } else if (p.kind == EventKind::disc_disc) {
-        t = certified::exact_contact(certified::exact_moving(p.mi, r_[p.i], now, gx, gy),
-                                     certified::exact_moving(p.mj, r_[p.j], now, gx, gy), from);
+        polynomial::MovingDisc<Rational> mj = certified::exact_moving(p.mj, r_[p.j], now, gx, gy);
+        shift_exact(mj, p.q[1]);  // the partner's image on the torus
+        t = certified::exact_contact(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), mj, from);
       } else if (amp_[p.data] == 0 || omega_[p.data] == 0) {
         t = certified::exact_static_wall(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), p.data, config_.width,
                                          config_.height, gx, gy, from);
@@ -718,9 +741,11 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
         if (flags_[chosen] & kExact) p.exact = slot_exact_[chosen];
         if (e.kind == EventKind::flip || e.kind == EventKind::hull) {
           edge_certificate(chosen, p.d);
+          certificate_cells(chosen, p.q);
         } else if (e.kind == EventKind::disc_disc) {
           p.i = triangulated_ ? tds_.origin(chosen) : pairs_[chosen].first;
           p.j = triangulated_ ? tds_.target(chosen) : pairs_[chosen].second;
+          p.q[1] = periodic_ ? triangulation::edge_offset(cells_, chosen) : triangulation::Cell{};
           p.mi = motion_[p.i];
           p.mj = motion_[p.j];
         } else {

@@ -21,10 +21,6 @@ void Engine<T>::check_periodic_config() {
   if (!config_.periodic_x && !config_.periodic_y) return;
   const bool cylinder = config_.periodic_x != config_.periodic_y;
   const char* axis = config_.periodic_x ? "x" : "y";  // a cylinder's periodic direction
-  if (config_.certified)
-    throw UnsupportedScene("certified mode does not support periodic boundaries yet (its exact schedule does not "
-                           "know the torus's periodic images); run the periodic scene in double, long-double, "
-                           "float128 or mpfr-BITS");
   if (config_.detection != EngineConfig::Detection::triangulation)
     throw UnsupportedScene("all-pairs detection does not know periodic images: use the triangulation");
   // Gravity along a periodic direction: the discs would fall for ever (unbounded energy).
@@ -97,6 +93,57 @@ typename Engine<T>::Moving Engine<T>::image_of(VertexId v, const triangulation::
   if (c.x != 0) m.p.x += T(c.x) * period_x_;
   if (c.y != 0) m.p.y += T(c.y) * period_y_;
   return m;
+}
+
+template <class T>
+bool Engine<T>::certificate_cells(HalfEdge slot, triangulation::Cell q[4]) const {
+  if (!periodic_) {
+    for (int k = 0; k < 4; ++k) q[k] = {};
+    return false;
+  }
+  // edge_certificate's order on the torus (no hull): u, w, a, b, quad_cells' order.
+  triangulation::quad_cells(tds_, cells_, slot, q);
+  return q[1].x * padded_.x + q[1].y * padded_.y != 0;
+}
+
+template <class T>
+const certified::CertDisc& Engine<T>::cimage(VertexId v, const triangulation::Cell& c,
+                                             certified::CertDisc& store) const {
+  const certified::CertDisc& at = cmoving(v);
+  if (c.x == 0 && c.y == 0) return at;
+  if constexpr (std::is_same_v<T, double>) {
+    // image_of's operations, p + fl(c L), with the exact error of each rounding (an FMA
+    // for the product, TwoSum for the sum): the exact image is p + c L for the exact p and
+    // the double period L, what the exact fallback and the verifier shift to.
+    store = at;
+    double err = 0;
+    const auto shift = [&err](double& p, std::int32_t k, double l) {
+      if (k == 0) return;
+      const double kd = static_cast<double>(k), s = kd * l;
+      // k L - s, exactly (representable): 0 when |k| is a power of two (no FMA call, which
+      // is a library routine without -mfma), else by an FMA.
+      const std::uint32_t a = static_cast<std::uint32_t>(k < 0 ? -static_cast<std::int64_t>(k) : k);
+      const double es = (a & (a - 1)) == 0 ? 0.0 : std::fma(kd, l, -s);
+      const double sum = p + s, pv = sum - s, sv = sum - pv;
+      const double ea = (p - pv) + (s - sv);  // p + s - sum, exactly (TwoSum)
+      p = sum;
+      err = std::max(err, std::fabs(es) + std::fabs(ea));
+    };
+    shift(store.m.p.x, c.x, period_xd_);
+    shift(store.m.p.y, c.y, period_yd_);
+    // Sums of nonnegative terms: kUp covers their roundings.
+    if (err > 0) store.e.dp = polynomial::certified::kUp * (store.e.dp + err);
+    return store;
+  } else {
+    (void)store;
+    return at;
+  }
+}
+
+template <class T>
+void Engine<T>::shift_exact(polynomial::MovingDisc<number::Rational>& d, const triangulation::Cell& c) const {
+  if (c.x != 0) d.x += number::Rational(c.x) * number::Rational(period_xd_);
+  if (c.y != 0) d.y += number::Rational(c.y) * number::Rational(period_yd_);
 }
 
 template <class T>
