@@ -9,7 +9,8 @@
 // exact-time cache, slots were decided from the applied event's exact time, and certified
 // mode kept a chain of exactly simultaneous impacts at one clock (docs/certified.md §8).
 // KINETRI_CERTIFIED_CASES=SUBSTRING runs only the files whose name contains it.
-// Periodic scenes are refused by certified mode (checked below).
+// Periodic scenes are verified on the torus's images like the others (certified_periodic_test.cpp
+// has longer periodic runs).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,10 +56,6 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
     ASSERT_TRUE(scene) << name << ": " << scene.error().format();
     kinetic::EngineConfig config = kinetic::engine_config(scene.value());
     config.certified = true;
-    if (config.periodic_x || config.periodic_y) {
-      EXPECT_THROW(kinetic::Engine<double>{config}, kinetic::UnsupportedScene) << name;
-      continue;
-    }
     ++checked;
     const auto t0 = std::chrono::steady_clock::now();
     kinetic::Engine<double> engine(config);
@@ -94,7 +91,7 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
         std::cout << ": " << f.what << " (" << f.value << ")\n";
       }
   }
-  if (!std::getenv("KINETRI_CERTIFIED_CASES")) EXPECT_GE(checked, 16u);
+  if (!std::getenv("KINETRI_CERTIFIED_CASES")) EXPECT_GE(checked, 19u);  // the three periodic scenes included
 }
 
 }  // namespace

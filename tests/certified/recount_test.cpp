@@ -98,8 +98,8 @@ TEST(CertifiedRecount, ShippedScenes) {
       std::cout << "[recount] " << entry.path().filename().string() << ": moving walls, outside the recount\n";
       continue;
     }
-    if (c.periodic_x || c.periodic_y) {  // certified mode refuses the torus (certified_verify_test checks that)
-      std::cout << "[recount] " << entry.path().filename().string() << ": periodic, refused by certified mode\n";
+    if (c.periodic_x || c.periodic_y) {  // the recount is planar (certified_periodic_test verifies the torus)
+      std::cout << "[recount] " << entry.path().filename().string() << ": periodic, outside the planar recount\n";
       continue;
     }
     ++recounted;

@@ -299,9 +299,6 @@ TEST(Cylinder, UnsupportedConfigurationsAreRefusedWithAMessage) {
   c.walls[1].tangential = {0.01, 10, 0};
   refused(c, "there is no right wall");
   c = base;
-  c.certified = true;
-  refused(c, "certified mode");
-  c = base;
   c.detection = EngineConfig::Detection::all_pairs;
   refused(c, "all-pairs");
   // A single row of discs between the walls: each disc's own image across the padded
