@@ -23,8 +23,9 @@ CaseResult run_verify_case(const scene::Scene& s, const VerifyCase& c) {
   try {
     kinetic::EngineConfig config = kinetic::engine_config(s);
     // "certified" runs the double engine in certified mode (docs/certified.md); periodic
-    // scenes are verified on the torus's images (verify/periodic_checks.hpp), except in
-    // certified mode, which the engine refuses on the torus (UnsupportedScene, below).
+    // scenes (the torus and the cylinder) are verified on the images shifted exactly by
+    // the periods (verify/periodic_checks.hpp) in every mode, certified included, whose
+    // filter and exact fallback use the same images (docs/periodic.md, "Certified mode").
     config.certified = is_certified_number(c.number);
     const auto r = with_number_type(c.number, [&]<class T>() { return verify::verify_run<T>(config, spec); });
     if (!r) {

@@ -127,7 +127,7 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
     certified::CertDisc im[4];
     const bool padded_seam = periodic_ && certificate_cells(slot, q);
     const auto disc = [&](int k) -> const certified::CertDisc& {
-      return periodic_ ? cimage(d[k], q[k], im[k]) : cmoving(d[k]);
+      return periodic_ && !(q[k] == triangulation::Cell{}) ? cimage(d[k], q[k], im[k]) : cmoving(d[k]);
     };
     const certified::CertDisc& c0 = disc(0);
     const certified::CertDisc& c1 = disc(1);
