@@ -18,7 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "verify/cgal_oracle.hpp"
@@ -51,19 +51,31 @@ inline verify::OracleTriangulation cgal_oracle(std::span<const geometry::Disc<do
   verify::OracleTriangulation out;
   out.dimension = rt.dimension();
   // A hidden point's insert returns the vertex hiding it (or null): a live vertex belongs
-  // to the first input whose handle it is and whose weighted point it equals.
-  std::unordered_map<Rt::Vertex_handle, std::uint32_t> index;
-  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) index[v] = 0xFFFFFFFFu;
+  // to the first input whose handle it is and whose weighted point it equals. The index is
+  // one sorted vector of (live vertex, input), not a hash map: a node per vertex was a tenth
+  // of the oracle's allocations, which ASan makes the expensive part (docs/fuzzing.md).
+  using Entry = std::pair<Rt::Vertex*, std::uint32_t>;
+  std::vector<Entry> index;
+  index.reserve(rt.number_of_vertices());
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
+    index.emplace_back(&*v, 0xFFFFFFFFu);
+  std::sort(index.begin(), index.end());
+  const auto slot = [&](Rt::Vertex* v) {
+    const auto it = std::lower_bound(index.begin(), index.end(), Entry{v, 0});
+    return it != index.end() && it->first == v ? &it->second : nullptr;
+  };
   std::vector<bool> visible(points.size(), false);
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const auto v = handles[i];
-    if (v == Rt::Vertex_handle() || !index.count(v)) continue;
-    if (v->point() == points[i] && index[v] == 0xFFFFFFFFu) index[v] = i, visible[i] = true;
+    std::uint32_t* s = v == Rt::Vertex_handle() ? nullptr : slot(&*v);
+    if (s == nullptr) continue;
+    if (v->point() == points[i] && *s == 0xFFFFFFFFu) *s = i, visible[i] = true;
   }
   for (std::uint32_t i = 0; i < points.size(); ++i)
     if (!visible[i]) out.hidden.push_back(i);
+  out.edges.reserve(3 * rt.number_of_vertices());
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    std::uint32_t a = index[e->first->vertex(Rt::cw(e->second))], b = index[e->first->vertex(Rt::ccw(e->second))];
+    std::uint32_t a = *slot(&*e->first->vertex(Rt::cw(e->second))), b = *slot(&*e->first->vertex(Rt::ccw(e->second)));
     if (a > b) std::swap(a, b);
     out.edges.emplace_back(a, b);
   }

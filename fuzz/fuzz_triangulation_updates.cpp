@@ -12,6 +12,7 @@
 // or double does not repair it within a few events, it aborts; otherwise it is counted
 // as a double rounding finding (docs/fuzzing.md).
 #include <algorithm>
+#include <bit>
 #include <numeric>
 #include <optional>
 #include <type_traits>
@@ -167,8 +168,17 @@ Input decode(Bytes& in) {
   return out;
 }
 
+/// Whether two disc sets hold the same values bit for bit, in the same order.
+bool same_values(const std::vector<Disc<double>>& a, const std::vector<Disc<double>>& b) {
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [&](const Disc<double>& p, const Disc<double>& q) {
+    return bits(p.x) == bits(q.x) && bits(p.y) == bits(q.y) && bits(p.r) == bits(q.r);
+  });
+}
+
 Edges finite_edges(const Tds& tds) {
   Edges e;
+  e.reserve(3 * tds.vertex_slots());  // at most 3n - 6 edges: one allocation
   tds.for_each_edge([&](HalfEdge h) {
     const VertexId u = tds.origin(h), w = tds.target(h);
     if (u != kInfinite && w != kInfinite) e.emplace_back(std::min(u, w), std::max(u, w));
@@ -199,13 +209,14 @@ struct Context {
 
 void check_touching_edges(const std::vector<Disc<double>>& discs, const Edges& edges, const Context& ctx);
 
-/// One static construction on `discs`, checked.
-void check_static(const std::vector<Disc<double>>& discs, const std::vector<VertexId>& order, bool sweep,
-                  const char* what, bool non_overlapping = false) {
+/// One static construction on `discs`, checked against `cgal`, CGAL's answer for exactly
+/// these discs in input order (`cgal_oracle(discs)`, computed once per disc set by the
+/// caller: it depends on the discs only, not on the construction under test).
+void check_static(const std::vector<Disc<double>>& discs, const verify::OracleTriangulation& cgal,
+                  const std::vector<VertexId>& order, bool sweep, const char* what, bool non_overlapping = false) {
   const triangulation::StaticGeometry g(discs);
   Tds tds;
   const BuildResult built = sweep ? triangulation::build_sweep(tds, g) : triangulation::build_incremental(tds, g, order);
-  const verify::OracleTriangulation cgal = cgal_oracle(discs);  // Epeck's answer (cgal_fast_oracle.hpp)
   const Context ctx{what, discs};
   if (sweep && !built.ok) {
     // The sweep has no way to hide a disc: it must fail exactly when some disc is
@@ -220,9 +231,18 @@ void check_static(const std::vector<Disc<double>>& discs, const std::vector<Vert
                        "dimension " << built.dimension << " vs CGAL " << cgal.dimension << ": " << ctx);
     return;
   }
-  std::ostringstream why;
-  KINETRI_FUZZ_CHECK(tds.is_valid(&why), "Tds::is_valid: " << why.str() << ": " << ctx);
-  KINETRI_FUZZ_CHECK(triangulation::is_valid(tds, g, &why), "not regular: " << why.str() << ": " << ctx);
+  // Checked without a message stream first (constructing one per check cost more than
+  // the combinatorial check), and again with one to say why when a check fails.
+  const auto why = [&](auto&& check) {
+    std::ostringstream out;
+    check(&out);
+    return out.str();
+  };
+  KINETRI_FUZZ_CHECK(tds.is_valid(),
+                     "Tds::is_valid: " << why([&](std::ostream* o) { tds.is_valid(o); }) << ": " << ctx);
+  KINETRI_FUZZ_CHECK(triangulation::is_valid(tds, g),
+                     "not regular: " << why([&](std::ostream* o) { triangulation::is_valid(tds, g, o); })
+                                     << ": " << ctx);
   const Edges edges = finite_edges(tds);
   if (non_overlapping) check_touching_edges(discs, edges, ctx);
   const bool input_order = !sweep && !order.empty() && std::is_sorted(order.begin(), order.end());
@@ -396,16 +416,23 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
   // Static constructions.
   std::vector<VertexId> identity(input.raw.size());
   std::iota(identity.begin(), identity.end(), 0u);
-  check_static(input.raw, {}, false, "incremental, Hilbert order, raw discs");
-  check_static(input.raw, identity, false, "incremental, input order, raw discs");
+  // CGAL's answer (Epeck's, cgal_fast_oracle.hpp) once per disc set: the raw set's also
+  // serves the non-overlapping set when nothing was skipped or shrunk (the same values).
+  const verify::OracleTriangulation cgal_raw = cgal_oracle(input.raw);
+  check_static(input.raw, cgal_raw, {}, false, "incremental, Hilbert order, raw discs");
+  check_static(input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
   if (input.discs.size() >= 3) {
-    check_static(input.discs, {}, false, "incremental, non-overlapping", true);
-    check_static(input.discs, {}, true, "sweep, non-overlapping", true);
+    const bool same = same_values(input.discs, input.raw);
+    std::optional<verify::OracleTriangulation> own;
+    if (!same) own.emplace(cgal_oracle(input.discs));
+    const verify::OracleTriangulation& cgal = same ? cgal_raw : *own;
+    check_static(input.discs, cgal, {}, false, "incremental, non-overlapping", true);
+    check_static(input.discs, cgal, {}, true, "sweep, non-overlapping", true);
     if (what & 1) {  // a byte-chosen insertion order
       std::vector<VertexId> order(input.discs.size());
       std::iota(order.begin(), order.end(), 0u);
       for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[in.u8() % (i + 1)]);
-      check_static(input.discs, order, false, "incremental, byte order, non-overlapping", true);
+      check_static(input.discs, cgal, order, false, "incremental, byte order, non-overlapping", true);
     }
     if (what & 2) {  // rebuild of a byte-chosen subset, as after removals and insertions
       std::vector<Disc<double>> subset;
@@ -413,8 +440,9 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
         if (in.u8() & 1) subset.push_back(d);
       std::vector<VertexId> ids(subset.size());
       std::iota(ids.begin(), ids.end(), 0u);
-      check_static(subset, ids, false, "incremental, input order, subset");
-      check_static(subset, {}, false, "incremental, Hilbert order, subset");
+      const verify::OracleTriangulation cgal_subset = cgal_oracle(subset);
+      check_static(subset, cgal_subset, ids, false, "incremental, input order, subset");
+      check_static(subset, cgal_subset, {}, false, "incremental, Hilbert order, subset");
     }
   }
 
