@@ -321,5 +321,37 @@ TEST(DegenerateHull, Finding8HullVertexCrossesTheLineOfTheChainNextToIt) {
   expect_clean<number::Mpfr>(finding8(), 300, 1e9, true);
 }
 
+
+// Finding 9 (docs/fuzzing.md), decoded from its fuzz reproducer: five discs at rest under
+// weak gravity; discs 1, 2, 0, 4 on one horizontal line in that order along x (they fall
+// together: their orientations stay identically zero), disc 3 right above disc 1.
+EngineConfig finding9() {
+  EngineConfig c;
+  c.width = 0x1.10a8p-11;
+  c.height = 0x1.e15p-12;
+  c.gy = -0x1p-24;
+  c.discs = {{0x1.84ap-13, 0x1.5a8p-13, 0x1p-24, 1, 0x0p+0, 0x0p+0},
+             {0x1.5a8p-13, 0x1.5a8p-13, 0x1.5p-18, 2, 0x0p+0, 0x0p+0},
+             {0x1.796p-13, 0x1.5a8p-13, 0x1p-24, 3, 0x0p+0, 0x0p+0},
+             {0x1.5a8p-13, 0x1.dd4p-12, 0x1p-24, 3, 0x0p+0, 0x0p+0},
+             {0x1.0eap-11, 0x1.5a8p-13, 0x1p-24, 1, 0x0p+0, 0x0p+0}};
+  return c;
+}
+TEST(DegenerateHull, Finding9ChainEndBouncesOffTheFloorAndBackAcrossTheLine) {
+  // Before the fix, double and mpfr-256 alike: disc 1 (the chain's end, the larger disc)
+  // reaches the floor first, at t = 73.3; its new motion starts from its position rounded
+  // just below the chain's line, moving up, so it crosses the line again 1.8e-15 later, less
+  // than one ulp of the clock (1.4e-14). The impact repair rebuilt the triangulation of just
+  // after the impact (2 and 0 off the hull, under the hull edge 1-4), which no time of T
+  // sees valid: the next event was the crossing at the next double, and check_time() there
+  // saw "face (1, 0, 2) is not counterclockwise". Now the rebuild moves on to the crossing.
+  expect_clean_on(finding9(), 300, 1e9, {true, true, true, false});
+}
+// Certified mode on the same scene (not what the fuzzer runs): face (2, 1, 4) clockwise after
+// event 8, t = 106.44, 52 violations in 300 events; open (docs/fuzzing.md, finding 9 (b)).
+TEST(DegenerateHull, DISABLED_Finding9InCertifiedMode) {
+  expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic

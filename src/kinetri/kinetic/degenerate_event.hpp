@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "kinetri/kinetic/engine.hpp"
+#include "kinetri/physics/wall_roots.hpp"
 #include "kinetri/polynomial/certificates.hpp"
 #include "kinetri/polynomial/sturm.hpp"
 #include "kinetri/triangulation/regular_triangulation.hpp"
@@ -325,22 +326,62 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
   polynomial::ExactTime t;
   if (!degenerate_event_time(h, d, t)) return false;
   const std::string at = " at t = " + hexfloat(now_) + " (" + std::to_string(Traits::to_double(now_)) + ")";
-  triangulation::Tds rebuilt;
-  const polynomial::ExactTime t_event = t;
-  const std::vector<degenerate::ExactDisc> exact = d;
-  const degenerate::JustAfterGeometry geometry(std::move(d), std::move(t));
-  const triangulation::BuildResult built = triangulation::build_incremental(rebuilt, geometry);
-  // Non-overlapping discs are never redundant, and a set that was two-dimensional cannot be
-  // collinear on an open interval of time (its orientations are polynomials); the sphere
-  // triangulation of n discs then has 2n - 2 faces, as the current one does.
-  if (!built.ok || built.dimension != 2 || !built.hidden.empty() || rebuilt.face_capacity() != tds_.face_capacity()) {
-    error_ = "degenerate event" + at + ": rebuilding the triangulation failed (" +
-             (built.ok ? std::string(built.dimension != 2 ? "the discs are collinear" : "a disc is hidden") : built.error) +
-             ")";
-    return false;
-  }
+  polynomial::ExactTime t_event = t;
+  const std::vector<degenerate::ExactDisc> exact = std::move(d);
+  // The triangulation of just after the exact time `when` (relative to now_) into tds_.
+  const auto build_at = [&](const polynomial::ExactTime& when) {
+    triangulation::Tds rebuilt;
+    const degenerate::JustAfterGeometry geometry(exact, when);
+    const triangulation::BuildResult built = triangulation::build_incremental(rebuilt, geometry);
+    // Non-overlapping discs are never redundant, and a set that was two-dimensional cannot be
+    // collinear on an open interval of time (its orientations are polynomials); the sphere
+    // triangulation of n discs then has 2n - 2 faces, as the current one does.
+    if (!built.ok || built.dimension != 2 || !built.hidden.empty() || rebuilt.face_capacity() != tds_.face_capacity()) {
+      error_ = "degenerate event" + at + ": rebuilding the triangulation failed (" +
+               (built.ok ? std::string(built.dimension != 2 ? "the discs are collinear" : "a disc is hidden") : built.error) +
+               ")";
+      return false;
+    }
+    tds_ = std::move(rebuilt);
+    return true;
+  };
   for (std::uint32_t s = 0; s < wall_slot0_; ++s) queue_.erase(s);
-  tds_ = std::move(rebuilt);
+  if (!build_at(t_event)) return false;
+  if (!certified_) {
+    // The plain engine's state is observed only at times of T: the triangulation it holds
+    // after the event must be the one of the first T after now_. When a certificate of the
+    // rebuilt triangulation fails exactly before that time, the triangulation of just
+    // after the event lives less than one ulp of the clock, no T time sees it valid, and
+    // the next state query (check_time() is the first T after now_ when the next event is
+    // there) sees a face clockwise or the hull reflex. That happens when an impact leaves
+    // a disc of a permanently collinear chain off the chain's line by the rounding of its
+    // new position, moving back across it, and the crossing takes less than one ulp of the
+    // clock: positions ~2^-13 rounded to 2^-66, crossing at relative speed 2^-17, the clock
+    // at 73 with ulp 2^-46 (finding 9, the same ratio in every precision, so mpfr-256 fails
+    // alike). So the event's time moves on to the first such failure and the triangulation
+    // is rebuilt just after it, until none fails before the next T (a few rounds at most:
+    // each moves strictly later, to an exact failure of a sub-ulp interval).
+    const number::Rational now_r = Traits::to_rational(now_);
+    const number::Rational next = Traits::to_rational(physics::detail::neighbour(now_, true)) - now_r;
+    for (int round = 0; round < 8; ++round) {
+      std::optional<polynomial::ExactTime> first;
+      tds_.for_each_edge([&](HalfEdge k) {
+        VertexId v[4];
+        const EventKind kind = edge_certificate(edge_slot(k), v);
+        const polynomial::RationalPolynomial c =
+            kind == EventKind::hull ? polynomial::orient_polynomial(exact[v[0]], exact[v[1]], exact[v[2]])
+                                    : -polynomial::power_polynomial(exact[v[0]], exact[v[1]], exact[v[2]], exact[v[3]]);
+        if (c.is_zero()) return;
+        polynomial::ExactTime from = t_event;
+        std::optional<polynomial::ExactTime> f = polynomial::exact_failure_after(c, from, false);
+        if (!f || polynomial::compare(*f, next) >= 0) return;
+        if (!first || polynomial::compare(*f, *first) < 0) first = std::move(f);
+      });
+      if (!first) break;
+      t_event = std::move(*first);
+      if (!build_at(t_event)) return false;
+    }
+  }
   if (certified_) exact_cache_.clear();  // its exact times belong to the old edges
   ++degenerate_rebuilds_;
   // Every certificate is now positive just after the event or identically zero; in T's
