@@ -35,11 +35,11 @@ polynomial::DiscView<T> disc_view(const MovingDisc<T>& m) {
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define KINETRI_POWER_AVX2 1
 namespace detail {
-/// Whether this CPU runs AVX2 (asked once).
-inline bool have_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-}
+/// Whether this CPU runs AVX2, asked once at start-up (__builtin_cpu_init first: the
+/// initializer may run before libgcc's). A plain load where a function-local static
+/// tested its guard at each of the ~15 calls an event.
+inline const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+inline bool have_avx2() { return kHaveAvx2; }
 
 /// power_coefficients for double on AVX2: the three terms of the determinant side by side
 /// in the lanes of one 256-bit vector (lane l: term l, rows permuted), then summed in
@@ -93,8 +93,8 @@ __attribute__((target("avx2"), noinline)) inline void power_coefficients_avx2(co
 /// polynomial::power_coefficients of the engine's discs (the determinant, not yet negated);
 /// for double on an AVX2 CPU the same operations in vector lanes.
 template <class T>
-void flip_coefficients(const MovingDisc<T>& p, const MovingDisc<T>& q, const MovingDisc<T>& r,
-                       const MovingDisc<T>& s, T d[5]) {
+[[gnu::always_inline]] inline void flip_coefficients(const MovingDisc<T>& p, const MovingDisc<T>& q,
+                                                     const MovingDisc<T>& r, const MovingDisc<T>& s, T d[5]) {
 #ifdef KINETRI_POWER_AVX2
   if constexpr (std::is_same_v<T, double>) {
     if (detail::have_avx2()) return detail::power_coefficients_avx2(p, q, r, s, d);
@@ -113,7 +113,7 @@ polynomial::Polynomial<T> flip_certificate(const MovingDisc<T>& p, const MovingD
                                            const MovingDisc<T>& s) {
   T d[5];
   flip_coefficients(p, q, r, s, d);
-  return -polynomial::Polynomial<T>{d[0], d[1], d[2], d[3], d[4]};
+  return polynomial::Polynomial<T>::negated(d);
 }
 
 template <class T>

@@ -29,6 +29,18 @@ class Polynomial {
     for (const T& c : coeffs) coeff_[static_cast<std::size_t>(i++)] = c;
     trim();
   }
+  /// -Polynomial{d[0], ..., d[4]}, bit for bit (the coefficients above the degree +0, as
+  /// operator- leaves them), in one construction: the engine builds its flip certificates
+  /// so, about 15 an event, and the braced list, its trim and the negated copy cost more
+  /// than the negation.
+  static Polynomial negated(const T (&d)[max_degree + 1]) {
+    Polynomial r;
+    int deg = max_degree;
+    while (deg >= 0 && number::sign_of(d[idx(deg)]) == Sign::zero) --deg;
+    for (int i = 0; i <= deg; ++i) r.coeff_[idx(i)] = -d[idx(i)];
+    r.degree_ = deg;
+    return r;
+  }
   /// The constant polynomial c.
   static Polynomial constant(const T& c) { return Polynomial{c}; }
   /// The linear polynomial a + b t (a position plus velocity times time).
