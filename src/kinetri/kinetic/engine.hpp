@@ -226,6 +226,8 @@ class Engine {
   friend struct CheckpointAccess;
   using Moving = MovingDisc<T>;
   Moving moving(triangulation::VertexId v) const;
+  /// Starts loading what moving(v) reads (v may be kInfinite: nothing). Changes nothing.
+  void prefetch_disc(triangulation::VertexId v) const;
   std::uint32_t wall_slot(std::uint32_t disc) const { return wall_slot0_ + disc; }
   std::uint32_t edge_slot(triangulation::HalfEdge h) const { return std::min(h, tds_.twin(h)); }
 

@@ -225,6 +225,15 @@ template <class T>
 }
 
 template <class T>
+[[gnu::always_inline]] inline void Engine<T>::prefetch_disc(VertexId v) const {
+  if (v == kInfinite) return;
+  __builtin_prefetch(&cache_stamp_[v]);
+  __builtin_prefetch(&cache_[v]);
+  __builtin_prefetch(&motion_[v]);
+  __builtin_prefetch(&r_[v]);
+}
+
+template <class T>
 void Engine<T>::build_schedule() {
   if (triangulated_) {
     tds_.for_each_edge([&](HalfEdge h) { schedule(h, false); });
@@ -412,14 +421,23 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
       touched_.push_back(edge_slot(k));
       if (tds_.origin(k) == j) x1 = tds_.target(k);
       else if (tds_.target(k) == j) x2 = tds_.origin(k);
+      prefetch_disc(tds_.origin(k));  // i's neighbours: every certificate here reads some of them
     });
     if (j != i) {
       tds_.for_each_outgoing(j, [&](HalfEdge h) {
         const HalfEdge k = triangulation::next(h);
         const VertexId x = tds_.origin(k), y = tds_.target(k);
+        prefetch_disc(x);
         if (x != i && x != x1 && x != x2) touched_.push_back(edge_slot(h));
         if (x != i && y != i) touched_.push_back(edge_slot(k));
       });
+    }
+    // Memory first (N = 1e5: the heap and the discs' arrays are beyond the caches): start
+    // loading every queue entry these reschedules touch, so the loads overlap instead of
+    // each schedule_edge waiting for its own. No effect on any result.
+    for (HalfEdge h : touched_) {
+      queue_.prefetch(h);
+      queue_.prefetch_position(tds_.twin(h));  // schedule_edge erases the twin slot
     }
     for (HalfEdge h : touched_) schedule_edge(h, false);
   } else if (triangulated_) {

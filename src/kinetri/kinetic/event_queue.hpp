@@ -76,6 +76,22 @@ class EventQueue {
     if (i != kAbsent) erase_at(slot, i);
   }
 
+  /// Starts loading what a set or erase of slot will read first: its heap entry, that
+  /// entry's parent and first children (where a sift goes next). Changes nothing. The engine
+  /// calls it for the ~20 edges a collision reschedules before it computes any of them: at
+  /// N = 1e5 the heap (~3N events) outgrows the caches and each reschedule waited for these
+  /// loads one after the other.
+  [[gnu::always_inline]] void prefetch(std::uint32_t slot) const {
+    const std::uint32_t i = pos_[slot];
+    if (i == kAbsent) return;
+    const Event<T>* h = heap_.data();
+    __builtin_prefetch(h + i);
+    if (i > 0) __builtin_prefetch(h + (i - 1) / kArity);
+    if (kArity * i + 1 < heap_.size()) __builtin_prefetch(h + kArity * i + 1);
+  }
+  /// Starts loading slot's heap position (for an erase that will most likely find none).
+  [[gnu::always_inline]] void prefetch_position(std::uint32_t slot) const { __builtin_prefetch(&pos_[slot]); }
+
   void clear() {
     heap_.clear();
     std::fill(pos_.begin(), pos_.end(), kAbsent);
