@@ -17,6 +17,7 @@
 #include "kinetri/kinetic/certificates.hpp"
 #include "kinetri/kinetic/certified.hpp"
 #include "kinetri/polynomial/certified_roots.hpp"
+#include "kinetri/polynomial/roots.hpp"
 
 namespace kinetri::certified_test {
 namespace {
@@ -436,6 +437,132 @@ TEST(CertifiedBitIdentity, EncloseCrossingIsTheScalarOne) {
   std::cout << "[bit identity] enclose_crossing: " << found << " of 100000 enclosed\n";
   EXPECT_GT(found, 10000);
   EXPECT_LT(found, 100000);
+}
+
+TEST(CertifiedBitIdentity, PositiveUntilWithoutTopTermsIsTheScalarOne) {
+  // The doubling loop drops the zero terms above the highest negative one: balls of every
+  // degree with any set of negative terms (also none, and only low ones), time scales up
+  // to where 2 bound overflows, against the replaced loop.
+  std::mt19937_64 rng(36);
+  std::uniform_real_distribution<double> U(0, 1);
+  int finite = 0, low_top = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    Ball b;
+    b.n = 1 + static_cast<int>(rng() % 4);
+    const int scale = static_cast<int>(rng() % 2000) - 1000;
+    b.c[0] = std::ldexp(1 + U(rng), rng() % 2 ? 0 : static_cast<int>(rng() % 600) - 300);
+    b.e[0] = b.c[0] * 1e-12;
+    int top = 0;
+    for (int k = 1; k <= b.n; ++k) {
+      const double mag = std::ldexp(b.c[0] * (0.05 + U(rng)), std::clamp(-k * scale, -1070, 1020));
+      const bool neg = rng() % 2 == 0;
+      b.c[k] = rng() % 7 == 0 ? 0 : neg ? -mag : mag;
+      b.e[k] = rng() % 3 == 0 ? 0 : mag * 1e-9;
+      if (b.e[k] - b.c[k] > 0) top = k;
+    }
+    const double fast = pc::positive_until(b), ref = scalar_positive_until(b);
+    ASSERT_TRUE(same_bits(fast, ref)) << trial << " " << fast << " " << ref;
+    finite += fast > 0 && std::isfinite(fast);
+    low_top += top > 0 && top < 4;
+  }
+  std::cout << "[bit identity] positive_until, zero top terms: " << finite << " finite bounds, " << low_top
+            << " with the highest negative term below t^4\n";
+  EXPECT_GT(finite, 50000);
+  EXPECT_GT(low_top, 50000);
+}
+
+Ball random_ball(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  Ball b;
+  b.n = static_cast<int>(rng() % 5);
+  const int ex = static_cast<int>(rng() % 2140) - 1090;  // subnormal to overflowing scales
+  for (int k = 0; k <= b.n; ++k) {
+    if (rng() % 5 == 0) continue;  // exact zeros, also at the top
+    b.c[k] = std::ldexp(U(rng), ex + static_cast<int>(rng() % 40) - 20);
+    b.e[k] = rng() % 3 == 0 ? 0 : std::fabs(b.c[k]) * std::ldexp(1.0, -static_cast<int>(rng() % 60));
+  }
+  return b;
+}
+
+void expect_same_ball(const Ball& a, const Ball& b, int trial) {
+  ASSERT_EQ(a.n, b.n) << trial;
+  for (int k = 0; k <= 4; ++k) {
+    ASSERT_TRUE(same_bits(a.c[k], b.c[k])) << trial << " c" << k;
+    ASSERT_TRUE(same_bits(a.e[k], b.e[k])) << trial << " e" << k;
+  }
+}
+
+TEST(CertifiedBitIdentity, NormalizedIsIdempotent) {
+  // first_failure and failure_after_turning_valid no longer normalize their normalized ball
+  // (or its negation) a second time before positive_from: the second pass must change no bit.
+  std::mt19937_64 rng(37);
+  for (int trial = 0; trial < 100000; ++trial) {
+    const Ball once = pc::normalized(random_ball(rng));
+    expect_same_ball(pc::normalized(once), once, trial);
+    const Ball neg = pc::negated(once);
+    expect_same_ball(pc::normalized(neg), neg, trial);
+  }
+}
+
+// first_failure as it was at 46bc857: positive_from(p, 0) normalized p again.
+bool old_no_root_before_crossing(const Ball& p, double a, double lo, double hi) {
+  if (pc::positive_on(p, a, lo)) return true;
+  const Ball slope = pc::negated(pc::derivative(p));
+  for (const double f : {0x1p-12, 0x1p-6, 0x1p-2}) {
+    const double m = lo - (lo - a) * f;
+    if (!(a < m && m < lo)) continue;
+    if (pc::positive_on(slope, m, hi) && pc::positive_on(p, a, m)) return true;
+  }
+  return false;
+}
+
+pc::Failure old_first_failure(const Ball& in) {
+  const Ball p = pc::normalized(in);
+  if (!(p.c[0] > p.e[0] + kTiny)) return {};
+  if (p.n == 0) return {pc::Outcome::none};
+  const polynomial::Polynomial<double> q{p.c[0], p.c[1], p.c[2], p.c[3], p.c[4]};
+  const std::optional<double> r = polynomial::first_failure(q, 0.0, std::optional<double>());
+  if (!r) return pc::positive_from(p, 0) ? pc::Failure{pc::Outcome::none} : pc::Failure{};
+  pc::Failure f{pc::Outcome::root};
+  if (!pc::enclose_crossing(p, *r, Sign::positive, f.lo, f.hi) || !(f.lo > 0)) return {};
+  if (p.n > 2 && !old_no_root_before_crossing(p, 0, f.lo, f.hi)) return {};
+  return f;
+}
+
+TEST(CertifiedBitIdentity, FirstFailureIsTheOldOne) {
+  // Certificates c0 + (t - r1) (t - r2) ... shaped (a positive value at 0, roots or none
+  // ahead), scaled from 2^-600 to 2^600, bounds from 2^-52 to 2^-8 relative, every degree.
+  std::mt19937_64 rng(38);
+  std::uniform_real_distribution<double> U(0, 1);
+  int roots = 0, nones = 0, uncertain = 0;
+  for (int trial = 0; trial < 100000; ++trial) {
+    Ball b;
+    b.n = 1 + static_cast<int>(rng() % 4);
+    double q[5] = {1, 0, 0, 0, 0};
+    for (int d = 1; d <= b.n; ++d) {
+      const double root = (rng() % 4 == 0 ? -1 : 1) * std::ldexp(0.5 + U(rng), static_cast<int>(rng() % 20) - 10);
+      for (int j = d; j >= 1; --j) q[j] = q[j - 1] - root * q[j];
+      q[0] *= -root;
+    }
+    const double scale = std::ldexp(1.0, static_cast<int>(rng() % 1200) - 600);
+    const double sign0 = q[0] > 0 ? 1 : -1;
+    const double eta = std::ldexp(1.0, -8 - static_cast<int>(rng() % 45));
+    for (int k = 0; k <= b.n; ++k) {
+      b.c[k] = sign0 * q[k] * scale;
+      b.e[k] = rng() % 4 == 0 ? 0 : std::fabs(b.c[k]) * eta;
+    }
+    if (rng() % 3 == 0) b.c[0] += std::fabs(b.c[0]) * U(rng);  // lifted: fewer or no roots
+    const pc::Failure fast = pc::first_failure(b), ref = old_first_failure(b);
+    ASSERT_EQ(fast.outcome, ref.outcome) << trial;
+    ASSERT_TRUE(same_bits(fast.lo, ref.lo) && same_bits(fast.hi, ref.hi)) << trial;
+    roots += fast.outcome == pc::Outcome::root;
+    nones += fast.outcome == pc::Outcome::none;
+    uncertain += fast.outcome == pc::Outcome::uncertain;
+  }
+  std::cout << "[bit identity] first_failure: " << roots << " roots, " << nones << " none, " << uncertain
+            << " uncertain of 100000\n";
+  EXPECT_GT(roots, 10000);
+  EXPECT_GT(nones, 10000);
 }
 
 }  // namespace

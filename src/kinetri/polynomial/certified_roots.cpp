@@ -201,9 +201,10 @@ Ball shift(const Ball& p, double a) {
   return q;
 }
 
-bool positive_on(const Ball& p, double a, double b) {
-  if (!(a >= 0 && a < b && std::isfinite(b))) return false;
-  const Ball q = a == 0 ? p : shift(p, a);
+namespace {
+
+/// positive_on for q = p(a + t), already shifted (p itself when a == 0: no copy of it).
+bool positive_on_shifted(const Ball& q, double a, double b) {
   // [a, a + X] with X >= b - a despite rounding: s in [0, 1/2].
   const double X = (b - a) * (1 + 0x1p-50);
   if (!(X > 0) || !std::isfinite(X)) return false;
@@ -213,9 +214,12 @@ bool positive_on(const Ball& p, double a, double b) {
   return positive(left, kDepthOn);
 }
 
-bool positive_from(const Ball& p, double a) {
-  if (!(a >= 0) || !std::isfinite(a)) return false;
-  const Ball q = normalized(a == 0 ? p : shift(p, a));
+/// positive_from for q = normalized(p(a + t)). first_failure and
+/// failure_after_turning_valid pass their normalized ball (or its negation) for a = 0
+/// without normalizing it again: normalized is idempotent, bit for bit (its scale of an
+/// already scaled ball is 1, exact, and every bound it raised to kTiny stays raised;
+/// CertifiedBitIdentity.NormalizedIsIdempotent checks it).
+bool positive_from_normalized(const Ball& q) {
   const int n = q.n;
   if (!certain_positive(q.c[0], q.e[0])) return false;
   if (n == 0) return true;
@@ -238,6 +242,18 @@ bool positive_from(const Ball& p, double a) {
   if (positive(moebius(q, std::ldexp(1.0, std::clamp(fujiwara, -300, 300))), kDepthFrom)) return true;
   if (middle == fujiwara) return false;
   return positive(moebius(q, std::ldexp(1.0, std::clamp(middle, -300, 300))), kDepthFrom);
+}
+
+}  // namespace
+
+bool positive_on(const Ball& p, double a, double b) {
+  if (!(a >= 0 && a < b && std::isfinite(b))) return false;
+  return a == 0 ? positive_on_shifted(p, a, b) : positive_on_shifted(shift(p, a), a, b);
+}
+
+bool positive_from(const Ball& p, double a) {
+  if (!(a >= 0) || !std::isfinite(a)) return false;
+  return positive_from_normalized(a == 0 ? normalized(p) : normalized(shift(p, a)));
 }
 
 bool enclose_crossing(const Ball& p, double r, Sign before, double& lo, double& hi) {
@@ -275,7 +291,19 @@ double positive_until(const Ball& p) {
     }
   }
   if (m == 0) return std::numeric_limits<double>::infinity();
-  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
+  // The doubling loop's q(t) without the zero terms above the highest negative one: there
+  // t (0 + t 0) = +0 for a finite t >= 0 and adds nothing, so q is the same double; an
+  // infinite t (2 bound overflowed) gives NaN there and -inf here, neither > c0 / 4, so the
+  // loop stops either way (CertifiedBitIdentity.PositiveUntilSkipsOnlyLargerCubeRoots).
+  const int top = neg[4] > 0 ? 4 : neg[3] > 0 ? 3 : neg[2] > 0 ? 2 : 1;
+  const auto q = [&](double t) {
+    switch (top) {
+      case 1: return c0 - t * neg[1];
+      case 2: return c0 - t * (neg[1] + t * neg[2]);
+      case 3: return c0 - t * (neg[1] + t * (neg[2] + t * neg[3]));
+      default: return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4])));
+    }
+  };
   double bound = std::numeric_limits<double>::infinity();
   const double quarter = c0 / (4.0 * m);
   if (neg[1] > 0) bound = std::min(bound, quarter / neg[1]);
@@ -368,7 +396,7 @@ Failure first_failure(const Ball& in) {
   if (!certain_positive(p.c[0], p.e[0])) return {};
   if (p.n == 0) return {Outcome::none};
   const std::optional<double> r = polynomial::first_failure(as_polynomial(p), 0.0, std::optional<double>());
-  if (!r) return positive_from(p, 0) ? Failure{Outcome::none} : Failure{};
+  if (!r) return positive_from_normalized(p) ? Failure{Outcome::none} : Failure{};
   Failure f{Outcome::root};
   if (!enclose_crossing(p, *r, Sign::positive, f.lo, f.hi) || !(f.lo > 0)) return {};
   // Degree <= 2: p(0) > 0, p(lo) > 0, p(hi) < 0 leave no room for roots in (0, lo).
@@ -395,7 +423,7 @@ Failure failure_after_turning_valid(const Ball& in, bool negative_at_zero) {
     return r2.has_value();
   };
   detail::for_each_sign_change(q, 0.0, end, detail::EmitRef<double>(collect));
-  if (!r1) return positive_from(negated(p), 0) ? Failure{Outcome::none} : Failure{};
+  if (!r1) return positive_from_normalized(negated(p)) ? Failure{Outcome::none} : Failure{};
   double a1 = 0, b1 = 0;
   if (*r1 > 0 && enclose_crossing(p, *r1, Sign::negative, a1, b1) && a1 > 0) {
     // Degree <= 2: p(0) < 0, p(a1) < 0, p(b1) > 0 place exactly one root in (a1, b1) and
