@@ -439,38 +439,6 @@ TEST(CertifiedBitIdentity, EncloseCrossingIsTheScalarOne) {
   EXPECT_LT(found, 100000);
 }
 
-TEST(CertifiedBitIdentity, PositiveUntilWithoutTopTermsIsTheScalarOne) {
-  // The doubling loop drops the zero terms above the highest negative one: balls of every
-  // degree with any set of negative terms (also none, and only low ones), time scales up
-  // to where 2 bound overflows, against the replaced loop.
-  std::mt19937_64 rng(36);
-  std::uniform_real_distribution<double> U(0, 1);
-  int finite = 0, low_top = 0;
-  for (int trial = 0; trial < 200000; ++trial) {
-    Ball b;
-    b.n = 1 + static_cast<int>(rng() % 4);
-    const int scale = static_cast<int>(rng() % 2000) - 1000;
-    b.c[0] = std::ldexp(1 + U(rng), rng() % 2 ? 0 : static_cast<int>(rng() % 600) - 300);
-    b.e[0] = b.c[0] * 1e-12;
-    int top = 0;
-    for (int k = 1; k <= b.n; ++k) {
-      const double mag = std::ldexp(b.c[0] * (0.05 + U(rng)), std::clamp(-k * scale, -1070, 1020));
-      const bool neg = rng() % 2 == 0;
-      b.c[k] = rng() % 7 == 0 ? 0 : neg ? -mag : mag;
-      b.e[k] = rng() % 3 == 0 ? 0 : mag * 1e-9;
-      if (b.e[k] - b.c[k] > 0) top = k;
-    }
-    const double fast = pc::positive_until(b), ref = scalar_positive_until(b);
-    ASSERT_TRUE(same_bits(fast, ref)) << trial << " " << fast << " " << ref;
-    finite += fast > 0 && std::isfinite(fast);
-    low_top += top > 0 && top < 4;
-  }
-  std::cout << "[bit identity] positive_until, zero top terms: " << finite << " finite bounds, " << low_top
-            << " with the highest negative term below t^4\n";
-  EXPECT_GT(finite, 50000);
-  EXPECT_GT(low_top, 50000);
-}
-
 Ball random_ball(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1, 1);
   Ball b;

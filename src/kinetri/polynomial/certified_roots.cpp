@@ -291,19 +291,7 @@ double positive_until(const Ball& p) {
     }
   }
   if (m == 0) return std::numeric_limits<double>::infinity();
-  // The doubling loop's q(t) without the zero terms above the highest negative one: there
-  // t (0 + t 0) = +0 for a finite t >= 0 and adds nothing, so q is the same double; an
-  // infinite t (2 bound overflowed) gives NaN there and -inf here, neither > c0 / 4, so the
-  // loop stops either way (CertifiedBitIdentity.PositiveUntilSkipsOnlyLargerCubeRoots).
-  const int top = neg[4] > 0 ? 4 : neg[3] > 0 ? 3 : neg[2] > 0 ? 2 : 1;
-  const auto q = [&](double t) {
-    switch (top) {
-      case 1: return c0 - t * neg[1];
-      case 2: return c0 - t * (neg[1] + t * neg[2]);
-      case 3: return c0 - t * (neg[1] + t * (neg[2] + t * neg[3]));
-      default: return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4])));
-    }
-  };
+  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
   double bound = std::numeric_limits<double>::infinity();
   const double quarter = c0 / (4.0 * m);
   if (neg[1] > 0) bound = std::min(bound, quarter / neg[1]);
