@@ -29,6 +29,7 @@
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/periodic_scenes.hpp"
 #include "verify/shadow_verifier.hpp"
 
 namespace kinetri {
@@ -43,22 +44,9 @@ using triangulation::Cell;
 namespace fs = std::filesystem;
 const fs::path kScenes = fs::path(KINETRI_SOURCE_DIR) / "data" / "scenes";
 
-/// A jittered lattice gas on the torus, shifted by half a lattice cell and wrapped (a
-/// column and a row of discs straddle the seams at t = 0); zero total momentum.
-EngineConfig torus_gas(int n, double side, double r_min, double r_max, double speed, std::uint64_t seed) {
-  EngineConfig c = kinetic::testing::lattice_gas(n, side, r_min, r_max, speed, seed);
-  c.periodic_x = c.periodic_y = true;
-  const double k = std::ceil(std::sqrt(static_cast<double>(n)));
-  const double shift = 0.5 * side / k;
-  double px = 0, py = 0, m = 0;
-  for (DiscInit& d : c.discs) {
-    d.x = std::fmod(d.x + shift, side);
-    d.y = std::fmod(d.y + shift, side);
-    px += d.mass * d.vx, py += d.mass * d.vy, m += d.mass;
-  }
-  for (DiscInit& d : c.discs) d.vx -= px / m, d.vy -= py / m;
-  return c;
-}
+// The torus gas: kinetic::testing::periodic_gas (tests/support/periodic_scenes.hpp), a
+// jittered lattice shifted by half a cell and wrapped, so discs straddle the seams at t = 0.
+using kinetic::testing::periodic_gas;
 
 /// nx x ny discs in a width x height box periodic in x (walls at the bottom and top),
 /// shifted by half a cell along x and wrapped (a column straddles the seam).
@@ -186,9 +174,9 @@ SeamCounts expect_exact_invariants(const EngineConfig& base, std::uint64_t event
 }
 
 TEST(CertifiedPeriodic, TorusGasIsCleanUnderTheVerifier) {
-  expect_clean("torus 36", torus_gas(36, 1.0, 0.05, 0.05, 1.0, 1), 1500);
-  expect_clean("torus 64 polydisperse", torus_gas(64, 1.0, 0.005, 0.05, 1.0, 2), 1500);
-  expect_clean("torus 49 dense", torus_gas(49, 1.0, 0.06, 0.065, 1.0, 3), 1500);
+  expect_clean("torus 36", periodic_gas(36, 1.0, 0.05, 0.05, 1.0, 1), 1500);
+  expect_clean("torus 64 polydisperse", periodic_gas(64, 1.0, 0.005, 0.05, 1.0, 2), 1500);
+  expect_clean("torus 49 dense", periodic_gas(49, 1.0, 0.06, 0.065, 1.0, 3), 1500);
 }
 
 TEST(CertifiedPeriodic, CylinderGasIsCleanUnderTheVerifier) {
@@ -228,7 +216,7 @@ TEST(CertifiedPeriodic, ExactFallbackAcrossTheSeam) {
 }
 
 TEST(CertifiedPeriodic, ExactInvariantsAfterEveryEventAndTheSeamIsCrossed) {
-  const SeamCounts torus = expect_exact_invariants(torus_gas(49, 1.0, 0.04, 0.06, 1.0, 11), 3000);
+  const SeamCounts torus = expect_exact_invariants(periodic_gas(49, 1.0, 0.04, 0.06, 1.0, 11), 3000);
   EXPECT_GT(torus.flips_across, 0u);
   EXPECT_GT(torus.collisions_across, 0u);
   EXPECT_EQ(torus.walls, 0u);
@@ -250,7 +238,7 @@ TEST(CertifiedPeriodic, ShippedPeriodicScenesAreClean) {
 }
 
 TEST(CertifiedPeriodic, RunsAreDeterministic) {
-  for (const EngineConfig& base : {torus_gas(36, 1.0, 0.04, 0.06, 1.0, 21), channel_gas(6, 4, 1.0, 0.75, 0.05, 0.07, 1.0, 22)}) {
+  for (const EngineConfig& base : {periodic_gas(36, 1.0, 0.04, 0.06, 1.0, 21), channel_gas(6, 4, 1.0, 0.75, 0.05, 0.07, 1.0, 22)}) {
     EngineConfig c = base;
     c.certified = true;
     Engine<double> a(c), b(c);
