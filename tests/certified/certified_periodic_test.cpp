@@ -140,7 +140,9 @@ SeamCounts expect_exact_invariants(const EngineConfig& base, std::uint64_t event
   const double e0 = engine.ledger().total();
   SeamCounts sc;
   std::uint64_t seen = 0;
-  engine.run(1e9, events, [&](const Engine<double>& e, const kinetic::Event<double>& ev) {
+  // The state checks after every event: tests/support/periodic_scenes.hpp.
+  sc.checked = kinetic::testing::run_checking_periodic_state(
+      engine, events, 1, [&](const Engine<double>& e, const kinetic::Event<double>& ev) {
     ++seen;
     if (ev.kind == EventKind::flip) {
       // The slot's quadrilateral after the flip: the new diagonal's (apply_flip reuses it).
@@ -157,17 +159,7 @@ SeamCounts expect_exact_invariants(const EngineConfig& base, std::uint64_t event
     } else {
       ADD_FAILURE() << "a hull event on the torus";
     }
-    const double t = e.check_time();
-    if (!(t > e.now())) return;
-    ++sc.checked;
-    std::ostringstream out;
-    ASSERT_TRUE(e.triangulation_is_valid(&out, t)) << "after event " << seen << ": " << out.str();
-    ASSERT_TRUE(e.contact_edge_violations(1e-9, t).empty()) << "after event " << seen;
-    ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen;
   });
-  EXPECT_EQ(engine.counts().total, events) << engine.error();
-  EXPECT_TRUE(engine.error().empty()) << engine.error();
-  EXPECT_GT(sc.checked, events / 2);
   const double e1 = engine.ledger().total();
   EXPECT_NEAR(e1, e0, 1e-11 * e0);
   return sc;
