@@ -193,13 +193,21 @@ Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, cons
   const Lanes2 k = {k0, k1};
   // The ball is filled only now, every field at once: declared before the kernel's call,
   // its zero initialization was stored and then overwritten (a dozen stores a call).
+  // Two coefficients a step: c = -d (exact) and e_j = q_j[1] - q_j[0] with the lanes
+  // regrouped by coefficient (the same products and differences; the scalar loop spent
+  // about 40 instructions a ball moving single lanes).
   Ball out;
   out.n = 4;
-  for (int j = 0; j <= 4; ++j) {
-    const Lanes2 q = k * m[j];
-    out.c[j] = -d[j];
-    out.e[j] = q[1] - q[0];
+  const Lanes2 q[5] = {k * m[0], k * m[1], k * m[2], k * m[3], k * m[4]};
+  for (int j = 0; j < 4; j += 2) {
+    const Lanes2 c2 = -load2(&d[j]);
+    const Lanes2 hi = {q[j][1], q[j + 1][1]}, lo = {q[j][0], q[j + 1][0]};
+    const Lanes2 e2 = hi - lo;
+    std::memcpy(&out.c[j], &c2, sizeof c2);
+    std::memcpy(&out.e[j], &e2, sizeof e2);
   }
+  out.c[4] = -d[4];
+  out.e[4] = q[4][1] - q[4][0];
   return out;
 }
 
@@ -257,6 +265,31 @@ Failure contact(const CertDisc& ca, const CertDisc& cb) {
   if (!(c > ec + kTiny)) return {};
   const double aa = dvx * dvx + dvy * dvy;
   const double ea_ = kUp * (6 * u * V * V + 2 * dV * (2 * V + dV));
+  {
+    // The contact time from the corners of the coefficients' box (docs/certified.md,
+    // "Contact enclosures from the corners"): the exact b, c, a lie in [bb -+ eb_],
+    // [c -+ ec], [max(aa - ea_, 0), aa + ea_], so for t >= 0 the exact contact polynomial
+    // lies between the lower corner's gL and the upper corner's gH, and (c > 0, b < 0) its
+    // first root lies between theirs: tL <= F <= tH. Lane 0 is the lower corner, lane 1 the
+    // upper one. E bounds the rounding of the discriminants (with kTiny for underflow), so
+    // sl >= the lower corner's discriminant and sh <= the upper one's: sl < 0 means gL (and
+    // the exact polynomial above it) never reaches 0, a miss; sh > 0 that gH dips below 0
+    // after tH, so the exact one does: a contact in [tL, tH]. Then tL >= q0 (1 - 4.6u) and
+    // tH <= q1 (1 + 4.6u) (every other step rounds relatively: the operands are normal), so
+    // lo = q0 (1 - 2^-50) < tL and hi = q1 (1 + 2^-50) > tH.
+    const Lanes2 C = {c - ec, c + ec}, B = {bb - eb_, bb + eb_}, A = {std::max(aa - ea_, 0.0), aa + ea_};
+    const Lanes2 X = B * B, Y = A * C, D = X - Y, E = 5 * u * (X + Y) + kTiny;
+    const double sl = D[0] + E[0], sh = D[1] - E[1];
+    if (sl < 0) return {Outcome::none};  // missing
+    if (sh > 0) {
+      const Lanes2 S = {std::sqrt(sl), std::sqrt(sh)};
+      const Lanes2 q = C / (S - B);
+      const double lo = q[0] * (1 - 0x1p-50), hi = q[1] * (1 + 0x1p-50);
+      if (lo >= 0x1p-1000 && q[1] >= 0x1p-1000 && hi < std::numeric_limits<double>::infinity())
+        return {Outcome::root, lo, hi};
+    }
+    // A graze within the bounds, or extreme magnitudes: the signs at both ends decide.
+  }
   const double disc = bb * bb - aa * c;
   const double ed = kUp * ((2 * std::fabs(bb) + eb_) * eb_ + ea_ * std::fabs(c) + (std::fabs(aa) + ea_) * ec +
                            3 * u * (bb * bb + std::fabs(aa * c)));

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 
 #include "kinetri/kinetic/motion.hpp"
@@ -46,17 +47,40 @@ inline bool comoving(const CertDisc& a, const CertDisc& b) {
 }
 
 /// Motion::position_at / velocity_at at t (the same operations) and disc_error, at once.
+/// The x and y halves run side by side in two lanes (SSE2 on x86-64; generic vector code
+/// elsewhere): per lane the IEEE operations of the scalar formulas in their order, so the
+/// doubles are the same bit for bit (CertifiedBitIdentity.CertDiscIsTheScalarOne compares
+/// them with disc_error and Motion's own functions). About 250,000 of these a 10,000-event
+/// run on the seed scenes (a cache miss of Engine::cmoving each).
 inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec2<double>& g) {
+  typedef double Lanes2 __attribute__((vector_size(16)));
+  typedef long long Mask2 __attribute__((vector_size(16)));
   constexpr double u = polynomial::certified::kUnit, up = polynomial::certified::kUp;
+  const auto load = [](const double* p) {
+    Lanes2 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  const auto abs = [](Lanes2 v) {
+    const Mask2 mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+    return reinterpret_cast<Lanes2>(reinterpret_cast<Mask2>(v) & mask);
+  };
   const double dt = t - m.t_ref;
   const double half = dt * dt / 2;
-  const double ax = m.vx * dt, ay = m.vy * dt, gx = g.x * half, gy = g.y * half;
-  CertDisc c{{{m.x + ax + gx, m.y + ay + gy}, {m.vx + g.x * dt, m.vy + g.y * dt}, r}, {}, &m};
+  const Lanes2 p = load(&m.x), v = load(&m.vx), gv = load(&g.x);
+  // (x + vx dt) + gx half and vx + gx dt, per lane.
+  const Lanes2 a = v * dt, gh = gv * half, gdt = gv * dt;
+  const Lanes2 pos = (p + a) + gh, vel = v + gdt;
+  CertDisc c{{{pos[0], pos[1]}, {vel[0], vel[1]}, r}, {}, &m};
   if (dt != 0) {
-    // As disc_error.
-    c.e.dp = up * 7 * u * std::max(std::fabs(m.x) + std::fabs(ax) + std::fabs(gx), std::fabs(m.y) + std::fabs(ay) + std::fabs(gy));
-    c.e.dvx = g.x == 0 ? 0 : up * 4 * u * (std::fabs(m.vx) + std::fabs(g.x * dt));
-    c.e.dvy = g.y == 0 ? 0 : up * 4 * u * (std::fabs(m.vy) + std::fabs(g.y * dt));
+    // As disc_error: dp from the larger of the lanes' (|x| + |vx dt|) + |gx half|; the
+    // velocity bound 0 along an axis without gravity.
+    const Lanes2 mag = (abs(p) + abs(a)) + abs(gh);
+    c.e.dp = up * 7 * u * std::max(mag[0], mag[1]);
+    const Lanes2 zero = {0, 0};
+    const Lanes2 dv = gv == zero ? zero : up * 4 * u * (abs(v) + abs(gdt));
+    c.e.dvx = dv[0];
+    c.e.dvy = dv[1];
   }
   return c;
 }

@@ -592,8 +592,9 @@ int Engine<T>::choose_certified(const T& until, std::uint32_t& chosen_out) {
     {
       // Exact times are cached relative to now_ for one choice only: a cache left by the
       // previous step (an observer such as the shadow verifier calls this before step)
-      // would compare stale times and choose another event than step then applies.
-      exact_cache_.clear();
+      // would compare stale times and choose another event than step then applies. (Cleared
+      // only when not empty: an empty deque's clear still costs a call, on every pop.)
+      if (!exact_cache_.empty()) exact_cache_.clear();
       if (!error_.empty() || queue_.empty()) return 0;
       const Event<T> top = queue_.top();
       // Every event's exact time is >= every lower end, so nothing happens before top.time.
@@ -605,7 +606,7 @@ int Engine<T>::choose_certified(const T& until, std::uint32_t& chosen_out) {
         now_ = std::max(now_, top.time);
         ++stamp_;
         ++rechecks_;
-        exact_cache_.clear();
+        if (!exact_cache_.empty()) exact_cache_.clear();
         // Its semantics from its origin (after turning valid for an edge created by a flip:
         // the same answer from any later time, since no failure came before).
         if (flip_recheck) schedule_edge_certified(top.slot, (flags_[top.slot] & kJustFlipped) != 0, top.data - 1);

@@ -229,19 +229,20 @@ bool positive_from_normalized(const Ball& q) {
   // the geometric middle of the ratios |q_k / q_(k+1)| of consecutive nonzero
   // coefficients (where a negative coefficient competes with its neighbours).
   int fujiwara = std::numeric_limits<int>::min();
+  // ilogb_of is std::ilogb bit for bit (CertifiedBitIdentity.IlogbAndPowersOfTwoAreLibms).
   for (int k = 0; k < n; ++k)
-    if (q.c[k] != 0) fujiwara = std::max(fujiwara, (std::ilogb(q.c[k]) - std::ilogb(q.c[n])) / (n - k) + 1);
+    if (q.c[k] != 0) fujiwara = std::max(fujiwara, (ilogb_of(q.c[k]) - ilogb_of(q.c[n])) / (n - k) + 1);
   int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
   for (int k = 1; k < n; ++k)
     if (q.c[k] != 0 && q.c[k + 1] != 0) {
-      const int r = std::ilogb(q.c[k]) - std::ilogb(q.c[k + 1]);
+      const int r = ilogb_of(q.c[k]) - ilogb_of(q.c[k + 1]);
       lo = std::min(lo, r);
       hi = std::max(hi, r);
     }
   const int middle = lo <= hi ? (lo + hi) / 2 : fujiwara;
-  if (positive(moebius(q, std::ldexp(1.0, std::clamp(fujiwara, -300, 300))), kDepthFrom)) return true;
+  if (positive(moebius(q, power_of_two(std::clamp(fujiwara, -300, 300))), kDepthFrom)) return true;
   if (middle == fujiwara) return false;
-  return positive(moebius(q, std::ldexp(1.0, std::clamp(middle, -300, 300))), kDepthFrom);
+  return positive(moebius(q, power_of_two(std::clamp(middle, -300, 300))), kDepthFrom);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 // Double only: the constants are binary64's.
 #pragma once
 
+#include <bit>
+#include <cmath>
 #include <cstdint>
 
 #include "kinetri/number/sign.hpp"
@@ -23,6 +25,20 @@ namespace kinetri::polynomial::certified {
 inline constexpr double kUnit = 0x1p-53;      // u
 inline constexpr double kUp = 1 + 0x1p-40;    // a computed sum of nonnegative terms times kUp bounds the exact sum
 inline constexpr double kTiny = 0x1p-960;     // absolute slack for underflow; signs below it are not certified
+
+/// std::ilogb(x) for x != 0 read from the bits (no libm call; infinities and NaN go to
+/// std::ilogb): a normal x has its unbiased exponent, a subnormal x = m 2^-1074 has
+/// floor(log2 m) - 1074.
+inline int ilogb_of(double x) {
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x) & 0x7fffffffffffffffULL;
+  const int biased = static_cast<int>(bits >> 52);
+  if (biased == 0x7ff) return std::ilogb(x);
+  if (biased != 0) return biased - 1023;
+  return (63 - std::countl_zero(bits)) - 1074;
+}
+
+/// std::ldexp(1.0, e) for |e| <= 1022, built from its bits.
+inline double power_of_two(int e) { return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + e) << 52); }
 
 /// A polynomial of degree <= n in t: the exact coefficient k lies in [c[k] - e[k], c[k] + e[k]].
 /// Coefficients above n are exactly zero.
