@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -277,9 +278,14 @@ TEST(CertifiedBitIdentity, OrientBallCentresAreTheGenericOnes) {
   std::cout << "[bit identity] orient balls: " << lowered << " lowered (co-moving)\n";
 }
 
-TEST(CertifiedBitIdentity, ContactEnclosuresAreTheScalarOnes) {
+TEST(CertifiedBitIdentity, ContactAgreesWithTheSignEnclosures) {
+  // contact's enclosures now come from the corners of the coefficients' box (a different
+  // rigorous bound: docs/certified.md, section 12), so they are not the scalar copy's bits;
+  // both are certified, so where both decide they decide the same, and two root
+  // enclosures of the same exact time overlap. Soundness against CGAL:
+  // CertifiedBalls.ContactEnclosuresHoldTheExactTime.
   std::mt19937_64 rng(32);
-  int roots = 0;
+  int roots = 0, both = 0, narrower = 0;
   for (int trial = 0; trial < 40000; ++trial) {
     Discs d = random_discs(rng, 2, trial);
     if (trial % 3 == 0) {
@@ -292,12 +298,62 @@ TEST(CertifiedBitIdentity, ContactEnclosuresAreTheScalarOnes) {
     }
     const pc::Failure fast = kinetic::certified::contact(d.cert[0], d.cert[1]);
     const pc::Failure ref = scalar_contact(d.cert[0], d.cert[1]);
+    roots += fast.outcome == pc::Outcome::root && fast.hi > 0;
+    if (fast.outcome == pc::Outcome::uncertain || ref.outcome == pc::Outcome::uncertain) continue;
     ASSERT_EQ(fast.outcome, ref.outcome) << trial;
-    ASSERT_TRUE(same_bits(fast.lo, ref.lo) && same_bits(fast.hi, ref.hi)) << trial;
-    roots += ref.outcome == pc::Outcome::root && ref.hi > 0;
+    if (fast.outcome != pc::Outcome::root) continue;
+    ASSERT_EQ(fast.hi == 0, ref.hi == 0) << trial;  // "now" is the same test
+    if (fast.hi == 0) continue;
+    ++both;
+    ASSERT_LT(std::max(fast.lo, ref.lo), std::min(fast.hi, ref.hi)) << trial;
+    narrower += fast.hi - fast.lo <= ref.hi - ref.lo;
   }
-  std::cout << "[bit identity] contact enclosures compared: " << roots << " roots\n";
+  std::cout << "[bit identity] contact enclosures: " << roots << " roots, " << both << " decided by both, "
+            << narrower << " no wider than the sign enclosure\n";
   EXPECT_GT(roots, 5000);
+  EXPECT_GT(narrower, both * 9 / 10);
+}
+
+TEST(CertifiedBitIdentity, CertDiscIsTheScalarOne) {
+  // cert_disc in two lanes against Motion's position_at / velocity_at and disc_error.
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double scales[] = {1.0, 1e-3, 1e6, 1e-200, 1e150};
+  int moved = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double sp = scales[trial % 5], sv = scales[(trial / 5) % 5];
+    const Motion<double> m{sp * U(rng), sp * U(rng), sv * U(rng), sv * U(rng), 3 * U(rng)};
+    const double t = trial % 9 == 0 ? m.t_ref : m.t_ref + std::fabs(U(rng)) * (trial % 4 == 0 ? 50.0 : 0.01);
+    const Vec2<double> g = trial % 3 == 0 ? Vec2<double>{0, 0}
+                           : trial % 3 == 1 ? Vec2<double>{0, -9.81}
+                                            : Vec2<double>{0.3 * U(rng), -9.81 * U(rng)};
+    const double r = 0.01 + 0.02 * std::fabs(U(rng));
+    const CertDisc c = kinetic::certified::cert_disc(m, r, t, g);
+    const Vec2<double> p = m.position_at(t, g), v = m.velocity_at(t, g);
+    const kinetic::certified::DiscError e = kinetic::certified::disc_error(m, t, g);
+    ASSERT_TRUE(same_bits(c.m.p.x, p.x) && same_bits(c.m.p.y, p.y)) << trial;
+    ASSERT_TRUE(same_bits(c.m.v.x, v.x) && same_bits(c.m.v.y, v.y)) << trial;
+    ASSERT_TRUE(same_bits(c.m.r, r) && c.motion == &m) << trial;
+    ASSERT_TRUE(same_bits(c.e.dp, e.dp) && same_bits(c.e.dvx, e.dvx) && same_bits(c.e.dvy, e.dvy)) << trial;
+    moved += e.dp > 0;
+  }
+  EXPECT_GT(moved, 15000);
+}
+
+TEST(CertifiedBitIdentity, IlogbAndPowersOfTwoAreLibms) {
+  std::mt19937_64 rng(38);
+  for (int trial = 0; trial < 200000; ++trial) {
+    // Random bit patterns: normal and subnormal doubles of both signs (zero excluded).
+    std::uint64_t bits = rng();
+    if (trial % 4 == 0) bits &= 0x800fffffffffffffULL;  // subnormal
+    const double x = std::bit_cast<double>(bits);
+    if (x == 0 || !std::isfinite(x)) continue;
+    ASSERT_EQ(pc::ilogb_of(x), std::ilogb(x)) << x;
+  }
+  for (const double x : {0x1p-1074, -0x1p-1074, 0x1p-1022, 0x0.fffffffffffffp-1022, 1.0, 0x1.fffffffffffffp1023,
+                         std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+    ASSERT_EQ(pc::ilogb_of(x), std::ilogb(x)) << x;
+  for (int e = -1022; e <= 1022; ++e) ASSERT_TRUE(same_bits(pc::power_of_two(e), std::ldexp(1.0, e))) << e;
 }
 
 /// A ball whose cube term's root x_3^(1/3) (x_3 = quarter / neg_3) lies around the least

@@ -279,6 +279,66 @@ TEST(CertifiedBalls, EngineCertificatesContainTheExactOnes) {
   std::cout << "[balls] largest e_k / |c_k| of a power certificate: " << worst_ratio << "\n";
 }
 
+// contact's enclosures from the corners of the coefficients' box (docs/certified.md, section
+// 12) hold the exact contact time (CGAL), on approaches from a gap of an ulp to a few radii,
+// head-on and oblique (grazes included), with and without gravity, long flights included.
+TEST(CertifiedBalls, ContactEnclosuresHoldTheExactTime) {
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int asked = 0, decided = 0, roots = 0, misses = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double offset = trial % 5 == 0 ? 1e6 : trial % 5 == 1 ? 1e-3 : 0.5;
+    const double speed = trial % 7 == 0 ? 1e-9 : trial % 7 == 1 ? 1e3 : 1.0;
+    State s = random_state(rng, 2, offset, speed, trial % 2 == 0, false);
+    // Disc 1 placed at a gap of 2^-k radii from disc 0 at now (reference time now, so the
+    // state is exact there; every third trial keeps a long flight instead), moving toward
+    // it with an offset across the line of centres (a graze when near 1).
+    Motion<double>& a = s.motion[0];
+    Motion<double>& b = s.motion[1];
+    const double gap = std::ldexp(1.0, -static_cast<int>(rng() % 50));
+    const double sigma = s.r[0] + s.r[1];
+    const Vec2<double> pa = a.position_at(s.now, s.g), va = a.velocity_at(s.now, s.g);
+    const double across = trial % 4 == 0 ? 0.999999 : U(rng) * 0.9;
+    b.x = pa.x + sigma * (1 + gap);
+    b.y = pa.y + sigma * across * (trial % 3 == 0 ? 1.0 : 0.5);
+    b.vx = va.x - speed * (0.5 + std::fabs(U(rng)));
+    b.vy = va.y + speed * 1e-3 * U(rng);
+    b.t_ref = s.now;
+    if (trial % 3 == 0) {
+      // About the same state at now, reached after a flight of 0.01 (rounded: dt != 0).
+      const double dt = 0.01;
+      b.t_ref = s.now - dt;
+      b.vx -= s.g.x * dt;
+      b.vy -= s.g.y * dt;
+      b.x -= b.vx * dt + s.g.x * dt * dt / 2;
+      b.y -= b.vy * dt + s.g.y * dt * dt / 2;
+    }
+    const CertDisc c[2] = {cert_at_now(s, 0), cert_at_now(s, 1)};
+    const polynomial::MovingDisc<Rational> x[2] = {exact_at_now(s, 0), exact_at_now(s, 1)};
+    const pc::Failure f = kinetic::certified::contact(c[0], c[1]);
+    ++asked;
+    if (f.outcome == Outcome::uncertain) continue;
+    ++decided;
+    const std::optional<Algebraic> cg = contact_exact(x[0], x[1]);
+    ASSERT_EQ(cg.has_value(), f.outcome == Outcome::root) << trial;
+    if (!cg) {
+      ++misses;
+      continue;
+    }
+    if (f.lo == 0 && f.hi == 0) {
+      ASSERT_EQ(cmp(*cg, point(Rational(0))), 0) << trial;
+      continue;
+    }
+    ++roots;
+    ASSERT_LT(cmp(point(Rational(f.lo)), *cg), 0) << trial;
+    ASSERT_LT(cmp(*cg, point(Rational(f.hi))), 0) << trial;
+  }
+  std::cout << "[balls] contacts decided " << decided << "/" << asked << " (" << roots << " enclosed, " << misses
+            << " misses)\n";
+  EXPECT_GT(decided, asked * 9 / 10);
+  EXPECT_GT(roots, asked / 2);
+}
+
 // Hull certificates of discs whose velocities along an axis are equal and exact (vx = 0
 // after a drop from rest, no horizontal gravity): exactly linear, and orient_ball_still says
 // so; its answers are the exact ones (CGAL), and it decides where orient_ball cannot.
