@@ -353,5 +353,100 @@ TEST(DegenerateHull, DISABLED_Finding9InCertifiedMode) {
   expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
 }
 
+// Finding 10 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 5, 0, 1, 2 (nearly)
+// on y = x + 4374, all moving along it; 5 runs fast into the chain, and the impacts 1-0,
+// 0-5, 2-1 along the line leave the chain collinear only up to T's rounding.
+EngineConfig finding10() {
+  EngineConfig c;
+  c.width = 0x1.00a6p+13;
+  c.height = 0x1.fbeffb7ff8p+12;
+  c.discs = {{0x1.c9p+11, 0x1.f5ep+12, 0x1p+4, 1, -0x1p+9, -0x1p+9},
+             {0x1.ccfffffff8p+11, 0x1.f7dffffffcp+12, 0x1.3fffp+4, 2, -0x1p+9, -0x1p+9},
+             {0x1.d1fffbffeep+11, 0x1.fa5ffdfff7p+12, 0x1.8ffd8001p+4, 3, -0x1p+9, -0x1p+9},
+             {0x1.fbap+12, 0x1.8bep+12, 0x1.6bp+6, 3, 0x1.a4p+15, 0x1.d8p+15},
+             {0x1.9bp+8, 0x1.1bp+8, 0x1.7p+5, 1, 0x1.7cp+15, 0x1.7cp+15},
+             {0x1.ae0c000035e8p+11, 0x1.e86600001af4p+12, 0x1.9p+4, 2, 0x1.ccp+15, 0x1.ccp+15}};
+  return c;
+}
+TEST(DegenerateHull, Finding10ImpactsAlongAChainLeaveItCollinearUpToRounding) {
+  // Before the fix, double and mpfr-256 alike, "edge 1-inf ... the hull is not convex".
+  // Double: after the impact 0-5, T's certificate of hull edge 5-2 (face (5, 1, 2)) read
+  // "failed" at the impact's clock while the exact orient(5, 1, 2) was +1.6e-11 and growing:
+  // the hull event put 1 on the hull, reflex. Now the event's own turn is decided exactly
+  // (spurious: rebuild just after now). mpfr-256: the rebuild after the impact 2-1 made 1 a
+  // hull vertex whose turn crosses zero 2e-5 s later, a failure T's certificate (noise at
+  // 1e-72) did not see, beyond the 2^-20 window in which a rebuild took exact failures.
+  // Now every rebuilt edge is scheduled from its exact certificate.
+  expect_clean<double>(finding10(), 300, 1e9, true);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(finding10(), 300, 1e9, true);
+}
+
+// Finding 11 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 8 and 9 at rest, 9
+// right above 8 on the line x = 0x1.148p-3, which is disc 0's radius: when disc 0 reaches
+// the left wall (t = 498.72) its centre is exactly on their line, and the bounce turns the
+// spoke certificate of hull vertex 9 back at the instant it touches zero.
+EngineConfig finding11() {
+  EngineConfig c;
+  c.width = 0x1.100fffffffffep+1;
+  c.height = 0x1.1178p+1;
+  c.restitution = 0.5;
+  c.discs = {{0x1.fc6p+0, 0x1.fc6p+0, 0x1.148p-3, 1, -0x1.8cp-9, -0x1.8cp-9},
+             {0x1.0cbp+1, 0x1.091p+1, 0x1.bp-8, 2, -0x1.8cp-9, -0x1.8cp-9},
+             {0x1.0e1p+1, 0x1.0a18p+1, 0x1.cp-8, 3, -0x1.8cp-9, -0x1.8cp-9},
+             {0x1.0f8fffffffffep+1, 0x1.0b38p+1, 0x1p-8, 2, 0x0p+0, -0x1.2p-11},
+             {0x1.752p-1, 0x1.532p-1, 0x1.cp-9, 3, 0x1p-15, 0x1p-15},
+             {0x1.748p-3, 0x1.348p-3, 0x1p-6, 3, 0x1p-14, 0x1p-13},
+             {0x1.948p-3, 0x1.0a8p-2, 0x1.a6p-5, 1, 0x1p-15, 0x1.8p-14},
+             {0x1.772p-1, 0x1.452p-1, 0x1.cp-9, 2, 0x0p+0, 0x0p+0},
+             {0x1.148p-3, 0x1.148p-3, 0x1p-12, 3, 0x0p+0, 0x0p+0},
+             {0x1.148p-3, 0x1.168p-3, 0x1p-12, 2, 0x0p+0, 0x0p+0},
+             {0x1.a52p-1, 0x1.0a8p-2, 0x1p-13, 1, 0x1.cp-13, -0x1.4cp-9}};
+  return c;
+}
+template <class T>
+void expect_finding11_clean(bool deferred) {
+  const std::string name = number::NumberTraits<T>::name();
+  Engine<T> engine(finding11());
+  std::uint64_t events = 0, checked = 0, violations = 0;
+  std::string first;
+  const auto check = [&](const Engine<T>& e) {
+    const T t = e.check_time();
+    if (!(t > e.now())) return;
+    ++checked;
+    std::ostringstream out;
+    if (e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t) && e.contact_edge_violations(0, t).empty()) return;
+    if (violations++ == 0)
+      first = "after event " + std::to_string(events) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
+              "): " + out.str();
+  };
+  check(engine);
+  engine.run(520, 2000, [&](const Engine<T>& e, const Event<T>&) {
+    ++events;
+    check(e);
+  });
+  EXPECT_EQ(engine.error(), "") << name;
+  EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), 498.8) << name << ": the run ends before the wall instant";
+  if (deferred) EXPECT_GE(engine.deferred_events(), 1u) << name << ": no event was deferred past the tied impact";
+  EXPECT_GT(checked, events / 2) << name;
+  EXPECT_EQ(violations, 0u) << name << ", first " << first;
+  std::printf("[degenerate] %s: %llu events, %llu checked, %llu deferred, %llu rebuilds\n", name.c_str(),
+              (unsigned long long)events, (unsigned long long)checked, (unsigned long long)engine.deferred_events(),
+              (unsigned long long)engine.degenerate_rebuilds());
+}
+TEST(DegenerateHull, Finding11DiscReachesTheWallOnTheLineOfTwoOthers) {
+  // Before the fix, double and mpfr-256 alike: T put the spoke event of hull vertex 9 before
+  // disc 0's wall impact (mpfr-256: at the same clock, flips sorting first; double: 5.1e-12
+  // earlier), although its root under the pre-bounce motion is the impact's exact instant
+  // and the bounce turns it back: face (8, 9, 0) was clockwise until the impact. Now the
+  // spoke event is deferred past the impact, which reschedules it (no failure).
+  // long double rounds disc 0's earlier impacts differently and meets no tie; it must stay
+  // clean all the same.
+  expect_finding11_clean<double>(true);
+  expect_finding11_clean<long double>(false);
+  number::set_mpfr_bits(256);
+  expect_finding11_clean<number::Mpfr>(true);
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic

@@ -103,20 +103,22 @@ class JustAfterGeometry {
 }  // namespace degenerate
 
 template <class T>
-std::vector<degenerate::ExactDisc> Engine<T>::exact_states() const {
-  // The exact trajectories of the state (as discs_exact), at now_: position and velocity.
+degenerate::ExactDisc Engine<T>::exact_state(std::uint32_t i) const {
+  // The exact trajectory of disc i's state (as discs_exact), at now_: position and velocity.
   using R = number::Rational;
   const R at = Traits::to_rational(now_);
   const R gx = Traits::to_rational(g_.x), gy = Traits::to_rational(g_.y);
+  const Motion<T>& m = motion_[i];
+  const R dt = at - Traits::to_rational(m.t_ref);
+  const R vx = Traits::to_rational(m.vx), vy = Traits::to_rational(m.vy);
+  return {Traits::to_rational(m.x) + vx * dt + gx * dt * dt / R(2), Traits::to_rational(m.y) + vy * dt + gy * dt * dt / R(2),
+          vx + gx * dt, vy + gy * dt, Traits::to_rational(r_[i])};
+}
+
+template <class T>
+std::vector<degenerate::ExactDisc> Engine<T>::exact_states() const {
   std::vector<degenerate::ExactDisc> out(motion_.size());
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
-    const Motion<T>& m = motion_[i];
-    const R dt = at - Traits::to_rational(m.t_ref);
-    const R vx = Traits::to_rational(m.vx), vy = Traits::to_rational(m.vy);
-    out[i] = {Traits::to_rational(m.x) + vx * dt + gx * dt * dt / R(2),
-              Traits::to_rational(m.y) + vy * dt + gy * dt * dt / R(2), vx + gx * dt, vy + gy * dt,
-              Traits::to_rational(r_[i])};
-  }
+  for (std::uint32_t i = 0; i < motion_.size(); ++i) out[i] = exact_state(i);
   return out;
 }
 
@@ -145,12 +147,144 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
   const EventKind kind = edge_certificate(h, v);
   const polynomial::RationalPolynomial c = kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
                                                        : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
-  if (c.is_zero()) return true;
-  const std::optional<ExactTime> f = polynomial::exact_failure(c, Rational(0), false);
-  if (!f) return true;
-  const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
-  if (polynomial::enclose(*f, Rational(0)).first <= window) t = *f;
+  if (const std::optional<ExactTime> f = near_exact_failure(c)) t = *f;
   return true;
+}
+
+template <class T>
+std::optional<polynomial::ExactTime> Engine<T>::near_exact_failure(const polynomial::RationalPolynomial& c) const {
+  // The exact failure of c (relative to now_) when it lies at or ahead of now_ within the
+  // rounding-sized window 2^-20 max(1, |now_|); nullopt when it failed before now_ (then
+  // exact_failure answers 0, which this returns), never fails, or fails later.
+  if (c.is_zero()) return std::nullopt;
+  std::optional<polynomial::ExactTime> f = polynomial::exact_failure(c, number::Rational(0), false);
+  if (!f) return std::nullopt;
+  const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
+  if (polynomial::enclose(*f, number::Rational(0)).first <= window) return f;
+  return std::nullopt;
+}
+
+template <class T>
+bool Engine<T>::hull_event_is_spurious(HalfEdge h) const {
+  // The plain engine's hull or spoke event h, from T's certificate: it is right iff the
+  // exact certificate is negative just after the event's time (its exact failure within the
+  // window, or now_ when it has failed already), as degenerate_event_time decides it. When
+  // the certificate is exactly positive there (or identically zero: a flat turn never
+  // fails), T's certificate is noise (finding 10: discs of a chain that impacts along its
+  // line left collinear only up to T's rounding) and the flip would make the event's own
+  // new hull turn reflex, or its new face clockwise. Only the certificate's three discs are
+  // converted, so a hull event costs a few rational products and one Sturm solve.
+  VertexId v[4];
+  edge_certificate(h, v);
+  // The double filter first (most hull events): the certificate proven negative at
+  // W = window / 2 after now_ means an exact failure in [now_, now_ + W] or before now_,
+  // so the event is right. Orientation differences are linear in time (gravity is common).
+  // Each position is within eps of the exact trajectory's at now_ (face_proven_ccw's
+  // bound), each velocity within ev; the differences at W then within
+  // e = 2 eps + 2 ev W + 4u (|dp| + |dv| W), and the determinant within
+  // 4 e (D + e) + 4u (|l| + |r|), D the largest difference; twice that margin.
+  {
+    const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
+    const double w = window / 2;
+    double x[3], y[3], vx[3], vy[3], m = 0, mv = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Moving s = moving(v[k]);
+      x[k] = Traits::to_double(s.p.x), y[k] = Traits::to_double(s.p.y);
+      vx[k] = Traits::to_double(s.v.x), vy[k] = Traits::to_double(s.v.y);
+      const Motion<T>& mo = motion_[v[k]];
+      const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
+      const double g = std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y));
+      const double speed = std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy)) + g * dt;
+      m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) + speed * dt + g * dt * dt);
+      mv = std::max(mv, speed);
+    }
+    const double eps = 0x1p-46 * m, ev = 0x1p-46 * mv, u = 0x1p-53;
+    double d[4], e = 0, dmax = 0;
+    for (int k = 0; k < 2; ++k) {
+      const double px = x[k + 1] - x[0], py = y[k + 1] - y[0], qx = (vx[k + 1] - vx[0]) * w, qy = (vy[k + 1] - vy[0]) * w;
+      d[2 * k] = px + qx, d[2 * k + 1] = py + qy;
+      e = std::max({e, 4 * u * (std::fabs(px) + std::fabs(qx)), 4 * u * (std::fabs(py) + std::fabs(qy))});
+      dmax = std::max({dmax, std::fabs(d[2 * k]), std::fabs(d[2 * k + 1])});
+    }
+    e += 2 * eps + 2 * ev * w;
+    const double l = d[0] * d[3], r = d[1] * d[2], det = l - r;
+    const double bound = 2 * (4 * e * (dmax * (1 + 0x1p-50) + e) + 4 * u * (std::fabs(l) + std::fabs(r)));
+    if (std::isfinite(det) && std::isfinite(bound) && det < -bound) return false;
+  }
+  const polynomial::RationalPolynomial c = polynomial::orient_polynomial(exact_state(v[0]), exact_state(v[1]), exact_state(v[2]));
+  if (c.is_zero()) return true;
+  polynomial::ExactTime t = polynomial::ExactTime::point(number::Rational(0));
+  if (const std::optional<polynomial::ExactTime> f = near_exact_failure(c)) t = *f;
+  return degenerate::sign_just_after(c, t) != Sign::negative;
+}
+
+template <class T>
+bool Engine<T>::defer_past_impact(const Event<T>& top) {
+  // Finding 11: a certificate that only touches zero at an impact of one of its discs (a
+  // disc reaching the wall exactly on the line of two others: the bounce turns the
+  // orientation back, it never fails) has, under the motion before the impact, its root at
+  // the impact's exact instant, and T orders the certificate event first (at the same
+  // clock: flip and hull events sort before impacts; or a few ulps earlier). Applied first,
+  // the flip's new face is clockwise until the impact, which undoes it: a state query in
+  // between sees it. Certified mode orders such a tie exactly; the plain engine defers the
+  // certificate event past the impact when the impact is due exactly at or before the
+  // certificate's exact failure. The impact reschedules every certificate that reads its
+  // discs, this one included. Off the common path: only an impact of one of the
+  // certificate's discs queued within the degenerate window of the event is tested exactly.
+  if (top.kind != EventKind::flip && top.kind != EventKind::hull) return false;
+  const Event<T> e = top;
+  const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(e.time)));
+  const T horizon = e.time + Traits::from_double(window);
+  VertexId v[4];
+  const EventKind kind = edge_certificate(e.slot, v);
+  const int size = kind == EventKind::flip ? 4 : 3;
+  std::uint32_t near[8];
+  int count = 0;
+  const auto consider = [&](std::uint32_t slot, EventKind impact) {
+    if (count == 8 || !queue_.contains(slot)) return;
+    const Event<T>& ev = queue_.at(slot);
+    if (ev.kind != impact || (impact == EventKind::disc_wall && ev.data == kWallRecheck) || horizon < ev.time) return;
+    for (int k = 0; k < count; ++k)
+      if (near[k] == slot) return;
+    near[count++] = slot;
+  };
+  for (int k = 0; k < size; ++k) {
+    if (v[k] == kInfinite) continue;
+    if (wall_k0_ != wall_k1_) consider(wall_slot(v[k]), EventKind::disc_wall);
+    tds_.for_each_outgoing(v[k], [&](HalfEdge h) {
+      if (tds_.target(h) != kInfinite) consider(edge_slot(h), EventKind::disc_disc);
+    });
+  }
+  if (count == 0) return false;
+  using P = polynomial::RationalPolynomial;
+  using R = number::Rational;
+  const degenerate::ExactDisc d0 = exact_state(v[0]), d1 = exact_state(v[1]), d2 = exact_state(v[2]);
+  const P c = kind == EventKind::hull ? polynomial::orient_polynomial(d0, d1, d2)
+                                      : -polynomial::power_polynomial(d0, d1, d2, exact_state(v[3]));
+  std::optional<polynomial::ExactTime> failure = polynomial::exact_failure(c, R(0), false);
+  if (!failure) return false;
+  for (int k = 0; k < count; ++k) {
+    const Event<T> impact = queue_.at(near[k]);
+    P gap;
+    if (impact.kind == EventKind::disc_wall) {
+      const std::uint32_t wall = impact.data;
+      if (number::sign_of(amp_[wall]) != Sign::zero && number::sign_of(omega_[wall]) != Sign::zero) continue;
+      const std::uint32_t i = near[k] - wall_slot0_;
+      const degenerate::ExactDisc d = exact_state(i);
+      const bool x = wall < 2, low = wall % 2 == 0;
+      const R g = Traits::to_rational(x ? g_.x : g_.y) / R(2);
+      const P centre{x ? d.x : d.y, x ? d.vx : d.vy, g};
+      gap = low ? centre - P::constant(d.r) : P::constant(Traits::to_rational(x ? width_ : height_) - d.r) - centre;
+    } else {
+      gap = polynomial::contact_polynomial(exact_state(tds_.origin(near[k])), exact_state(tds_.target(near[k])));
+    }
+    std::optional<polynomial::ExactTime> at = polynomial::exact_failure(gap, R(0), false);
+    if (!at || polynomial::compare(*at, *failure) > 0) continue;
+    queue_.set({physics::detail::neighbour(impact.time, true), e.kind, e.slot, e.data});
+    ++deferred_events_;
+    return true;
+  }
+  return false;
 }
 
 template <class T>
@@ -249,12 +383,19 @@ bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
     }
     bool proven = true;
     for (int k = 0; k < count && proven; ++k) proven = proven_ccw(turns[k][0], turns[k][1], turns[k][2]);
-    if (proven) return false;
-    return decide([&](const degenerate::JustAfterGeometry& geometry) {
-      for (int k = 0; k < count; ++k)
-        if (geometry.orient(turns[k][0], turns[k][1], turns[k][2]) == Sign::negative) return true;
-      return false;
-    });
+    if (!proven && decide([&](const degenerate::JustAfterGeometry& geometry) {
+          for (int k = 0; k < count; ++k)
+            if (geometry.orient(turns[k][0], turns[k][1], turns[k][2]) == Sign::negative) return true;
+          return false;
+        }))
+      return true;
+    // The event's own new turn (s, c, e), or new face (pb, na, x), is the certificate
+    // negated, which the filter cannot decide at its own root: in the plain engine T's
+    // certificate may be noise there (finding 10), so it is decided exactly; a spurious
+    // event rebuilds just after now_, where the rebuilt edges take their exact failures.
+    // Certified mode applies an event at its exact failure, where the certificate is
+    // negative just after by construction.
+    return !certified_ && hull_event_is_spurious(h);
   }
   if (proven_ccw(b, w, a) && proven_ccw(a, u, b)) return false;
   return decide([&](const degenerate::JustAfterGeometry& geometry) {
@@ -415,17 +556,26 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     }
   }
   if (!certified_) {
-    // The plain engine's certificates at a degenerate instant are rounding noise: one that
-    // reads "fails now" although it is exactly positive just after the event would flip
-    // at once, the flip would find the same degeneracy and rebuild the same triangulation,
-    // for ever. Such an edge gets its exact failure (rounded up), or its contact if earlier.
-    // The same search also catches a certificate that is exactly positive just after the
-    // event but fails a rounding-sized time later (finding 7: an impact leaves a disc of a
-    // collinear chain off the chain's line by the rounding of its new position, on the
-    // inner side, moving out: the rebuilt hull edge over it fails ~1e-15 later). Scheduled
-    // as "just flipped", T's search takes that root for the event's own and skips it, and
-    // the face stays clockwise until some later rebuild. So a failure within the window of
-    // degenerate_event_time is taken from the exact certificate whenever it is earlier.
+    // The plain engine's certificates at a degenerate instant are rounding noise, so a
+    // rebuilt edge takes its exact failure after the event (rounded up), or its contact if
+    // earlier, instead of T's event, when T's is not the same up to the window
+    // 2^-20 max(1, |now_|):
+    // - one that reads "fails now" although it is exactly positive just after the event
+    //   would flip at once, find the same degeneracy and rebuild the same triangulation,
+    //   for ever;
+    // - one that is exactly positive just after the event but fails a rounding-sized time
+    //   later (finding 7: an impact leaves a disc of a collinear chain off the chain's line
+    //   by the rounding of its new position, on the inner side, moving out: the rebuilt
+    //   hull edge over it fails ~1e-15 later) is missed by T's "just flipped" search, which
+    //   takes that root for the event's own;
+    // - the orientation of discs collinear only up to T's rounding (finding 10: impacts
+    //   along a chain's line give velocities off it by rounding) is a polynomial at T's
+    //   noise level: its exact failure, 2e-5 s after the event in mpfr-256, is no root of
+    //   T's certificate, which had no event before it.
+    // Earlier only failures within the window were taken exactly (findings 5 (c), 7), which
+    // left the third case to T. A T event that agrees with the exact failure up to the
+    // window, or comes earlier, stands: the event sequence of a rebuild without noise
+    // certificates (default.json has one at t = 0.263) is unchanged.
     const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
     tds_.for_each_edge([&](HalfEdge k) {
       const HalfEdge slot = edge_slot(k);
@@ -439,19 +589,31 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
           kind == EventKind::hull ? polynomial::orient_polynomial(exact[v[0]], exact[v[1]], exact[v[2]])
                                   : -polynomial::power_polynomial(exact[v[0]], exact[v[1]], exact[v[2]], exact[v[3]]);
       polynomial::ExactTime from = t_event;
-      const std::optional<polynomial::ExactTime> f =
+      std::optional<polynomial::ExactTime> f =
           c.is_zero() ? std::nullopt : polynomial::exact_failure_after(c, from, false);
-      if (!fails_now && (!f || polynomial::enclose(*f, number::Rational(0)).second > window)) return;
+      if (!fails_now) {
+        if (!f) return;  // T's event stands (a spurious hull event is caught when it comes)
+        const double hi = polynomial::enclose(*f, number::Rational(0)).second;
+        // T agrees with the exact failure up to the window: its event stands (a rounding of
+        // an ordinary certificate; this keeps the event sequence of scenes whose rebuilds
+        // have no noise certificates, e.g. default.json's).
+        if (hi > window && ev && Traits::to_double(T(ev->time - now_)) - hi <= window) return;
+      }
       std::optional<T> when;
       if (f) {
-        // now_ plus the failure's upper end, rounded. Several exact events of one instant
-        // can lie within an ulp of now_ (finding 5 (c): five centres collinear again, each
-        // crossing a few 1e-16 apart): a failure less than half an ulp after now_ would
-        // round to now_ itself, flip "now", and its degenerate event time, decided from
-        // now_, would lie before this rebuild's: the triangulation of just after now_,
-        // whose certificates fail at this rebuild's time, rebuilt, and so on for ever at
-        // one instant. So the event goes to the first T after now_ at least (f > now_: every
-        // certificate is positive just after the event, at or after now_).
+        // Narrow the root when bisection left it wide (it is usually a bracket of doubles),
+        // then take now_ plus its upper end, rounded. Several exact
+        // events of one instant can lie within an ulp of now_ (finding 5 (c): five centres
+        // collinear again, each crossing a few 1e-16 apart): a failure less than half an
+        // ulp after now_ would round to now_ itself, flip "now", and its degenerate event
+        // time, decided from now_, would lie before this rebuild's: the triangulation of
+        // just after now_, whose certificates fail at this rebuild's time, rebuilt, and so
+        // on for ever at one instant. So the event goes to the first T after now_ at least
+        // (f > now_: every certificate is positive just after the event, at or after now_).
+        if (!f->is_point) {
+          const auto [lo, hi] = polynomial::enclose(*f, number::Rational(0));
+          if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, number::Rational(hi) * number::Rational(0x1p-44));
+        }
         double up = std::max(polynomial::enclose(*f, number::Rational(0)).second,
                              std::numeric_limits<double>::denorm_min());
         when = T(now_ + Traits::from_double(up));

@@ -120,6 +120,8 @@ class Engine {
   std::uint64_t rechecks() const { return rechecks_; }
   /// Degenerate events repaired by rebuilding the triangulation (degenerate_event.hpp).
   std::uint64_t degenerate_rebuilds() const { return degenerate_rebuilds_; }
+  /// Plain engine: certificate events deferred past an impact tied with them exactly.
+  std::uint64_t deferred_events() const { return deferred_events_; }
   std::uint64_t event_hash() const { return hash_; }
   /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
   double max_overlap() const { return max_overlap_; }
@@ -257,6 +259,17 @@ class Engine {
   // Degenerate events (degenerate_event.hpp): a flip that no single flip can repair.
   /// The exact states (rationals) of the discs' trajectories at now_.
   std::vector<polynomial::MovingDisc<number::Rational>> exact_states() const;
+  polynomial::MovingDisc<number::Rational> exact_state(std::uint32_t i) const;
+  /// The plain engine's exact event time of certificate c (relative to now_): its exact
+  /// failure when that lies within the degenerate window ahead of now_, else nullopt.
+  std::optional<polynomial::ExactTime> near_exact_failure(const polynomial::RationalPolynomial& c) const;
+  /// Plain engine: whether hull or spoke event h's exact certificate still holds just
+  /// after the event (its flip would leave the event's own turn reflex).
+  bool hull_event_is_spurious(triangulation::HalfEdge h) const;
+  /// Plain engine: defers flip or hull event e past an impact of one of its discs due
+  /// exactly at or before the certificate's exact failure (true: e was re-queued).
+  bool defer_past_impact(const Event<T>& e);
+  std::uint64_t deferred_events_ = 0;
   /// The exact time, relative to now_, just after which the event of edge h is repaired
   /// (false with error_ when certified mode has none).
   bool degenerate_event_time(triangulation::HalfEdge h, const std::vector<polynomial::MovingDisc<number::Rational>>& d,

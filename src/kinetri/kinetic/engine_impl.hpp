@@ -627,17 +627,20 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   if (certified_) return step_certified(until, observer);
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
-  while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
-         ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
-          (queue_.top().kind == EventKind::disc_wall && queue_.top().data == kWallRecheck))) {
-    const Event<T> r = queue_.top();
-    now_ = r.time;
-    ++stamp_;
-    ++rechecks_;
-    if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
-    else schedule_wall(r.slot - wall_slot0_);
-  }
-  if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
+  // Nor is a certificate event deferred past a tied impact (degenerate_event.hpp).
+  do {
+    while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
+           ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
+            (queue_.top().kind == EventKind::disc_wall && queue_.top().data == kWallRecheck))) {
+      const Event<T> r = queue_.top();
+      now_ = r.time;
+      ++stamp_;
+      ++rechecks_;
+      if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
+      else schedule_wall(r.slot - wall_slot0_);
+    }
+    if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
+  } while (triangulated_ && !periodic_ && defer_past_impact(queue_.top()));
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
   if (same_time_events_ > 1000 + 100 * motion_.size()) {
