@@ -15,6 +15,7 @@
 
 #include "kinetri/polynomial/polynomial.hpp"
 #include "verify/exact_roots.hpp"
+#include "verify/wall_roots_first_pass.hpp"
 
 namespace kinetri::verify {
 
@@ -267,8 +268,13 @@ CertifiedWallContact static_contact(const physics::WallGap<Rational>& g,
 class Search {
  public:
   Search(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon, unsigned bits,
-         long max_pieces)
-      : m_(g), horizon_(horizon), bits_(bits), max_pieces_(max_pieces) {}
+         long max_pieces, long pieces = 0)
+      : m_(g), horizon_(horizon), bits_(bits), max_pieces_(max_pieces), pieces_(pieces) {}
+
+  /// The refinement alone, from [lo, hi] that holds the
+  /// first contact, where the gap is >= 0 at lo, <= 0 at hi and strictly decreasing (the
+  /// double first pass's bracket, proved in rigorous intervals: a fact at any precision).
+  CertifiedWallContact refine_from(const Mpfr& lo, const Mpfr& hi) { return refine(lo, hi); }
 
   CertifiedWallContact run() {
     const Rational zero(0);
@@ -380,9 +386,10 @@ class Search {
     return false;
   }
 
-  /// The root in (lo, hi), where the gap is > 0 at lo, < 0 at hi and strictly decreasing:
-  /// interval Newton steps (the root lies in m - gap(m) / gap'([lo, hi])), bisection when
-  /// they stall, until the enclosure is 2^-(bits - 16) relative or cannot shrink.
+  /// The root in [lo, hi], where the gap is >= 0 at lo, <= 0 at hi and strictly decreasing
+  /// (from the search: > 0 at lo, < 0 at hi): interval Newton steps (the root lies in
+  /// m - gap(m) / gap'([lo, hi])), bisection when they stall, until the enclosure is
+  /// 2^-(bits - 16) relative or cannot shrink.
   CertifiedWallContact refine(Mpfr lo, Mpfr hi) {
     const Mpfr rel = pow2(-static_cast<long>(bits_) + 16);
     for (int iter = 0; iter < 4 * static_cast<int>(bits_); ++iter) {
@@ -418,8 +425,160 @@ class Search {
   std::optional<Rational> horizon_;
   unsigned bits_;
   long max_pieces_;
-  long pieces_ = 0;
+  long pieces_;
   bool armed_ = false;
+};
+
+/// The first pass's bracket narrowed at `bits`: interval Newton steps y = m - gap(m) / D with
+/// D the first pass's enclosure of the slope over the bracket (by the mean value theorem the
+/// root lies in y for any D that holds the slope over the current bracket, and every
+/// sub-bracket's slope lies in D), so only gap(m) is evaluated at `bits`: one correctly
+/// rounded sin_cos per step. D is relatively about 1e-15 wide, so each step gains about 50
+/// bits. Raw MPFI and MPFR variables, set up once: the search's cost was MPFR's allocations
+/// and per-operation overhead more than its limbs. Returns false when it stops short of the
+/// precision's target without having stalled (then the caller's Search::refine goes on from
+/// [lo, hi]).
+class NewtonAtBits {
+ public:
+  NewtonAtBits(const physics::WallGap<Rational>& g, unsigned bits, double slope_lo, double slope_hi)
+      : bits_(bits), arg_bits_(2 * bits + 64) {
+    for (mpfi_ptr p : {c0_, c1_, c2_, a_, s_, c_, d_, q_, t_, u_}) mpfi_init2(p, bits);
+    mpfi_init2(w_, arg_bits_);
+    mpfi_init2(arg_, arg_bits_);
+    for (mpfr_ptr p : {m_, lo_, hi_, sn_, cs_, e1_, e2_, rel_}) mpfr_init2(p, bits);
+    mpfi_set_q(c0_, g.c0.backend().data());
+    mpfi_set_q(c1_, g.c1.backend().data());
+    mpfi_set_q(c2_, g.c2.backend().data());
+    mpfi_set_q(a_, g.amplitude.backend().data());
+    mpfi_set_q(w_, g.omega.backend().data());
+    mpfi_set_q(s_, g.sin_phase.backend().data());
+    mpfi_set_q(c_, g.cos_phase.backend().data());
+    mpfi_interv_d(d_, slope_lo, slope_hi);
+    mpfr_set_ui_2exp(rel_, 1, -static_cast<long>(bits) + 16, MPFR_RNDN);
+  }
+  ~NewtonAtBits() {
+    for (mpfi_ptr p : {c0_, c1_, c2_, a_, s_, c_, d_, q_, t_, u_, w_, arg_}) mpfi_clear(p);
+    for (mpfr_ptr p : {m_, lo_, hi_, sn_, cs_, e1_, e2_, rel_}) mpfr_clear(p);
+  }
+  NewtonAtBits(const NewtonAtBits&) = delete;
+  NewtonAtBits& operator=(const NewtonAtBits&) = delete;
+
+  /// From [lo, hi] (the gap >= 0 at lo, <= 0 at hi, strictly decreasing); pieces counts the
+  /// steps. True when the bracket reached 2^-(bits - 16) relative or cannot shrink (the ends
+  /// of Search::refine), false after 12 steps or where sin and cos of an argument that is not
+  /// a point could not be enclosed.
+  bool run(double lo, double hi, long& pieces, Mpfr& out_lo, Mpfr& out_hi) {
+    mpfr_set_d(lo_, lo, MPFR_RNDN);  // exact: bits >= 53
+    mpfr_set_d(hi_, hi, MPFR_RNDN);
+    bool done = false;
+    for (int iter = 0; iter < 12 && !done; ++iter) {
+      // hi - lo > rel hi ? (both rounded upward / downward so that "no" is certain)
+      mpfr_sub(e1_, hi_, lo_, MPFR_RNDU);
+      mpfr_mul(e2_, rel_, hi_, MPFR_RNDD);
+      if (mpfr_cmp(e1_, e2_) <= 0) {
+        done = true;
+        break;
+      }
+      ++pieces;
+      mpfr_add(m_, lo_, hi_, MPFR_RNDN);
+      mpfr_div_2ui(m_, m_, 1, MPFR_RNDN);
+      if (!(mpfr_cmp(lo_, m_) < 0 && mpfr_cmp(m_, hi_) < 0)) {
+        done = true;  // adjacent at this precision
+        break;
+      }
+      if (!gap_at_m()) break;
+      // y = m - gap(m) / D, met with [lo, hi]
+      mpfi_div(t_, q_, d_);
+      mpfi_fr_sub(t_, m_, t_);
+      mpfi_get_left(e1_, t_);
+      mpfi_get_right(e2_, t_);
+      mpfr_t nlo, nhi;
+      mpfr_init2(nlo, bits_);
+      mpfr_init2(nhi, bits_);
+      mpfr_max(nlo, lo_, e1_, MPFR_RNDN);
+      mpfr_min(nhi, hi_, e2_, MPFR_RNDN);
+      if (mpfr_cmp(nlo, nhi) > 0) {
+        mpfr_clears(nlo, nhi, static_cast<mpfr_ptr>(nullptr));
+        throw std::logic_error("certified_wall_contact: disjoint enclosures");
+      }
+      // shrunk less than halfway: a bisection step by the sign of gap(m) as well
+      mpfr_sub(e1_, nhi, nlo, MPFR_RNDN);
+      mpfr_sub(e2_, hi_, lo_, MPFR_RNDN);
+      mpfr_div_2ui(e2_, e2_, 1, MPFR_RNDN);
+      if (mpfr_cmp(e1_, e2_) > 0) {
+        const int sm = mpfi_is_strictly_pos(q_) ? 1 : mpfi_is_strictly_neg(q_) ? -1 : 0;
+        if (sm > 0 && mpfr_cmp(nlo, m_) < 0) mpfr_set(nlo, m_, MPFR_RNDN);
+        if (sm < 0 && mpfr_cmp(m_, nhi) < 0) mpfr_set(nhi, m_, MPFR_RNDN);
+      }
+      // Cannot shrink: the sign of gap(m) is lost in its enclosure's width, as in
+      // Search::refine (which stops there too; its slopes at `bits` would not help).
+      done = mpfr_equal_p(nlo, lo_) && mpfr_equal_p(nhi, hi_);
+      mpfr_set(lo_, nlo, MPFR_RNDN);
+      mpfr_set(hi_, nhi, MPFR_RNDN);
+      mpfr_clears(nlo, nhi, static_cast<mpfr_ptr>(nullptr));
+    }
+
+    mpfr_set(out_lo.backend().data(), lo_, MPFR_RNDN);
+    mpfr_set(out_hi.backend().data(), hi_, MPFR_RNDN);
+    return done;
+  }
+
+ private:
+  /// q_ = an enclosure of the gap at m_: (c2 m + c1) m + c0 - A (sin(w m) c + cos(w m) s).
+  /// w m is computed in 2 bits + 64 bits (exact for a w of up to bits + 64 bits, as the
+  /// engine's doubles are), and sin and cos are correctly rounded (MPFR: within half an ulp,
+  /// so one ulp either side encloses); a w m that is not exact has its two ends enclosed.
+  bool gap_at_m() {
+    mpfi_mul_fr(q_, c2_, m_);
+    mpfi_add(q_, q_, c1_);
+    mpfi_mul_fr(q_, q_, m_);
+    mpfi_add(q_, q_, c0_);
+    mpfi_mul_fr(arg_, w_, m_);
+    mpfr_t x;
+    mpfr_init2(x, arg_bits_);
+    mpfi_get_left(x, arg_);
+    mpfr_sin_cos(sn_, cs_, x, MPFR_RNDN);
+    widen(t_, sn_);
+    widen(u_, cs_);
+    bool ok = true;
+    if (!mpfr_equal_p(&arg_->left, &arg_->right)) {
+      // sin and cos at the right end too; the hull is the range when neither has an
+      // extremum inside: the other function's sign the same, certain, at both ends (the
+      // interval is far narrower than pi)
+      mpfi_t t2, u2;
+      mpfi_init2(t2, bits_);
+      mpfi_init2(u2, bits_);
+      mpfi_get_right(x, arg_);
+      mpfr_sin_cos(sn_, cs_, x, MPFR_RNDN);
+      widen(t2, sn_);
+      widen(u2, cs_);
+      const auto sg = [](mpfi_srcptr v) {
+        return mpfi_is_strictly_pos(v) ? 1 : mpfi_is_strictly_neg(v) ? -1 : 0;
+      };
+      ok = sg(t_) != 0 && sg(t_) == sg(t2) && sg(u_) != 0 && sg(u_) == sg(u2);
+      mpfi_union(t_, t_, t2);
+      mpfi_union(u_, u_, u2);
+      mpfi_clear(t2);
+      mpfi_clear(u2);
+    }
+    mpfr_clear(x);
+    if (!ok) return false;
+    mpfi_mul(t_, t_, c_);  // sin(w m) cos(phi)
+    mpfi_mul(u_, u_, s_);  // cos(w m) sin(phi)
+    mpfi_add(t_, t_, u_);
+    mpfi_mul(t_, t_, a_);
+    mpfi_sub(q_, q_, t_);
+    return true;
+  }
+  static void widen(mpfi_ptr out, mpfr_srcptr v) {
+    mpfi_set_fr(out, v);
+    mpfr_nextbelow(&out->left);
+    mpfr_nextabove(&out->right);
+  }
+
+  unsigned bits_, arg_bits_;
+  mpfi_t c0_, c1_, c2_, a_, w_, s_, c_, d_, q_, t_, u_, arg_;
+  mpfr_t m_, lo_, hi_, sn_, cs_, e1_, e2_, rel_;
 };
 
 void validate(const physics::WallGap<Rational>& g) {
@@ -427,16 +586,57 @@ void validate(const physics::WallGap<Rational>& g) {
     throw std::invalid_argument("certified_wall_contact: amplitude and omega must be >= 0");
 }
 
+CertifiedWallContact certified_wall_contact_searched(const physics::WallGap<Rational>& g,
+                                                     const std::optional<Rational>& horizon, unsigned bits,
+                                                     long max_pieces, bool first_pass) {
+  validate(g);
+  if (g.amplitude == 0 || g.omega == 0 || (g.sin_phase == 0 && g.cos_phase == 0)) {
+    PrecisionGuard guard(bits);
+    return static_contact(g, horizon, bits);
+  }
+  // The double first pass (verify/wall_roots_first_pass.hpp) decides in rigorous double
+  // intervals what double resolves: "none before the horizon" and "never" are final, a
+  // contact now is exact, a bracket of the first contact is narrowed here at `bits`. What it
+  // leaves unresolved (a graze, its budget) is searched at `bits` from the start, exactly
+  // as without it.
+  long pieces = 0;
+  if (first_pass) {
+    const WallFirstPass f = wall_first_pass(g, horizon, max_pieces);
+    switch (f.kind) {
+      case WallFirstPass::Kind::none: return none(f.searched_to, f.never, f.pieces);
+      case WallFirstPass::Kind::contact_now: return contact(Rational(0), Rational(0), f.pieces);
+      case WallFirstPass::Kind::bracket: {
+        PrecisionGuard guard(bits);
+        long steps = f.pieces;
+        if (bits >= 53 && f.slope_hi < 0) {
+          Mpfr lo, hi;
+          NewtonAtBits newton(g, bits, f.slope_lo, f.slope_hi);
+          if (newton.run(f.lo, f.hi, steps, lo, hi)) return contact(rat(lo), rat(hi), steps);
+          return Search(g, horizon, bits, max_pieces, steps).refine_from(lo, hi);
+        }
+        return Search(g, horizon, bits, max_pieces, steps).refine_from(Mpfr(f.lo), Mpfr(f.hi));
+      }
+      case WallFirstPass::Kind::unresolved: pieces = f.pieces; break;
+    }
+  }
+  PrecisionGuard guard(bits);
+  CertifiedWallContact r = Search(g, horizon, bits, max_pieces).run();
+  r.pieces += pieces;
+  return r;
+}
+
 }  // namespace
 
 CertifiedWallContact certified_wall_contact(const physics::WallGap<Rational>& g,
                                             const std::optional<Rational>& horizon, unsigned bits,
                                             long max_pieces) {
-  validate(g);
-  PrecisionGuard guard(bits);
-  if (g.amplitude == 0 || g.omega == 0 || (g.sin_phase == 0 && g.cos_phase == 0))
-    return static_contact(g, horizon, bits);
-  return Search(g, horizon, bits, max_pieces).run();
+  return certified_wall_contact_searched(g, horizon, bits, max_pieces, true);
+}
+
+CertifiedWallContact certified_wall_contact_mpfi(const physics::WallGap<Rational>& g,
+                                                 const std::optional<Rational>& horizon, unsigned bits,
+                                                 long max_pieces) {
+  return certified_wall_contact_searched(g, horizon, bits, max_pieces, false);
 }
 
 std::pair<Rational, Rational> certified_wall_offset(const Rational& amplitude, const Rational& omega,
