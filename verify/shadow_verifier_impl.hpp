@@ -18,6 +18,7 @@
 #include "verify/slot_check.hpp"
 #include "verify/state_checks.hpp"
 #include "verify/wall_roots_certified.hpp"
+#include "verify/wall_roots_first_pass.hpp"
 
 namespace kinetri::verify {
 
@@ -313,19 +314,30 @@ struct ShadowVerifier<T>::State {
   physics::WallGap<number::Rational> moving_gap(VertexId i, std::uint32_t k) {
     using number::Rational;
     const ExactDisc& d = disc(i);
-    const Rational x = to_rational(d.x), y = to_rational(d.y), vx = to_rational(d.vx), vy = to_rational(d.vy);
-    const Rational r = to_rational(d.r), gxh = to_rational(gx_half), gyh = to_rational(gy_half);
-    const Rational w = to_rational(to_dyadic(Insp::width(engine))), h = to_rational(to_dyadic(Insp::height(engine)));
-    const Rational c[4][3] = {
-        {x - r, vx, gxh}, {w - r - x, -vx, -gxh}, {y - r, vy, gyh}, {h - r - y, -vy, -gyh}};
+    // Only wall k's row of {x - r, vx, gx/2}, {W - r - x, -vx, -gx/2}, {y - r, ...}, {H - r - y, ...}
+    // (the conversions to rationals were a tenth of a moving-wall check).
+    const bool vertical = k >= 2;
+    const Rational p = to_rational(vertical ? d.y : d.x), v = to_rational(vertical ? d.vy : d.vx);
+    const Rational r = to_rational(d.r), gh = to_rational(vertical ? gy_half : gx_half);
+    Rational c[3];
+    if (k % 2 == 0) {
+      c[0] = p - r;
+      c[1] = v;
+      c[2] = gh;
+    } else {
+      const Rational side = to_rational(to_dyadic(vertical ? Insp::height(engine) : Insp::width(engine)));
+      c[0] = side - r - p;
+      c[1] = -v;
+      c[2] = -gh;
+    }
     using std::cos;
     using std::sin;
     const T theta = Insp::wall_omega(engine, k) * now_t + Insp::wall_phase(engine, k);
     const T toward = k % 2 == 0 ? T(1) : T(-1);
     const T sn = toward * T(sin(theta)), cs = toward * T(cos(theta));
-    return {c[k][0],
-            c[k][1],
-            c[k][2],
+    return {c[0],
+            c[1],
+            c[2],
             to_rational(to_dyadic(Insp::wall_amplitude(engine, k))),
             to_rational(to_dyadic(Insp::wall_omega(engine, k))),
             to_rational(to_dyadic(sn)),
@@ -371,10 +383,20 @@ struct ShadowVerifier<T>::State {
       const Rational u = Rational(1) / Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(2),
                                                                           static_cast<unsigned>(floating_bits<T>())));
       const Rational tau = wall_gap_tolerance(g, u, rel + margin);
-      const auto [s_lo, s_hi] = certified_gap(g, cw.lo, 160, 1);
-      const Rational slope = s_lo > 0 ? s_lo : s_hi < 0 ? Rational(-s_hi) : Rational(0);
       const Rational dist = rel < cw.lo ? Rational(cw.lo - rel) : Rational(rel - cw.hi);
-      beyond = slope > 0 && dist > tau / slope + 8 * u * boost::multiprecision::abs(tq_abs);
+      const Rational ulps = 8 * u * boost::multiprecision::abs(tq_abs);
+      // The test is monotone in the slope, and the certified slope bound below (|slope| at
+      // most) never exceeds the largest |slope| in a double enclosure: when that one fails
+      // the test, so does the certified one, and the 160-bit slope is not needed.
+      const auto [d_lo, d_hi] = wall_slope_bounds(g, cw.lo);
+      const Rational most(std::max(std::fabs(d_lo), std::fabs(d_hi)));
+      if (std::isfinite(d_lo) && std::isfinite(d_hi) && !(most > 0 && dist > tau / most + ulps)) {
+        beyond = false;
+      } else {
+        const auto [s_lo, s_hi] = certified_gap(g, cw.lo, 160, 1);
+        const Rational slope = s_lo > 0 ? s_lo : s_hi < 0 ? Rational(-s_hi) : Rational(0);
+        beyond = slope > 0 && dist > tau / slope + ulps;
+      }
     }
     if (beyond)
       find("disc_wall", {i},

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "kinetri/polynomial/polynomial.hpp"
+#include "verify/double_interval.hpp"
 #include "verify/exact_roots.hpp"
 #include "verify/wall_roots_first_pass.hpp"
 
@@ -454,6 +455,7 @@ class NewtonAtBits {
     mpfi_set_q(s_, g.sin_phase.backend().data());
     mpfi_set_q(c_, g.cos_phase.backend().data());
     mpfi_interv_d(d_, slope_lo, slope_hi);
+    sharp_ = slope_hi - slope_lo <= 0x1p-20 * -slope_hi;
     mpfr_set_ui_2exp(rel_, 1, -static_cast<long>(bits) + 16, MPFR_RNDN);
   }
   ~NewtonAtBits() {
@@ -465,13 +467,14 @@ class NewtonAtBits {
 
   /// From [lo, hi] (the gap >= 0 at lo, <= 0 at hi, strictly decreasing); pieces counts the
   /// steps. True when the bracket reached 2^-(bits - 16) relative or cannot shrink (the ends
-  /// of Search::refine), false after 12 steps or where sin and cos of an argument that is not
-  /// a point could not be enclosed.
+  /// of Search::refine) with a sharp slope enclosure; false when it stalls with a wide one,
+  /// after as many steps as Search::refine allows (4 bits), or where sin and cos of an
+  /// argument that is not a point could not be enclosed.
   bool run(double lo, double hi, long& pieces, Mpfr& out_lo, Mpfr& out_hi) {
     mpfr_set_d(lo_, lo, MPFR_RNDN);  // exact: bits >= 53
     mpfr_set_d(hi_, hi, MPFR_RNDN);
     bool done = false;
-    for (int iter = 0; iter < 12 && !done; ++iter) {
+    for (int iter = 0; iter < 4 * static_cast<int>(bits_) && !done; ++iter) {  // Search::refine's cap
       // hi - lo > rel hi ? (both rounded upward / downward so that "no" is certain)
       mpfr_sub(e1_, hi_, lo_, MPFR_RNDU);
       mpfr_mul(e2_, rel_, hi_, MPFR_RNDD);
@@ -510,12 +513,17 @@ class NewtonAtBits {
         if (sm > 0 && mpfr_cmp(nlo, m_) < 0) mpfr_set(nlo, m_, MPFR_RNDN);
         if (sm < 0 && mpfr_cmp(m_, nhi) < 0) mpfr_set(nhi, m_, MPFR_RNDN);
       }
-      // Cannot shrink: the sign of gap(m) is lost in its enclosure's width, as in
-      // Search::refine (which stops there too; its slopes at `bits` would not help).
-      done = mpfr_equal_p(nlo, lo_) && mpfr_equal_p(nhi, hi_);
+      // Cannot shrink: the sign of gap(m) is lost in its enclosure's width. Search::refine
+      // stops there too; with a slope enclosure much wider than the slope's own variation
+      // its Newton step (slopes at `bits`) would still contract, so it finishes then.
+      const bool same = mpfr_equal_p(nlo, lo_) && mpfr_equal_p(nhi, hi_);
       mpfr_set(lo_, nlo, MPFR_RNDN);
       mpfr_set(hi_, nhi, MPFR_RNDN);
       mpfr_clears(nlo, nhi, static_cast<mpfr_ptr>(nullptr));
+      if (same) {
+        if (!sharp_) break;
+        done = true;
+      }
     }
 
     mpfr_set(out_lo.backend().data(), lo_, MPFR_RNDN);
@@ -577,6 +585,7 @@ class NewtonAtBits {
   }
 
   unsigned bits_, arg_bits_;
+  bool sharp_;  // the slope's enclosure within 2^-20 relative
   mpfi_t c0_, c1_, c2_, a_, w_, s_, c_, d_, q_, t_, u_, arg_;
   mpfr_t m_, lo_, hi_, sn_, cs_, e1_, e2_, rel_;
 };
@@ -648,7 +657,41 @@ std::pair<Rational, Rational> certified_wall_offset(const Rational& amplitude, c
   return {rat(left(off)), rat(right(off))};
 }
 
+namespace {
+/// wall_band_clear decided in rigorous double intervals where their enclosures decide it
+/// (-1 false, 1 true), 0 where they do not (then in rationals, exactly).
+int band_clear_in_doubles(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon) {
+  using dint::DI;
+  const auto en = [](const Rational& q) { return dint::enclose(q.backend().data()); };
+  const int s2 = g.c2 > 0 ? 1 : g.c2 < 0 ? -1 : 0;
+  if (!horizon && (s2 < 0 || (s2 == 0 && g.c1 < 0))) return -1;
+  const DI c0 = en(g.c0), c1 = en(g.c1), c2 = en(g.c2);
+  const auto q = [&](const DI& t) { return (c2 * t + c1) * t + c0; };
+  DI qmin = c0;
+  const auto take = [&](const DI& v) { qmin = {std::min(qmin.lo, v.lo), std::min(qmin.hi, v.hi)}; };
+  DI h{0, 0};
+  if (horizon) {
+    h = en(*horizon);
+    take(q(h));
+  }
+  if (s2 > 0) {
+    const DI v = -c1 / (DI{2, 2} * c2);
+    const bool in = v.lo > 0 && (!horizon || v.hi < h.lo), out = v.hi <= 0 || (horizon && v.lo >= h.hi);
+    if (!in && !out) return 0;
+    if (in) take(q(v));
+  }
+  if (qmin.hi <= 0) return -1;
+  if (!(qmin.lo > 0)) return 0;
+  const DI reach = dint::sqr(en(g.amplitude)) * (dint::sqr(en(g.sin_phase)) + dint::sqr(en(g.cos_phase)));
+  const DI q2 = dint::sqr(qmin);
+  if (q2.lo > reach.hi) return 1;
+  if (q2.hi <= reach.lo) return -1;
+  return 0;
+}
+}  // namespace
+
 bool wall_band_clear(const physics::WallGap<Rational>& g, const std::optional<Rational>& horizon) {
+  if (const int d = band_clear_in_doubles(g, horizon); d != 0) return d > 0;
   const Rational zero(0);
   const auto q = [&](const Rational& t) { return (g.c2 * t + g.c1) * t + g.c0; };
   // The minimum of q over [0, horizon]: at an end, or at the vertex of a convex q.

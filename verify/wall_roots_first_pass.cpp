@@ -147,16 +147,17 @@ class FirstPass {
     const Rational& w = g_.omega;
     const Rational& s = g_.sin_phase;
     const Rational& c = g_.cos_phase;
-    // Exact derivatives at 0 (as in Search::run).
-    const Rational d[5] = {c0 - a * s, c1 - a * w * c, 2 * c2 + a * w * w * s, a * w * w * w * c,
-                           -a * w * w * w * w * s};
+    // Exact derivatives at 0 (as in Search::run), the higher ones only for a gap <= 0 now.
+    const Rational d0 = c0 - a * s;
     double t = 0;
     int sa;
     const double base_width = dint::mid(m_.period) / 16;
     if (!(base_width > 0) || !std::isfinite(base_width)) return unresolved();
-    if (d[0] > 0) {
+    if (d0 > 0) {
       sa = 1;
     } else {
+      const Rational aw = a * w, aw2 = aw * w, aw3 = aw2 * w;
+      const Rational d[5] = {d0, c1 - aw * c, 2 * c2 + aw2 * s, aw3 * c, -(aw3 * w) * s};
       int k = 1;
       while (k < 4 && d[k] == 0) ++k;
       if (d[k] < 0) {
@@ -185,7 +186,7 @@ class FirstPass {
     for (;;) {
       if (pieces_ >= max_pieces_) return unresolved();
       if (horizon_ && t >= horizon_up_) return none(Rational(t), false);
-      if (never(sa, t, stretch)) return none(horizon_.value_or(Rational(0)), true);
+      if (never(sa, t, stretch, tt)) return none(horizon_.value_or(Rational(0)), true);
       ++pieces_;
       double b = t + wd;
       DModel::Trig tb = m_.trig(b);
@@ -236,7 +237,7 @@ class FirstPass {
 
   /// Search::never in double intervals: each comparison of an exact value against an upper
   /// bound is made with the value's lower bound, so it holds for the exact value too.
-  bool never(int sgn, double t, double stretch) const {
+  bool never(int sgn, double t, double stretch, const DModel::Trig& tt) const {
     if (sgn < 0 && armed_) return false;
     const DI it = point(t);
     const int fc2 = sgn * m_.sc2, fc1 = sgn * m_.sc1;
@@ -245,7 +246,7 @@ class FirstPass {
     // Convex (concave) everywhere and rising (falling) here.
     const DI& bend = sgn > 0 ? m_.bend_down : m_.bend_up;
     if (bend.hi <= 0) {
-      const DI sl = m_.slope(it, m_.trig(t));
+      const DI sl = m_.slope(it, tt);
       if (sgn > 0 ? sl.lo >= 0 : sl.hi <= 0) return true;
     }
     // sign q' non-decreasing and above A w rho.
@@ -293,6 +294,10 @@ class FirstPass {
         nhi = y.hi;
       }
       if (nhi - nlo > (hi - lo) / 2) {
+        // Newton no longer halves the bracket: at double's floor (within 2^-30 of the root)
+        // the Newton steps at the caller's precision take over; bisecting further here would
+        // gain a bit a step.
+        if (!(hi - lo > 0x1p-30 * hi)) break;
         const int sm = dint::sign(gm);
         if (sm == 0) break;
         if (sm > 0 && nlo < m) nlo = m;
@@ -327,6 +332,13 @@ WallFirstPass wall_first_pass(const physics::WallGap<Rational>& g, const std::op
                               long max_pieces) {
   if (std::fegetround() != FE_TONEAREST) return WallFirstPass{};  // unresolved
   return FirstPass(g, horizon, max_pieces).run();
+}
+
+std::pair<double, double> wall_slope_bounds(const physics::WallGap<Rational>& g, const Rational& t) {
+  const DModel m(g);
+  const DI x = enclose(t);
+  const DI s = m.slope(x, m.trig(x.lo, x.hi, m.trig(x.lo), m.trig(x.hi)));
+  return {s.lo, s.hi};
 }
 
 }  // namespace kinetri::verify

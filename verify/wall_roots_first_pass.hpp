@@ -13,6 +13,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 
 #include "kinetri/number/number_traits.hpp"
 #include "kinetri/physics/wall_roots.hpp"
@@ -44,6 +45,11 @@ struct WallFirstPass {
 /// unresolved under another rounding mode.
 WallFirstPass wall_first_pass(const physics::WallGap<number::Rational>& g,
                               const std::optional<number::Rational>& horizon, long max_pieces);
+
+/// An enclosure [lo, hi] of the gap's slope at the exact time t in rigorous double intervals
+/// (a cheap first look; certified_gap at order 1 is the narrow one).
+std::pair<double, double> wall_slope_bounds(const physics::WallGap<number::Rational>& g,
+                                            const number::Rational& t);
 
 /// certified_wall_contact without the first pass: the MPFI search alone, as before the first
 /// pass existed (the reference the tests compare the two-pass search with). Same semantics;

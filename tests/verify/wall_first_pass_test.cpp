@@ -168,7 +168,11 @@ void compare(const physics::WallGap<Rational>& g, const std::optional<Rational>&
   if (ref.kind == Kind::contact) {
     ++tally.contact;
     // the same resolution as before: 2^-144 relative
-    ASSERT_TRUE(fast.hi - fast.lo <= (ref.hi - ref.lo) * 4 + Rational(1e-40) * fast.hi) << what;
+    ASSERT_TRUE(fast.hi - fast.lo <= (ref.hi - ref.lo) * 4 + Rational(1e-40) * fast.hi)
+        << what << ": " << describe(fast) << " width " << Rational(fast.hi - fast.lo).convert_to<double>()
+        << " against " << describe(ref) << " width " << Rational(ref.hi - ref.lo).convert_to<double>()
+        << "; first pass " << static_cast<int>(f.kind) << " [" << f.lo << ", " << f.hi << "] slope [" << f.slope_lo
+        << ", " << f.slope_hi << "]";
   } else if (ref.kind == Kind::undecided) {
     ++tally.undecided;
   } else {
@@ -269,6 +273,50 @@ TEST(WallFirstPass, DecidesAsTheMpfiSearchOnGrazesAndRootsAtTheEnds) {
   EXPECT_GT(t.contact, 200);
   EXPECT_GT(t.undecided, 0);  // the deepest grazes: double gives up, MPFI decides as before
   EXPECT_GT(t.unresolved, t.undecided);  // and some grazes only MPFI resolves
+}
+
+TEST(WallBandClear, DoubleFirstLookDecidesAsTheRationals) {
+  // wall_band_clear decides in double intervals where they suffice: the same answers as
+  // the rational argument (written out here), also at the boundary (q's minimum exactly at
+  // the wall's reach, the vertex exactly at the horizon or at 0).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int clear = 0, n = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double a = 0.015 * (1 + u(rng)), s = u(rng), c = u(rng);
+    double c2 = i % 3 == 0 ? 0 : 4.905 * u(rng), c1 = u(rng) * 2, c0 = 0.03 * (1 + u(rng));
+    std::optional<Rational> h;
+    if (i % 4) h = rat(0.2 * (1 + u(rng)));
+    physics::WallGap<Rational> g{rat(c0), rat(c1), rat(c2), rat(a), rat(44), rat(s), rat(c)};
+    if (i % 5 == 0 && c2 != 0 && h) *h = -g.c1 / (2 * g.c2);  // the vertex at the horizon
+    if (i % 7 == 0) {  // the band's edge: q's minimum (c0 at t = 0 when rising) at the reach
+      g.c1 = boost::multiprecision::abs(g.c1);
+      g.c2 = boost::multiprecision::abs(g.c2);
+      g.sin_phase = rat(0);
+      g.cos_phase = rat(1);
+      g.c0 = g.amplitude;
+    }
+    const auto q = [&](const Rational& t) { return (g.c2 * t + g.c1) * t + g.c0; };
+    bool expect;
+    Rational qmin = g.c0;
+    if (!h && (g.c2 < 0 || (g.c2 == 0 && g.c1 < 0))) {
+      expect = false;
+    } else {
+      if (h && q(*h) < qmin) qmin = q(*h);
+      if (g.c2 > 0) {
+        const Rational v = -g.c1 / (2 * g.c2);
+        if (v > 0 && (!h || v < *h) && q(v) < qmin) qmin = q(v);
+      }
+      expect = qmin > 0 && qmin * qmin > g.amplitude * g.amplitude *
+                                             (g.sin_phase * g.sin_phase + g.cos_phase * g.cos_phase);
+    }
+    ASSERT_EQ(wall_band_clear(g, h), expect) << i;
+    clear += expect;
+    ++n;
+  }
+  std::printf("band clear: %d of %d\n", clear, n);
+  EXPECT_GT(clear, n / 10);
+  EXPECT_LT(clear, n - n / 10);
 }
 
 TEST(WallFirstPass, BracketHoldsTheContactAndCostsFewMpfiSteps) {
