@@ -6,7 +6,10 @@
 // which the gap has a certain sign or is strictly monotone (interval enclosures), and
 // encloses the first crossing by interval Newton steps. A static wall (amplitude 0, omega
 // 0, or sin = cos = 0) goes to the exact polynomial oracle (verify/exact_roots.hpp).
-// docs/walls.md, "Certified reference".
+// docs/walls.md, "Certified reference". The same search runs first in rigorous double
+// intervals (verify/wall_roots_first_pass.hpp): its decisions are final, its bracket of a
+// contact is narrowed by Newton steps at `bits`, and MPFI searches from the start only what
+// double cannot resolve (docs/verifier.md, "Cost on the shaken seed scenes").
 #pragma once
 
 #include <optional>
