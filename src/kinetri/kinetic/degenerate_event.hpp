@@ -154,24 +154,26 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
 }
 
 template <class T>
-bool Engine<T>::face_proven_ccw(VertexId p, VertexId q, VertexId r) const {
+[[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(VertexId v) const {
+  const Moving s = moving(v);
+  const Motion<T>& mo = motion_[v];
+  const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
+  return {Traits::to_double(s.p.x), Traits::to_double(s.p.y),
+          std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
+              (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
+              (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt};
+}
+
+template <class T>
+[[gnu::always_inline]] inline bool Engine<T>::face_filter_ccw(const FaceFilterDisc& p, const FaceFilterDisc& q,
+                                                              const FaceFilterDisc& r) {
   // Face (p, q, r) in double from the engine's positions at now_. Each coordinate is within
   // eps of the exact trajectory's (eps covers the few roundings of position_at in T and the
   // conversion to double, 2^-46 relative to the magnitudes it adds), so
   // |det - exact| <= 8 eps (D + eps) + 4u (|l| + |r|), D the largest coordinate difference;
   // twice that margin proves the face counterclockwise at now_ (and so just after it).
-  double x[3], y[3], m = 0;
-  const VertexId v[3] = {p, q, r};
-  for (int k = 0; k < 3; ++k) {
-    const Moving s = moving(v[k]);
-    x[k] = Traits::to_double(s.p.x);
-    y[k] = Traits::to_double(s.p.y);
-    const Motion<T>& mo = motion_[v[k]];
-    const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
-    m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
-                        (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
-                        (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt);
-  }
+  const double x[3] = {p.x, q.x, r.x}, y[3] = {p.y, q.y, r.y};
+  const double m = std::max(std::max(std::max(0.0, p.m), q.m), r.m);
   const double eps = 0x1p-46 * m;
   const double l = (x[1] - x[0]) * (y[2] - y[0]), r2 = (y[1] - y[0]) * (x[2] - x[0]);
   double dmax = 0;
@@ -179,6 +181,11 @@ bool Engine<T>::face_proven_ccw(VertexId p, VertexId q, VertexId r) const {
   const double bound = 2 * (8 * eps * (dmax * (1 + 0x1p-50) + eps) + 4 * 0x1p-53 * (std::fabs(l) + std::fabs(r2)));
   const double det = l - r2;
   return std::isfinite(det) && std::isfinite(bound) && det > bound;
+}
+
+template <class T>
+bool Engine<T>::face_proven_ccw(VertexId p, VertexId q, VertexId r) const {
+  return face_filter_ccw(face_filter_disc(p), face_filter_disc(q), face_filter_disc(r));
 }
 
 template <class T>
@@ -287,9 +294,21 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
   };
   bool suspect = false;
   const auto scan = [&](std::uint32_t v) {
+    // The faces at v are (v, q, r) for v's neighbours q, r in counterclockwise order: each
+    // face's r is the next face's q, and the last face's r the first's q. So each disc's
+    // filter values are computed once a scan, not once a face it is in (the same values,
+    // the same decisions).
+    const FaceFilterDisc dv = face_filter_disc(v);
+    VertexId first = kInfinite, last = kInfinite;  // the first face's q, the previous face's r
+    FaceFilterDisc dfirst{}, dlast{};
     tds_.for_each_outgoing(v, [&](HalfEdge h) {
-      const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
-      if (!suspect && q != kInfinite && r != kInfinite && !face_proven_ccw(p, q, r)) suspect = true;
+      const VertexId q = tds_.target(h), r = tds_.apex(h);
+      if (suspect || q == kInfinite || r == kInfinite) return;
+      const FaceFilterDisc dq = q == last ? dlast : face_filter_disc(q);
+      if (first == kInfinite) first = q, dfirst = dq;
+      const FaceFilterDisc dr = r == first ? dfirst : face_filter_disc(r);
+      last = r, dlast = dr;
+      if (!face_filter_ccw(dv, dq, dr)) suspect = true;
     });
     if (!suspect)
       for_each_turn(v, [&](VertexId p, VertexId x, VertexId q) {
