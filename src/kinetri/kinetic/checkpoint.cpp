@@ -185,9 +185,10 @@ std::string CheckpointAccess<T>::save(const Engine<T>& e) {
   Writer w;
   // The type tag: name (with the MPFR precision) and the bytes of one number.
   w.str(Traits::name());
-  const std::size_t n = e.motion_.size();
+  const std::size_t n = e.disc_.size();
   w.u64(n);
-  for (const Motion<T>& m : e.motion_) {
+  for (const auto& d : e.disc_) {
+    const Motion<T>& m = d.motion;
     w.num(m.x);
     w.num(m.y);
     w.num(m.vx);
@@ -264,8 +265,9 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
   if (type != Traits::name())
     throw CheckpointError("engine state is for number type " + type + ", this run uses " + Traits::name());
   const std::uint64_t n = r.u64();
-  if (n != e.motion_.size()) mismatch("disc count", n, e.motion_.size());
-  for (Motion<T>& m : e.motion_) {
+  if (n != e.disc_.size()) mismatch("disc count", n, e.disc_.size());
+  for (auto& d : e.disc_) {
+    Motion<T>& m = d.motion;
     m.x = r.num<T>();
     m.y = r.num<T>();
     m.vx = r.num<T>();
@@ -368,7 +370,7 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
   if (!r.done()) throw CheckpointError("engine state: trailing bytes after the state");
   // The per-disc cache is keyed by the stamp: forget it, every entry is recomputed from
   // the restored motions (the same values, computed the same way).
-  std::fill(e.cache_stamp_.begin(), e.cache_stamp_.end(), 0);
+  for (auto& d : e.disc_) d.stamp = 0;
   if (e.stamp_ == 0) throw CheckpointError("engine state: stamp 0");
 }
 

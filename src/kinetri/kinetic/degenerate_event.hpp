@@ -108,14 +108,14 @@ std::vector<degenerate::ExactDisc> Engine<T>::exact_states() const {
   using R = number::Rational;
   const R at = Traits::to_rational(now_);
   const R gx = Traits::to_rational(g_.x), gy = Traits::to_rational(g_.y);
-  std::vector<degenerate::ExactDisc> out(motion_.size());
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
-    const Motion<T>& m = motion_[i];
+  std::vector<degenerate::ExactDisc> out(size());
+  for (std::uint32_t i = 0; i < size(); ++i) {
+    const Motion<T>& m = motion(i);
     const R dt = at - Traits::to_rational(m.t_ref);
     const R vx = Traits::to_rational(m.vx), vy = Traits::to_rational(m.vy);
     out[i] = {Traits::to_rational(m.x) + vx * dt + gx * dt * dt / R(2),
               Traits::to_rational(m.y) + vy * dt + gy * dt * dt / R(2), vx + gx * dt, vy + gy * dt,
-              Traits::to_rational(r_[i])};
+              Traits::to_rational(radius(i))};
   }
   return out;
 }
@@ -156,7 +156,7 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
 template <class T>
 [[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(VertexId v) const {
   const Moving s = moving(v);
-  const Motion<T>& mo = motion_[v];
+  const Motion<T>& mo = disc_[v].motion;
   const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
   return {Traits::to_double(s.p.x), Traits::to_double(s.p.y),
           std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +

@@ -113,7 +113,7 @@ class Engine {
   void set_impact_observer(ImpactObserver<T> observer) { impact_observer_ = std::move(observer); }
 
   const T& now() const { return now_; }
-  std::size_t size() const { return motion_.size(); }
+  std::size_t size() const { return disc_.size(); }
   const EventCounts& counts() const { return counts_; }
   /// Flip certificates revisited because their no-root bound ran out (not events; the
   /// last of kRechecks revisits solves the certificate exactly).
@@ -142,7 +142,7 @@ class Engine {
   /// scheduled certificate exactly.
   const EventQueue<T>& queue() const { return queue_; }
   std::uint32_t wall_slot_base() const { return wall_slot0_; }
-  const Motion<T>& motion(std::uint32_t i) const { return motion_[i]; }
+  const Motion<T>& motion(std::uint32_t i) const { return disc_[i].motion; }
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
   const Vec2<T>& gravity() const { return g_; }
   const EngineConfig& config() const { return config_; }
@@ -168,9 +168,9 @@ class Engine {
   Vec2<T> wall_velocity(std::uint32_t k, const T& t) const;
   /// Total momentum at now.
   Vec2<T> momentum() const;
-  Vec2<T> position(std::uint32_t i) const { return motion_[i].position_at(now_, g_); }
-  Vec2<T> velocity(std::uint32_t i) const { return motion_[i].velocity_at(now_, g_); }
-  const T& radius(std::uint32_t i) const { return r_[i]; }
+  Vec2<T> position(std::uint32_t i) const { return disc_[i].motion.position_at(now_, g_); }
+  Vec2<T> velocity(std::uint32_t i) const { return disc_[i].motion.velocity_at(now_, g_); }
+  const T& radius(std::uint32_t i) const { return disc_[i].at.r; }
   const T& mass(std::uint32_t i) const { return m_[i]; }
   /// Time of the next scheduled event, if any.
   std::optional<T> next_event_time() const;
@@ -339,8 +339,17 @@ class Engine {
   Model model_;
   Vec2<T> g_;
   T width_, height_, e_;
-  std::vector<Motion<T>> motion_;
-  std::vector<T> r_, m_;
+  /// Per disc, what the hot path reads together: the cache of moving() with its stamp,
+  /// then the motion (and the radius, in the cache's r, always valid). At N = 1e5 these
+  /// were four arrays, four cache lines a disc; aligned, a disc of doubles is exactly two
+  /// (88 bytes in 128), and a cache hit reads only the first.
+  struct alignas(64) DiscState {
+    mutable std::uint64_t stamp = 0;  // `at` holds the state at stamp_ when equal (0: never)
+    mutable Moving at{};              // position and velocity at that stamp; r the radius
+    Motion<T> motion{};
+  };
+  std::vector<DiscState> disc_;
+  std::vector<T> m_;
   std::vector<T> w_;                   // angular velocities (friction only)
   std::vector<T> w0_;                  // the scene's angular velocities (constant without friction)
   T rot_const_;                        // rotational energy when it is constant (no friction)
@@ -365,8 +374,6 @@ class Engine {
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
-  mutable std::vector<Moving> cache_;               // moving(v) at the current stamp
-  mutable std::vector<std::uint64_t> cache_stamp_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
   ImpactObserver<T> impact_observer_;

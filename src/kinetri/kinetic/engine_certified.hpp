@@ -23,7 +23,7 @@ template <class T>
 [[gnu::always_inline]] inline const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
   if constexpr (std::is_same_v<T, double>) {
     if (ccache_stamp_[v] != stamp_) {
-      ccache_[v] = certified::cert_disc(motion_[v], r_[v], now_, g_);
+      ccache_[v] = certified::cert_disc(motion(v), radius(v), now_, g_);
       ccache_stamp_[v] = stamp_;
     }
     return ccache_[v];
@@ -390,7 +390,7 @@ std::optional<typename Engine<T>::ExactEvent> Engine<T>::exact_event_from(std::u
     using number::Rational;
     using polynomial::ExactTime;
     const Rational now(now_), gx(g_.x), gy(g_.y);
-    const auto X = [&](VertexId v) { return certified::exact_moving(motion_[v], r_[v], now, gx, gy); };
+    const auto X = [&](VertexId v) { return certified::exact_moving(motion(v), radius(v), now, gx, gy); };
     if (slot >= wall_slot0_) {
       const std::uint32_t i = slot - wall_slot0_;
       const polynomial::MovingDisc<Rational> d = X(i);
@@ -461,7 +461,7 @@ polynomial::ExactTime* Engine<T>::event_time_exact() {
       if (p.kind == EventKind::flip || p.kind == EventKind::hull) {
         // Flips change no motion: the certificate from the current state.
         const auto X = [&](int k) {  // on the torus, the images the flip's certificate had
-          polynomial::MovingDisc<Rational> m = certified::exact_moving(motion_[p.d[k]], r_[p.d[k]], now, gx, gy);
+          polynomial::MovingDisc<Rational> m = certified::exact_moving(motion(p.d[k]), radius(p.d[k]), now, gx, gy);
           shift_exact(m, p.q[k]);
           return m;
         };
@@ -470,11 +470,11 @@ polynomial::ExactTime* Engine<T>::event_time_exact() {
                                       : -polynomial::power_polynomial(X(0), X(1), X(2), X(3));
         t = polynomial::exact_failure_after(c, from, p.just_flipped);
       } else if (p.kind == EventKind::disc_disc) {
-        polynomial::MovingDisc<Rational> mj = certified::exact_moving(p.mj, r_[p.j], now, gx, gy);
+        polynomial::MovingDisc<Rational> mj = certified::exact_moving(p.mj, radius(p.j), now, gx, gy);
         shift_exact(mj, p.q[1]);  // the partner's image on the torus
-        t = certified::exact_contact(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), mj, from);
+        t = certified::exact_contact(certified::exact_moving(p.mi, radius(p.i), now, gx, gy), mj, from);
       } else if (amp_[p.data] == 0 || omega_[p.data] == 0) {
-        t = certified::exact_static_wall(certified::exact_moving(p.mi, r_[p.i], now, gx, gy), p.data, config_.width,
+        t = certified::exact_static_wall(certified::exact_moving(p.mi, radius(p.i), now, gx, gy), p.data, config_.width,
                                          config_.height, gx, gy, from);
       } else {
         t = ExactTime::point(Rational(p.time) - now);  // a moving wall's point (not certified)
@@ -719,7 +719,7 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
         if (polynomial::compare(*t, number::Rational(until) - number::Rational(now_)) > 0) return false;
       }
       same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
-      if (same_time_events_ > 1000 + 100 * motion_.size()) {
+      if (same_time_events_ > 1000 + 100 * size()) {
         error_ = "event cycle: more than " + std::to_string(same_time_events_) +
                  " events at the same time t = " + std::to_string(now_) + " (certified mode)";
         return false;
@@ -750,11 +750,11 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
           p.i = triangulated_ ? tds_.origin(chosen) : pairs_[chosen].first;
           p.j = triangulated_ ? tds_.target(chosen) : pairs_[chosen].second;
           p.q[1] = periodic_ ? triangulation::edge_offset(cells_, chosen) : triangulation::Cell{};
-          p.mi = motion_[p.i];
-          p.mj = motion_[p.j];
+          p.mi = motion(p.i);
+          p.mj = motion(p.j);
         } else {
           p.i = chosen - wall_slot0_;
-          p.mi = motion_[p.i];
+          p.mi = motion(p.i);
         }
       }
       const bool applied = apply_event(e, a, b);

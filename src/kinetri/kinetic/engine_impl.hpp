@@ -152,11 +152,12 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     wall_horizon_ = Traits::from_double(f_max > 0 ? 0.25 / f_max : 0.0);
   }
   const std::size_t n = config.discs.size();
-  motion_.reserve(n);
-  for (const DiscInit& d : config.discs) {
-    motion_.push_back({Traits::from_double(d.x), Traits::from_double(d.y), Traits::from_double(d.vx),
-                       Traits::from_double(d.vy), T(0)});
-    r_.push_back(Traits::from_double(d.r));
+  disc_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const DiscInit& d = config.discs[i];
+    disc_[i].motion = {Traits::from_double(d.x), Traits::from_double(d.y), Traits::from_double(d.vx),
+                       Traits::from_double(d.vy), T(0)};
+    disc_[i].at.r = Traits::from_double(d.r);
     m_.push_back(Traits::from_double(d.mass));
     w0_.push_back(Traits::from_double(d.w));
   }
@@ -165,7 +166,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
   if (model_.friction) {
     w_ = w0_;
   } else {
-    for (std::size_t i = 0; i < n; ++i) rot_const_ += m_[i] * r_[i] * r_[i] * w0_[i] * w0_[i] / T(4);
+    for (std::size_t i = 0; i < n; ++i) rot_const_ += m_[i] * radius(i) * radius(i) * w0_[i] * w0_[i] / T(4);
   }
   if (model_.tc > 0) last_impact_.assign(n, -std::numeric_limits<T>::infinity());
   // The initial positions are doubles for every T, so the initial triangulation is the
@@ -195,9 +196,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     edge_slots = pairs_.size();
   }
   wall_slot0_ = static_cast<std::uint32_t>(edge_slots);
-  cache_.resize(n);
-  cache_stamp_.assign(n, 0);
-  stamp_ = 1;
+  stamp_ = 1;  // every disc's cache is stale (its stamp is 0)
   queue_.resize(edge_slots + n);
   if (certified_) {
     upper_.assign(edge_slots + n, std::numeric_limits<double>::infinity());
@@ -217,20 +216,22 @@ template <class T>
   // state (the stamp changes whenever now_ or a disc's motion changes). Inlined: the
   // ~80 calls a collision makes mostly hit the cache, where a call and a returned copy
   // cost more than the lookup.
-  if (cache_stamp_[v] != stamp_) {
-    cache_[v] = {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
-    cache_stamp_[v] = stamp_;
+  const DiscState& d = disc_[v];
+  if (d.stamp != stamp_) {
+    d.at.p = d.motion.position_at(now_, g_);
+    d.at.v = d.motion.velocity_at(now_, g_);
+    d.stamp = stamp_;
   }
-  return cache_[v];
+  return d.at;
 }
 
 template <class T>
 [[gnu::always_inline]] inline void Engine<T>::prefetch_disc(VertexId v) const {
   if (v == kInfinite) return;
-  __builtin_prefetch(&cache_stamp_[v]);
-  __builtin_prefetch(&cache_[v]);
-  __builtin_prefetch(&motion_[v]);
-  __builtin_prefetch(&r_[v]);
+  // The disc's two lines: stamp and cached state, then the motion (read at the first
+  // lookup of each state, i.e. at every event).
+  __builtin_prefetch(&disc_[v]);
+  __builtin_prefetch(&disc_[v].motion);
 }
 
 template <class T>
@@ -240,7 +241,7 @@ void Engine<T>::build_schedule() {
   } else {
     for (std::uint32_t s = 0; s < pairs_.size(); ++s) schedule_pair(s, pairs_[s].first, pairs_[s].second);
   }
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) schedule_wall(i);
+  for (std::uint32_t i = 0; i < disc_.size(); ++i) schedule_wall(i);
 }
 
 template <class T>
@@ -259,11 +260,13 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
   // nor a plain lambda here, and a call plus a returned copy per disc cost more than the
   // lookup (about 30 lookups an event, most of them hits).
   const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving& {
-    if (cache_stamp_[v] != stamp_) {
-      cache_[v] = {motion_[v].position_at(now_, g_), motion_[v].velocity_at(now_, g_), r_[v]};
-      cache_stamp_[v] = stamp_;
+    const DiscState& d = disc_[v];
+    if (d.stamp != stamp_) {
+      d.at.p = d.motion.position_at(now_, g_);
+      d.at.v = d.motion.velocity_at(now_, g_);
+      d.stamp = stamp_;
     }
-    return cache_[v];
+    return d.at;
   };
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
@@ -541,20 +544,20 @@ typename Engine<T>::LawT Engine<T>::law(std::uint32_t i, std::uint32_t j, bool w
 
 template <class T>
 void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
-  motion_[i].advance_to(now_, g_);
-  motion_[j].advance_to(now_, g_);
-  Motion<T>& a = motion_[i];
-  Motion<T>& b = motion_[j];
+  disc_[i].motion.advance_to(now_, g_);
+  disc_[j].motion.advance_to(now_, g_);
+  Motion<T>& a = disc_[i].motion;
+  Motion<T>& b = disc_[j].motion;
   const Vec2<T> d = periodic_ ? Vec2<T>{a.x - (b.x + image_.x), a.y - (b.y + image_.y)}
                                : Vec2<T>{a.x - b.x, a.y - b.y};
   {
-    const double d2d = Traits::to_double(d.x * d.x + d.y * d.y), sd = Traits::to_double(r_[i] + r_[j]);
+    const double d2d = Traits::to_double(d.x * d.x + d.y * d.y), sd = Traits::to_double(radius(i) + radius(j));
     max_overlap_ = std::max(max_overlap_, sd - std::sqrt(d2d));
   }
   const LawT l = law(i, j, false);
   const T zero(0);
-  const physics::Body<T> b1{{a.vx, a.vy}, model_.friction ? w_[i] : zero, m_[i], r_[i]};
-  const physics::Body<T> b2{{b.vx, b.vy}, model_.friction ? w_[j] : zero, m_[j], r_[j]};
+  const physics::Body<T> b1{{a.vx, a.vy}, model_.friction ? w_[i] : zero, m_[i], radius(i)};
+  const physics::Body<T> b2{{b.vx, b.vy}, model_.friction ? w_[j] : zero, m_[j], radius(j)};
   const physics::Impact<T> out = physics::disc_disc_impact(b1, b2, d, physics::Law<T>{l.e, l.mu, l.beta0});
   if (!out.applied) return;  // receding by round-off: nothing to exchange
   if (impact_observer_)
@@ -575,23 +578,23 @@ void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
 
 template <class T>
 void Engine<T>::apply_wall(std::uint32_t i, std::uint32_t wall) {
-  motion_[i].advance_to(now_, g_);
-  Motion<T>& d = motion_[i];
+  disc_[i].motion.advance_to(now_, g_);
+  Motion<T>& d = disc_[i].motion;
   const T off = wall_offset(wall, now_);
-  const T gap = wall == 0 ? d.x - r_[i] - off : wall == 1 ? width_ + off - r_[i] - d.x
-              : wall == 2 ? d.y - r_[i] - off : height_ + off - r_[i] - d.y;
+  const T gap = wall == 0 ? d.x - radius(i) - off : wall == 1 ? width_ + off - radius(i) - d.x
+              : wall == 2 ? d.y - radius(i) - off : height_ + off - radius(i) - d.y;
   max_overlap_ = std::max(max_overlap_, -Traits::to_double(gap));
   const LawT l = law(i, wall, true);
   const T zero(0), one(1);
   static const int normals[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
   const Vec2<T> n{T(normals[wall][0]), T(normals[wall][1])};
-  const physics::Body<T> b{{d.vx, d.vy}, model_.friction ? w_[i] : zero, m_[i], r_[i]};
+  const physics::Body<T> b{{d.vx, d.vy}, model_.friction ? w_[i] : zero, m_[i], radius(i)};
   const physics::WallImpact<T> out =
       physics::disc_wall_impact(b, n, wall_velocity(wall, now_), physics::Law<T>{l.e, l.mu, l.beta0});
   (void)one;
   if (!out.applied) return;
   if (impact_observer_)
-    impact_observer_({now_, i, wall, true, {r_[i] * n.x, r_[i] * n.y}, {d.x, d.y},
+    impact_observer_({now_, i, wall, true, {radius(i) * n.x, radius(i) * n.y}, {d.x, d.y},
                       {m_[i] * (out.v.x - d.vx), m_[i] * (out.v.y - d.vy)}});
   d.vx = out.v.x;
   d.vy = out.v.y;
@@ -640,7 +643,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
-  if (same_time_events_ > 1000 + 100 * motion_.size()) {
+  if (same_time_events_ > 1000 + 100 * disc_.size()) {
     error_ = "event cycle: more than " + std::to_string(same_time_events_) +
              " events at the same time t = " + std::to_string(Traits::to_double(now_)) +
              " (the arithmetic of " + Traits::name() + " contradicts itself here)";
@@ -713,11 +716,11 @@ StopReason Engine<T>::run(double until, std::uint64_t max_events, const EventObs
 template <class T>
 Ledger<T> Engine<T>::ledger() const {
   Ledger<T> l{T(0), rot_const_, T(0), dissipated_, wall_work_};
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+  for (std::uint32_t i = 0; i < disc_.size(); ++i) {
     const Vec2<T> p = position(i), v = velocity(i);
     l.kinetic += m_[i] * (v.x * v.x + v.y * v.y) / T(2);
     l.potential -= m_[i] * (g_.x * p.x + g_.y * p.y);
-    if (model_.friction) l.rotational += m_[i] * r_[i] * r_[i] * w_[i] * w_[i] / T(4);
+    if (model_.friction) l.rotational += m_[i] * radius(i) * radius(i) * w_[i] * w_[i] / T(4);
   }
   return l;
 }
@@ -730,7 +733,7 @@ T Engine<T>::energy() const {
 template <class T>
 Vec2<T> Engine<T>::momentum() const {
   Vec2<T> sum{T(0), T(0)};
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
+  for (std::uint32_t i = 0; i < disc_.size(); ++i) {
     const Vec2<T> v = velocity(i);
     sum.x += m_[i] * v.x;
     sum.y += m_[i] * v.y;
@@ -752,11 +755,11 @@ T Engine<T>::check_time() const {
 
 template <class T>
 std::vector<geometry::Disc<double>> Engine<T>::discs_as_double(const std::optional<T>& t) const {
-  std::vector<geometry::Disc<double>> out(motion_.size());
+  std::vector<geometry::Disc<double>> out(disc_.size());
   const T& at = t ? *t : now_;
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
-    const Vec2<T> p = motion_[i].position_at(at, g_);
-    out[i] = {Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(r_[i])};
+  for (std::uint32_t i = 0; i < disc_.size(); ++i) {
+    const Vec2<T> p = disc_[i].motion.position_at(at, g_);
+    out[i] = {Traits::to_double(p.x), Traits::to_double(p.y), Traits::to_double(radius(i))};
   }
   return out;
 }
@@ -769,14 +772,14 @@ std::vector<geometry::Disc<number::Rational>> Engine<T>::discs_exact(const std::
   using R = number::Rational;
   const R at = Traits::to_rational(t ? *t : now_);
   const R gx = Traits::to_rational(g_.x), gy = Traits::to_rational(g_.y);
-  std::vector<geometry::Disc<R>> out(motion_.size());
-  for (std::uint32_t i = 0; i < motion_.size(); ++i) {
-    const Motion<T>& m = motion_[i];
+  std::vector<geometry::Disc<R>> out(disc_.size());
+  for (std::uint32_t i = 0; i < disc_.size(); ++i) {
+    const Motion<T>& m = disc_[i].motion;
     const R dt = at - Traits::to_rational(m.t_ref);
     const R half_dt2 = dt * dt / R(2);
     out[i] = {Traits::to_rational(m.x) + Traits::to_rational(m.vx) * dt + gx * half_dt2,
               Traits::to_rational(m.y) + Traits::to_rational(m.vy) * dt + gy * half_dt2,
-              Traits::to_rational(r_[i])};
+              Traits::to_rational(radius(i))};
   }
   return out;
 }

@@ -20,8 +20,20 @@ struct EngineInspector {
 
   // --- the state certificates are built from ---
   static const EventQueue<T>& queue(const E& e) { return e.queue_; }
-  static const std::vector<Motion<T>>& motions(const E& e) { return e.motion_; }
-  static const std::vector<T>& radii(const E& e) { return e.r_; }
+  /// Every disc's motion and radius, indexed by disc (views of the engine's per-disc
+  /// records: motions(e)[i], radii(e)[i], size()).
+  struct Motions {
+    const E* e;
+    std::size_t size() const { return e->size(); }
+    const Motion<T>& operator[](std::size_t i) const { return e->motion(static_cast<std::uint32_t>(i)); }
+  };
+  struct Radii {
+    const E* e;
+    std::size_t size() const { return e->size(); }
+    const T& operator[](std::size_t i) const { return e->radius(static_cast<std::uint32_t>(i)); }
+  };
+  static Motions motions(const E& e) { return {&e}; }
+  static Radii radii(const E& e) { return {&e}; }
   static const std::vector<T>& masses(const E& e) { return e.m_; }
   static const Vec2<T>& gravity(const E& e) { return e.g_; }
   static const T& width(const E& e) { return e.width_; }

@@ -66,7 +66,7 @@ void Engine<T>::check_periodic_config() {
 
 template <class T>
 void Engine<T>::build_periodic_triangulation() {
-  const std::size_t n = motion_.size();
+  const std::size_t n = size();
   std::vector<geometry::Disc<double>> discs(n);
   for (std::size_t i = 0; i < n; ++i) discs[i] = {config_.discs[i].x, config_.discs[i].y, config_.discs[i].r};
   for (std::size_t i = 0; i < n; ++i)
