@@ -154,7 +154,8 @@ bool Engine<T>::degenerate_event_time(HalfEdge h, const std::vector<degenerate::
 }
 
 template <class T>
-[[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(VertexId v) const {
+[[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(
+    VertexId v) const {
   const Moving s = moving(v);
   const Motion<T>& mo = disc_[v].motion;
   const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
@@ -165,7 +166,8 @@ template <class T>
 }
 
 template <class T>
-[[gnu::always_inline]] inline bool Engine<T>::face_filter_ccw(const FaceFilterDisc& p, const FaceFilterDisc& q,
+[[gnu::always_inline]] inline bool Engine<T>::face_filter_ccw(const FaceFilterDisc& p,
+                                                              const FaceFilterDisc& q,
                                                               const FaceFilterDisc& r) {
   // Face (p, q, r) in double from the engine's positions at now_. Each coordinate is within
   // eps of the exact trajectory's (eps covers the few roundings of position_at in T and the

@@ -551,7 +551,8 @@ void Engine<T>::apply_collision(std::uint32_t i, std::uint32_t j) {
   const Vec2<T> d = periodic_ ? Vec2<T>{a.x - (b.x + image_.x), a.y - (b.y + image_.y)}
                                : Vec2<T>{a.x - b.x, a.y - b.y};
   {
-    const double d2d = Traits::to_double(d.x * d.x + d.y * d.y), sd = Traits::to_double(radius(i) + radius(j));
+    const double d2d = Traits::to_double(d.x * d.x + d.y * d.y);
+    const double sd = Traits::to_double(radius(i) + radius(j));
     max_overlap_ = std::max(max_overlap_, sd - std::sqrt(d2d));
   }
   const LawT l = law(i, j, false);
