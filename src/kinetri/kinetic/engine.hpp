@@ -113,7 +113,7 @@ class Engine {
   void set_impact_observer(ImpactObserver<T> observer) { impact_observer_ = std::move(observer); }
 
   const T& now() const { return now_; }
-  std::size_t size() const { return motion_.size(); }
+  std::size_t size() const { return disc_.size(); }
   const EventCounts& counts() const { return counts_; }
   /// Flip certificates revisited because their no-root bound ran out (not events; the
   /// last of kRechecks revisits solves the certificate exactly).
@@ -144,7 +144,7 @@ class Engine {
   /// scheduled certificate exactly.
   const EventQueue<T>& queue() const { return queue_; }
   std::uint32_t wall_slot_base() const { return wall_slot0_; }
-  const Motion<T>& motion(std::uint32_t i) const { return motion_[i]; }
+  const Motion<T>& motion(std::uint32_t i) const { return disc_[i].motion; }
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
   const Vec2<T>& gravity() const { return g_; }
   const EngineConfig& config() const { return config_; }
@@ -170,9 +170,9 @@ class Engine {
   Vec2<T> wall_velocity(std::uint32_t k, const T& t) const;
   /// Total momentum at now.
   Vec2<T> momentum() const;
-  Vec2<T> position(std::uint32_t i) const { return motion_[i].position_at(now_, g_); }
-  Vec2<T> velocity(std::uint32_t i) const { return motion_[i].velocity_at(now_, g_); }
-  const T& radius(std::uint32_t i) const { return r_[i]; }
+  Vec2<T> position(std::uint32_t i) const { return disc_[i].motion.position_at(now_, g_); }
+  Vec2<T> velocity(std::uint32_t i) const { return disc_[i].motion.velocity_at(now_, g_); }
+  const T& radius(std::uint32_t i) const { return disc_[i].at.r; }
   const T& mass(std::uint32_t i) const { return m_[i]; }
   /// Time of the next scheduled event, if any.
   std::optional<T> next_event_time() const;
@@ -278,6 +278,14 @@ class Engine {
   bool flip_leaves_flat_face(triangulation::HalfEdge h);
   /// The double filter: face (p, q, r) is certainly counterclockwise at now_.
   bool face_proven_ccw(triangulation::VertexId p, triangulation::VertexId q, triangulation::VertexId r) const;
+  /// What the filter reads of one disc at now_: its position in double and the magnitude its
+  /// rounding scales with (|x| + |y| + (|vx| + |vy|) dt + (|gx| + |gy|) dt^2 of its motion).
+  struct FaceFilterDisc {
+    double x, y, m;
+  };
+  FaceFilterDisc face_filter_disc(triangulation::VertexId v) const;
+  /// face_proven_ccw from the three discs' filter values (the same operations, in the same order).
+  static bool face_filter_ccw(const FaceFilterDisc& p, const FaceFilterDisc& q, const FaceFilterDisc& r);
   /// After an impact of i and j: rebuilds if a face at them is flat or clockwise just after
   /// now_ (false with error_ if that fails).
   bool repair_faces_after_impact(std::uint32_t i, std::uint32_t j);
@@ -344,8 +352,17 @@ class Engine {
   Model model_;
   Vec2<T> g_;
   T width_, height_, e_;
-  std::vector<Motion<T>> motion_;
-  std::vector<T> r_, m_;
+  /// Per disc, what the hot path reads together: the cache of moving() with its stamp,
+  /// then the motion (and the radius, in the cache's r, always valid). At N = 1e5 these
+  /// were four arrays, four cache lines a disc; aligned, a disc of doubles is exactly two
+  /// (88 bytes in 128), and a cache hit reads only the first.
+  struct alignas(64) DiscState {
+    mutable std::uint64_t stamp = 0;  // `at` holds the state at stamp_ when equal (0: never)
+    mutable Moving at{};              // position and velocity at that stamp; r the radius
+    Motion<T> motion{};
+  };
+  std::vector<DiscState> disc_;
+  std::vector<T> m_;
   std::vector<T> w_;                   // angular velocities (friction only)
   std::vector<T> w0_;                  // the scene's angular velocities (constant without friction)
   T rot_const_;                        // rotational energy when it is constant (no friction)
@@ -370,8 +387,6 @@ class Engine {
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
-  mutable std::vector<Moving> cache_;               // moving(v) at the current stamp
-  mutable std::vector<std::uint64_t> cache_stamp_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
   ImpactObserver<T> impact_observer_;
