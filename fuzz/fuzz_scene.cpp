@@ -13,9 +13,15 @@
 
 namespace kinetri::fuzz {
 
+// The reader's disc limit for this target (scene::parse_scene's max_discs): with the
+// reader's own 10 million, one generator line ("count": 10000000) costs minutes and 3 GB
+// under ASan, an out-of-memory or timeout report for a scene the reader rightly accepts.
+// The code paths are the same below the limit; the limit's own check is exercised here.
+inline constexpr std::uint64_t kFuzzMaxDiscs = 20'000;
+
 int kinetri_fuzz_scene(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const scene::Result<scene::Scene> result = scene::parse_scene(text, "fuzz");
+  const scene::Result<scene::Scene> result = scene::parse_scene(text, "fuzz", std::nullopt, kFuzzMaxDiscs);
   if (!result) {
     const scene::SceneError& e = result.error();
     KINETRI_FUZZ_CHECK(e.file == "fuzz", "error names file '" << e.file << "'");
@@ -30,7 +36,7 @@ int kinetri_fuzz_scene(const std::uint8_t* data, std::size_t size) {
   KINETRI_FUZZ_CHECK(std::isfinite(s.gravity_x) && std::isfinite(s.gravity_y), "gravity not finite");
   KINETRI_FUZZ_CHECK(s.restitution >= 0 && s.restitution <= 1, "restitution " << hex(s.restitution));
   KINETRI_FUZZ_CHECK(s.origins.size() == s.discs.size(), "origins " << s.origins.size() << " discs " << s.discs.size());
-  KINETRI_FUZZ_CHECK(s.discs.size() <= scene::kMaxDiscs, "too many discs");
+  KINETRI_FUZZ_CHECK(s.discs.size() <= kFuzzMaxDiscs, "too many discs");
   KINETRI_FUZZ_CHECK(std::isfinite(s.tc) && s.tc >= 0, "tc " << hex(s.tc));
   const std::size_t materials = std::max<std::size_t>(1, s.materials.size());
   KINETRI_FUZZ_CHECK(s.laws.empty() || s.laws.size() == materials * materials, "laws " << s.laws.size());

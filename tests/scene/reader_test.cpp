@@ -109,6 +109,33 @@ TEST(SceneReader, TypesAndRanges) {
             "generators[0].radius");
 }
 
+// parse_scene's max_discs (the fuzz target's limit) applies to listed discs, to a
+// generator's count and to the scene's total, with the usual file, path and message; the
+// reader's own limit is 10 million and cannot be raised.
+TEST(SceneReader, LowerDiscLimitNamesTheField) {
+  const std::string listed = box_with(R"(, "discs": [{"x": 0.2, "y": 0.5, "r": 0.1}, {"x": 0.7, "y": 0.5, "r": 0.1}])");
+  EXPECT_TRUE(parse_scene(listed, "t", std::nullopt, 2).ok());
+  auto r = parse_scene(listed, "t", std::nullopt, 1);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().path, "discs");
+  EXPECT_EQ(r.error().format(), "t: discs: too many discs (2 > 1)");
+  const std::string gen = box_with(R"(, "generators": [{"type": "random", "count": 5, "radius": 0.01}])");
+  EXPECT_TRUE(parse_scene(gen, "t", std::nullopt, 5).ok());
+  r = parse_scene(gen, "t", std::nullopt, 4);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().path, "generators[0].count");
+  const std::string both = box_with(R"(, "discs": [{"x": 0.5, "y": 0.5, "r": 0.1}],
+      "generators": [{"type": "random", "count": 3, "radius": 0.01}])");
+  r = parse_scene(both, "t", std::nullopt, 3);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().path, "generators[0]");
+  EXPECT_NE(r.error().message.find("(4 > 3)"), std::string::npos) << r.error().message;
+  r = parse_scene(box_with(R"(, "generators": [{"type": "random", "count": 10000001, "radius": 1e-6}])"), "t",
+                  std::nullopt, std::uint64_t{1} << 40);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().path, "generators[0].count");
+}
+
 TEST(SceneReader, DuplicateKeysAreErrors) {
   EXPECT_EQ(expect_error(box_with(R"(, "discs": [{"x": 0.5, "y": 0.5, "r": 0.1, "r": 0.2}])")).message,
             "duplicate key 'r' in an object (JSON keeps only one)");

@@ -64,10 +64,11 @@ constexpr Named kColours[] = {
 // parsing code reads straight through without nested error plumbing.
 class Reader {
  public:
-  Reader(std::string file, std::optional<std::uint64_t> seed_override)
-      : file_(std::move(file)), seed_override_(seed_override) {}
+  Reader(std::string file, std::optional<std::uint64_t> seed_override, std::uint64_t max_discs)
+      : file_(std::move(file)), seed_override_(seed_override), max_discs_(max_discs) {}
 
   bool failed() const { return err_.has_value(); }
+  std::string disc_limit() const { return max_discs_ == kMaxDiscs ? "10 million" : std::to_string(max_discs_); }
   SceneError error() const { return *err_; }
 
   bool fail(const std::string& path, const std::string& msg) {
@@ -408,7 +409,7 @@ class Reader {
           !need("count") || !need("radius"))
         return std::nullopt;
       RandomGen r;
-      auto c = uint(g["count"], join(path, "count"), 0, kMaxDiscs);
+      auto c = uint(g["count"], join(path, "count"), 0, max_discs_);
       if (!c) return std::nullopt;
       r.count = *c;
       if (!radius_range(g["radius"], join(path, "radius"), r.rmin, r.rmax)) return std::nullopt;
@@ -439,8 +440,8 @@ class Reader {
           !need("rows") || !need("cols") || !need("origin") || !need("spacing") || !need("radius"))
         return std::nullopt;
       GridGen r;
-      auto rows = uint(g["rows"], join(path, "rows"), 1, kMaxDiscs);
-      auto cols = uint(g["cols"], join(path, "cols"), 1, kMaxDiscs);
+      auto rows = uint(g["rows"], join(path, "rows"), 1, max_discs_);
+      auto cols = uint(g["cols"], join(path, "cols"), 1, max_discs_);
       auto o = reals(g["origin"], join(path, "origin"), 2);
       if (!rows || !cols || !o) return std::nullopt;
       r.rows = *rows, r.cols = *cols, r.ox = (*o)[0], r.oy = (*o)[1];
@@ -468,7 +469,7 @@ class Reader {
           !need("count") || !need("centre") || !need("ring_radius") || !need("radius"))
         return std::nullopt;
       RingGen r;
-      auto c = uint(g["count"], join(path, "count"), 1, kMaxDiscs);
+      auto c = uint(g["count"], join(path, "count"), 1, max_discs_);
       auto ce = reals(g["centre"], join(path, "centre"), 2);
       auto R = positive(g["ring_radius"], join(path, "ring_radius"), "ring_radius");
       auto rad = positive(g["radius"], join(path, "radius"), "radius");
@@ -493,7 +494,7 @@ class Reader {
           !need("count"))
         return std::nullopt;
       GasGen r;
-      auto c = uint(g["count"], join(path, "count"), 1, kMaxDiscs);
+      auto c = uint(g["count"], join(path, "count"), 1, max_discs_);
       if (!c) return std::nullopt;
       r.count = *c;
       const bool has_phi = g.contains("packing_fraction"), has_r = g.contains("radius");
@@ -823,8 +824,8 @@ class Reader {
         fail("discs", std::string("must be an array (got ") + type_name(ds) + ")");
         return done();
       }
-      if (ds.size() > kMaxDiscs) {
-        fail("discs", "too many discs (" + std::to_string(ds.size()) + " > 10 million)");
+      if (ds.size() > max_discs_) {
+        fail("discs", "too many discs (" + std::to_string(ds.size()) + " > " + disc_limit() + ")");
         return done();
       }
       sc.discs.resize(ds.size());
@@ -847,8 +848,8 @@ class Reader {
         auto g = generator(gs[i], path, sc, i);
         if (!g || failed()) return done();
         total += generator_count(*g);
-        if (total > kMaxDiscs) {
-          fail(path, "too many discs in the scene (" + std::to_string(total) + " > 10 million)");
+        if (total > max_discs_) {
+          fail(path, "too many discs in the scene (" + std::to_string(total) + " > " + disc_limit() + ")");
           return done();
         }
         gens.push_back(*g);
@@ -882,6 +883,7 @@ class Reader {
  private:
   std::string file_;
   std::optional<std::uint64_t> seed_override_;
+  std::uint64_t max_discs_;  // kMaxDiscs, or less (parse_scene's max_discs)
   std::optional<SceneError> err_;
   const Scene* scene_ = nullptr;  // the scene being read (materials for references)
 };
@@ -1037,7 +1039,7 @@ Result<bool> validate_discs(const Scene& sc, const std::string& file) {
 }
 
 Result<Scene> parse_scene(std::string_view text, const std::string& file,
-                          std::optional<std::uint64_t> seed_override) {
+                          std::optional<std::uint64_t> seed_override, std::uint64_t max_discs) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     return SceneError{file, "", "empty file (expected a JSON object with \"kinetri_scene\": 1)"};
   // UTF-16 and UTF-32 (with a byte order mark, or ASCII text with NUL bytes between its
@@ -1081,7 +1083,7 @@ Result<Scene> parse_scene(std::string_view text, const std::string& file,
   } catch (const json::exception& e) {
     return SceneError{file, "", std::string("invalid JSON: ") + e.what()};
   }
-  Reader r(file, seed_override);
+  Reader r(file, seed_override, std::min(max_discs, kMaxDiscs));
   return r.scene(root);
 }
 

@@ -27,9 +27,12 @@ inline constexpr std::size_t kMaxMaterials = 256;  // laws are a materials^2 tab
 Result<Scene> read_scene(const std::filesystem::path& file,
                          std::optional<std::uint64_t> seed_override = std::nullopt);
 
-/// The same from text already in memory; `file` is only used in messages.
+/// The same from text already in memory; `file` is only used in messages. `max_discs`
+/// (at most kMaxDiscs) lowers the disc limit: the fuzz target's, so that one input cannot
+/// ask for minutes and gigabytes of generated discs (docs/fuzzing.md, fuzz_scene).
 Result<Scene> parse_scene(std::string_view text, const std::string& file,
-                          std::optional<std::uint64_t> seed_override = std::nullopt);
+                          std::optional<std::uint64_t> seed_override = std::nullopt,
+                          std::uint64_t max_discs = kMaxDiscs);
 
 /// Checks containment of scene.discs in the box at t = 0, that the largest disc fits
 /// between oscillating opposite walls at their closest, and pairwise overlap, all exactly
