@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -40,6 +41,14 @@ inline CommandResult run_kinetri(const std::string& args) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// The integer after `name` at the start of a line of a command's terminal summary
+/// ("edges   3072"), or -1 when no line starts with it.
+inline long summary_field(const std::string& out, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex("(^|\\n)" + name + " +([0-9]+)"))) return -1;
+  return std::stol(m[2]);
 }
 
 }  // namespace kinetri::testing

@@ -20,13 +20,8 @@ namespace kinetri {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::summary_field;
 const fs::path kScenes = fs::path(KINETRI_SOURCE_DIR) / "data" / "scenes";
-
-long field(const std::string& out, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex("(^|\\n)" + name + " +([0-9]+)"))) return -1;
-  return std::stol(m[2]);
-}
 
 /// Lines of the SVG group with this id (-1 if there is no such group).
 long lines_in_group(const std::string& svg, const std::string& id) {
@@ -56,12 +51,13 @@ Summary expect_valid_torus(const fs::path& file, long n, bool cylinder) {
   EXPECT_NE(r.out.find("valid     yes"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cgal      agrees"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(cylinder ? "padded to" : "torus"), std::string::npos) << r.out;
-  Summary s{field(r.out, "discs"), field(r.out, "edges"), field(r.out, "faces"), field(r.out, "seam"), 0};
+  Summary s{summary_field(r.out, "discs"), summary_field(r.out, "edges"), summary_field(r.out, "faces"),
+            summary_field(r.out, "seam"), 0};
   std::smatch m;
   if (std::regex_search(r.out, m, std::regex("\\(([0-9]+) across the padded seam\\)"))) s.padded = std::stol(m[1]);
   EXPECT_EQ(s.discs, n);
-  EXPECT_EQ(field(r.out, "vertices"), n);
-  EXPECT_EQ(field(r.out, "hidden"), 0);
+  EXPECT_EQ(summary_field(r.out, "vertices"), n);
+  EXPECT_EQ(summary_field(r.out, "hidden"), 0);
   // Euler on the torus: V - E + F = 0 with 3F = 2E.
   EXPECT_EQ(s.edges, 3 * n) << r.out;
   EXPECT_EQ(s.faces, 2 * n) << r.out;

@@ -13,13 +13,8 @@ namespace kinetri {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::summary_field;
 const fs::path kScenes = fs::path(KINETRI_SOURCE_DIR) / "data" / "scenes";
-
-long field(const std::string& out, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex("(^|\\n)" + name + " +([0-9]+)"))) return -1;
-  return std::stol(m[2]);
-}
 
 struct Case {
   std::string scene, method;
@@ -40,12 +35,12 @@ TEST_P(Triangulate, ValidAgreesWithCgalAndDraws) {
   auto sc = scene::read_scene(file);
   ASSERT_TRUE(sc.ok());
   const long n = static_cast<long>(sc.value().discs.size());
-  EXPECT_EQ(field(r.out, "discs"), n);
-  EXPECT_EQ(field(r.out, "vertices"), n);  // non-overlapping discs: none is hidden
-  EXPECT_EQ(field(r.out, "hidden"), 0);
+  EXPECT_EQ(summary_field(r.out, "discs"), n);
+  EXPECT_EQ(summary_field(r.out, "vertices"), n);  // non-overlapping discs: none is hidden
+  EXPECT_EQ(summary_field(r.out, "hidden"), 0);
   // Euler for a triangulation of n points with h on the hull (no hidden point):
   // edges = 3n - 3 - h, when the hull counts every collinear boundary point.
-  EXPECT_EQ(field(r.out, "edges"), 3 * n - 3 - field(r.out, "hull")) << r.out;
+  EXPECT_EQ(summary_field(r.out, "edges"), 3 * n - 3 - summary_field(r.out, "hull")) << r.out;
   const std::string pic = testing::read_all(svg);
   std::size_t circles = 0;
   for (auto p = pic.find("<circle "); p != std::string::npos; p = pic.find("<circle ", p + 1)) ++circles;
@@ -86,8 +81,8 @@ TEST(TriangulateCli, CollinearAndTinyScenesAgreeWithCgal) {
     { std::ofstream(f) << text; }
     const auto r = testing::run_kinetri("triangulate '" + f.string() + "' --check --svg ''");
     EXPECT_EQ(r.exit_code, 0) << n << "\n" << r.out << r.err;
-    EXPECT_EQ(field(r.out, "edges"), std::max(0, n - 1)) << r.out;
-    EXPECT_EQ(field(r.out, "vertices"), n) << r.out;
+    EXPECT_EQ(summary_field(r.out, "edges"), std::max(0, n - 1)) << r.out;
+    EXPECT_EQ(summary_field(r.out, "vertices"), n) << r.out;
     EXPECT_NE(r.out.find("cgal      agrees"), std::string::npos) << r.out;
     fs::remove(f);
   }
