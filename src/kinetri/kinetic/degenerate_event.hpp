@@ -235,6 +235,17 @@ bool Engine<T>::defer_past_impact(const Event<T>& top) {
   const Event<T> e = top;
   const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(e.time)));
   const T horizon = e.time + Traits::from_double(window);
+  {
+    // Every queued event but the top is at or after the earliest of the root's children
+    // (the heap's order): when that lies beyond the window no impact can be near, and the
+    // walk over the discs' edges below would find none (the common case, at a few
+    // instructions instead of hundreds).
+    const std::vector<Event<T>>& heap = queue_.heap();
+    const std::size_t end = std::min<std::size_t>(heap.size(), 1 + EventQueue<T>::kArity);
+    bool near_any = false;
+    for (std::size_t c = 1; c < end && !near_any; ++c) near_any = !(horizon < heap[c].time);
+    if (!near_any) return false;
+  }
   VertexId v[4];
   const EventKind kind = edge_certificate(e.slot, v);
   const int size = kind == EventKind::flip ? 4 : 3;
