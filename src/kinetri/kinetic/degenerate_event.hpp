@@ -233,7 +233,12 @@ bool Engine<T>::defer_past_impact(const Event<T>& top) {
   // certificate's discs queued within the degenerate window of the event is tested exactly.
   if (top.kind != EventKind::flip && top.kind != EventKind::hull) return false;
   const Event<T> e = top;
-  const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(e.time)));
+  // The tie's two times differ only by T's errors: the impact's (a quadratic's root, a few
+  // ulps) and the certificate's (a quartic's, up to ~1e5 ulps near a root, docs/verifier.md),
+  // far inside 2^-30 relative (~8e6 ulps). The degenerate window 2^-20 would be a thousand
+  // times wider: in a gas at t ~ 10 s it holds the next impact of a neighbour at one flip in
+  // two, and the exact test below then ran for nothing (13% of gas-1024's time).
+  const double window = 0x1p-30 * std::max(1.0, std::fabs(Traits::to_double(e.time)));
   const T horizon = e.time + Traits::from_double(window);
   {
     // Every queued event but the top is at or after the earliest of the root's children
