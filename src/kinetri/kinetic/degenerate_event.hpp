@@ -230,7 +230,7 @@ bool Engine<T>::defer_past_impact(const Event<T>& top) {
   // certificate event past the impact when the impact is due exactly at or before the
   // certificate's exact failure. The impact reschedules every certificate that reads its
   // discs, this one included. Off the common path: only an impact of one of the
-  // certificate's discs queued within the degenerate window of the event is tested exactly.
+  // certificate's discs queued within 2^-30 (relative) of the event is tested exactly.
   if (top.kind != EventKind::flip && top.kind != EventKind::hull) return false;
   const Event<T> e = top;
   // The tie's two times differ only by T's errors: the impact's (a quadratic's root, a few
