@@ -30,6 +30,7 @@
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
 #include "support/periodic_scenes.hpp"
+#include "support/verify_support.hpp"
 #include "verify/shadow_verifier.hpp"
 
 namespace kinetri {
@@ -106,16 +107,8 @@ verify::VerifyReport expect_clean(const std::string& name, const EngineConfig& b
             << (broken.empty() ? "" : ", broken:" + broken) << "\n";
   for (const verify::Finding& f : r.worst)
     if (f.violation) std::cout << "  event " << f.event << " " << f.kind << ": " << f.what << " (" << f.value << ")\n";
-  EXPECT_EQ(r.number, "certified") << name;
-  EXPECT_TRUE(r.engine_error.empty()) << name << ": " << r.engine_error;
+  verify::testing::expect_certified_clean(r, name);
   EXPECT_EQ(r.events_checked, events) << name;
-  EXPECT_EQ(r.predicates.wrong_sign, 0u) << name;
-  EXPECT_EQ(r.order_inversions, 0u) << name;
-  EXPECT_EQ(r.oracle_mismatches, 0u) << name;
-  EXPECT_EQ(r.contact_edge_violations, 0u) << name;
-  EXPECT_EQ(r.overlaps, 0u) << name;
-  EXPECT_EQ(r.pop_mismatches, 0u) << name;
-  EXPECT_EQ(r.oracle_unplaced, 0u) << name;
   EXPECT_EQ(r.padded_seam_contacts, 0u) << name;
   EXPECT_TRUE(broken.empty()) << name << ":" << broken;
   EXPECT_GE(r.oracle_checks, events / oracle_every) << name;

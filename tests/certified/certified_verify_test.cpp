@@ -25,6 +25,7 @@
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/verify_support.hpp"
 #include "verify/shadow_verifier.hpp"
 
 namespace kinetri {
@@ -73,15 +74,7 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
               << r.kernel_solves << " kernel solves, flip error " << r.flip_roots.max_rel_error
               << ", contact error " << r.collision_times.max_rel_error << ", moving walls unchecked "
               << r.wall_moving_unchecked << ", state checks deferred " << r.oracle_deferred << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
-    EXPECT_EQ(r.number, "certified") << name;
-    EXPECT_TRUE(r.engine_error.empty()) << name << ": " << r.engine_error;
-    EXPECT_EQ(r.predicates.wrong_sign, 0u) << name;
-    EXPECT_EQ(r.order_inversions, 0u) << name;
-    EXPECT_EQ(r.oracle_mismatches, 0u) << name;
-    EXPECT_EQ(r.contact_edge_violations, 0u) << name;
-    EXPECT_EQ(r.overlaps, 0u) << name;
-    EXPECT_EQ(r.pop_mismatches, 0u) << name;
-    EXPECT_EQ(r.oracle_unplaced, 0u) << name;
+    verify::testing::expect_certified_clean(r, name);
     EXPECT_GE(r.oracle_checks, 1u) << name;
     int shown = 0;
     for (const verify::Finding& f : r.worst)

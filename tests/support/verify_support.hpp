@@ -37,6 +37,21 @@ VerifyReport verify(const kinetic::EngineConfig& c, std::uint64_t events, std::u
   return v.report();
 }
 
+/// What certified mode promises of every verified run (docs/certified.md): the report is
+/// certified mode's, the engine stopped on no error, and no wrong sign, order inversion,
+/// oracle mismatch, contact-edge violation, overlap, pop mismatch or unplaced state check.
+inline void expect_certified_clean(const VerifyReport& r, const std::string& name) {
+  EXPECT_EQ(r.number, "certified") << name;
+  EXPECT_TRUE(r.engine_error.empty()) << name << ": " << r.engine_error;
+  EXPECT_EQ(r.predicates.wrong_sign, 0u) << name;
+  EXPECT_EQ(r.order_inversions, 0u) << name;
+  EXPECT_EQ(r.oracle_mismatches, 0u) << name;
+  EXPECT_EQ(r.contact_edge_violations, 0u) << name;
+  EXPECT_EQ(r.overlaps, 0u) << name;
+  EXPECT_EQ(r.pop_mismatches, 0u) << name;
+  EXPECT_EQ(r.oracle_unplaced, 0u) << name;
+}
+
 /// The invariants that broke and every violation in `worst`, for a failure message.
 inline std::string broken_list(const VerifyReport& r) {
   std::string s;
