@@ -145,30 +145,13 @@ inline Lanes2 max2(Lanes2 a, Lanes2 b) { return a < b ? b : a; }
 
 }  // namespace
 
-Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, const CertDisc& cs) {
-  const MovingDisc<double>& s = cs.m;
-  // The operations of polynomial::power_coefficients in the same order (flip_coefficients;
-  // the rounding analysis is that of its longest path: 11 roundings), negated below. The
-  // AVX2 kernel is called directly: flip_coefficients' own dispatch cost a third as much
-  // again.
-  double d[5];
-#ifdef KINETRI_POWER_AVX2
-  if (detail::have_avx2()) detail::power_coefficients_avx2(cp.m, cq.m, cr.m, cs.m, d);
-  else flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
-#else
-  flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
-#endif
-  // Semi-static majorants over the three rows relative to s: |X|, |Y| <= P, |U|, |V| <= V,
-  // |W| <= W (each the largest of its magnitudes; a maximum of finite doubles is the same
-  // whatever the order, so lanes (x, y) are reduced first).
-  const Lanes2 sp = load2(&s.p.x), sv = load2(&s.v.x);
-  Lanes2 mp = abs2(load2(&cp.m.p.x) - sp), mv = abs2(load2(&cp.m.v.x) - sv);
-  mp = max2(max2(mp, abs2(load2(&cq.m.p.x) - sp)), abs2(load2(&cr.m.p.x) - sp));
-  mv = max2(max2(mv, abs2(load2(&cq.m.v.x) - sv)), abs2(load2(&cr.m.v.x) - sv));
-  const Lanes2 rr = {cp.m.r, cq.m.r};
-  const Lanes2 wpq = abs2((rr - s.r) * (rr + s.r));
-  const double P = std::max(mp[0], mp[1]), V = std::max(mv[0], mv[1]);
-  const double W = std::max(std::max(wpq[0], wpq[1]), std::fabs((cr.m.r - s.r) * (cr.m.r + s.r)));
+namespace {
+
+/// The bound's second half, shared by both paths: from the majorants' inputs P, V, W (the
+/// largest |X|, |Y|; |U|, |V|; |W| over the three rows relative to s) and the discs'
+/// error bounds to the five e_k, stored into out.e (docs/certified.md, section 3).
+[[gnu::always_inline]] inline void power_bounds(double P, double V, double W, const CertDisc& cp, const CertDisc& cq,
+                                                const CertDisc& cr, const CertDisc& cs, Ball& out) {
   // dp = max dp + dp_s, dv = max (dvx, dvy) + dv_s: lanes (dp, dvx) and (dvx, dvy).
   const Lanes2 e0 = max2(max2(load2(&cp.e.dp), load2(&cq.e.dp)), load2(&cr.e.dp));
   const Lanes2 e1 = max2(max2(load2(&cp.e.dvx), load2(&cq.e.dvx)), load2(&cr.e.dvx));
@@ -191,23 +174,113 @@ Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, cons
   // each and the difference rounds: 6 kUp (m1 (1 + 64u) - m0) covers all of it.
   constexpr double k1 = 6 * kUp * (1 + 64 * u), k0 = 6 * kUp;
   const Lanes2 k = {k0, k1};
-  // The ball is filled only now, every field at once: declared before the kernel's call,
-  // its zero initialization was stored and then overwritten (a dozen stores a call).
-  // Two coefficients a step: c = -d (exact) and e_j = q_j[1] - q_j[0] with the lanes
-  // regrouped by coefficient (the same products and differences; the scalar loop spent
-  // about 40 instructions a ball moving single lanes).
-  Ball out;
-  out.n = 4;
+  // Two coefficients a step: e_j = q_j[1] - q_j[0] with the lanes regrouped by coefficient
+  // (the same products and differences; the scalar loop spent about 40 instructions a
+  // ball moving single lanes).
   const Lanes2 q[5] = {k * m[0], k * m[1], k * m[2], k * m[3], k * m[4]};
   for (int j = 0; j < 4; j += 2) {
-    const Lanes2 c2 = -load2(&d[j]);
     const Lanes2 hi = {q[j][1], q[j + 1][1]}, lo = {q[j][0], q[j + 1][0]};
     const Lanes2 e2 = hi - lo;
-    std::memcpy(&out.c[j], &c2, sizeof c2);
     std::memcpy(&out.e[j], &e2, sizeof e2);
   }
-  out.c[4] = -d[4];
   out.e[4] = q[4][1] - q[4][0];
+}
+
+#ifdef KINETRI_POWER_AVX2
+typedef double Lanes4 __attribute__((vector_size(32)));
+typedef long long Mask4 __attribute__((vector_size(32)));
+
+/// power_ball on AVX2 in one function: detail::power_coefficients_avx2's operations for
+/// the coefficients (each lane the same IEEE operations in the same order, so the same
+/// doubles; no FMA: the target is avx2 alone), and the majorants' inputs P, V, W read from
+/// its row vectors X, Y, U, V and W = (r - r_s)(r + r_s) instead of recomputing them from
+/// the discs: the same differences and products, and a maximum of the same finite doubles
+/// (the order of a maximum does not change its value; NaN inputs make the coefficients NaN,
+/// which no decision trusts). About 40 instructions fewer than the kernel's call followed
+/// by the bound (the call, its result through memory, 14 subtractions and products again).
+/// CertifiedBitIdentity.PowerBallBoundsAreTheScalarOnes compares c and e with the kernel and
+/// the scalar bound.
+__attribute__((target("avx2"))) Ball power_ball_avx2(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr,
+                                                     const CertDisc& cs) {
+  using V4 = Lanes4;
+  using I4 = Mask4;
+  const MovingDisc<double>&p = cp.m, &q = cq.m, &r = cr.m, &s = cs.m;
+  // Lanes 0-2: the rows of p, q, r relative to s (lane 3 is unused), as the kernel.
+  const V4 px = {p.p.x, q.p.x, r.p.x, 0}, py = {p.p.y, q.p.y, r.p.y, 0};
+  const V4 vx = {p.v.x, q.v.x, r.v.x, 0}, vy = {p.v.y, q.v.y, r.v.y, 0};
+  const V4 rr = {p.r, q.r, r.r, 0};
+  const V4 x = px - s.p.x, uu = vx - s.v.x, y = py - s.p.y, v = vy - s.v.y;
+  const V4 w = (rr - s.r) * (rr + s.r);
+  const V4 z0 = x * x + y * y - w;
+  const V4 z1 = 2.0 * (x * uu + y * v);
+  const V4 z2 = uu * uu + v * v;
+  const I4 jm = {1, 0, 0, 3}, km = {2, 2, 1, 3};
+  const V4 jy = __builtin_shuffle(y, jm), jv = __builtin_shuffle(v, jm), jz0 = __builtin_shuffle(z0, jm),
+           jz1 = __builtin_shuffle(z1, jm), jz2 = __builtin_shuffle(z2, jm);
+  const V4 ky = __builtin_shuffle(y, km), kv = __builtin_shuffle(v, km), kz0 = __builtin_shuffle(z0, km),
+           kz1 = __builtin_shuffle(z1, km), kz2 = __builtin_shuffle(z2, km);
+  const V4 m0 = jy * kz0 - ky * jz0;
+  const V4 m1 = jy * kz1 + jv * kz0 - ky * jz1 - kv * jz0;
+  const V4 m2 = jy * kz2 + jv * kz1 - ky * jz2 - kv * jz1;
+  const V4 m3 = jv * kz2 - kv * jz2;
+  const V4 t0 = x * m0, t1 = x * m1 + uu * m0, t2 = x * m2 + uu * m1, t3 = x * m3 + uu * m2, t4 = uu * m3;
+  const V4 a01 = __builtin_shuffle(t0, t1, I4{0, 4, 2, 6}), b01 = __builtin_shuffle(t0, t1, I4{1, 5, 3, 7});
+  const V4 a23 = __builtin_shuffle(t2, t3, I4{0, 4, 2, 6}), b23 = __builtin_shuffle(t2, t3, I4{1, 5, 3, 7});
+  const V4 l0 = __builtin_shuffle(a01, a23, I4{0, 1, 4, 5}), l1 = __builtin_shuffle(b01, b23, I4{0, 1, 4, 5});
+  const V4 l2 = __builtin_shuffle(a01, a23, I4{2, 3, 6, 7});
+  const V4 zero = {0, 0, 0, 0};
+  const V4 sum = ((zero + l0) - l1) + l2;  // d = 0, then + term a, - term b, + term c
+  const double d4 = ((0.0 + t4[0]) - t4[1]) + t4[2];
+  Ball out;
+  out.n = 4;
+  const V4 c4 = -sum;  // c = -d, exact
+  std::memcpy(&out.c[0], &c4, sizeof c4);
+  out.c[4] = -d4;
+  // The majorants' inputs from lanes 0-2 (lane 3 holds -s, not a row).
+  const I4 mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  // (No lambdas here: they would not inherit the target attribute.)
+  const V4 ax = reinterpret_cast<V4>(reinterpret_cast<I4>(x) & mask),
+           ay = reinterpret_cast<V4>(reinterpret_cast<I4>(y) & mask),
+           au = reinterpret_cast<V4>(reinterpret_cast<I4>(uu) & mask),
+           av = reinterpret_cast<V4>(reinterpret_cast<I4>(v) & mask),
+           mw = reinterpret_cast<V4>(reinterpret_cast<I4>(w) & mask);
+  const V4 mp = ax < ay ? ay : ax, mv = au < av ? av : au;
+  const double P = std::max(std::max(mp[0], mp[1]), mp[2]);
+  const double V = std::max(std::max(mv[0], mv[1]), mv[2]);
+  const double W = std::max(std::max(mw[0], mw[1]), mw[2]);
+  power_bounds(P, V, W, cp, cq, cr, cs, out);
+  return out;
+}
+#endif
+
+}  // namespace
+
+Ball power_ball(const CertDisc& cp, const CertDisc& cq, const CertDisc& cr, const CertDisc& cs) {
+#ifdef KINETRI_POWER_AVX2
+  if (detail::have_avx2()) return power_ball_avx2(cp, cq, cr, cs);
+#endif
+  const MovingDisc<double>& s = cs.m;
+  // The operations of polynomial::power_coefficients in the same order (flip_coefficients;
+  // the rounding analysis is that of its longest path: 11 roundings), negated below.
+  double d[5];
+  flip_coefficients(cp.m, cq.m, cr.m, cs.m, d);
+  // Semi-static majorants over the three rows relative to s: |X|, |Y| <= P, |U|, |V| <= V,
+  // |W| <= W (each the largest of its magnitudes; a maximum of finite doubles is the same
+  // whatever the order, so lanes (x, y) are reduced first).
+  const Lanes2 sp = load2(&s.p.x), sv = load2(&s.v.x);
+  Lanes2 mp = abs2(load2(&cp.m.p.x) - sp), mv = abs2(load2(&cp.m.v.x) - sv);
+  mp = max2(max2(mp, abs2(load2(&cq.m.p.x) - sp)), abs2(load2(&cr.m.p.x) - sp));
+  mv = max2(max2(mv, abs2(load2(&cq.m.v.x) - sv)), abs2(load2(&cr.m.v.x) - sv));
+  const Lanes2 rr = {cp.m.r, cq.m.r};
+  const Lanes2 wpq = abs2((rr - s.r) * (rr + s.r));
+  const double P = std::max(mp[0], mp[1]), V = std::max(mv[0], mv[1]);
+  const double W = std::max(std::max(wpq[0], wpq[1]), std::fabs((cr.m.r - s.r) * (cr.m.r + s.r)));
+  // The ball is filled only now, every field at once: declared before the kernel's call,
+  // its zero initialization was stored and then overwritten (a dozen stores a call).
+  Ball out;
+  out.n = 4;
+  for (int k = 0; k <= 4; ++k) out.c[k] = -d[k];
+  power_bounds(P, V, W, cp, cq, cr, cs, out);
   return out;
 }
 
@@ -244,21 +317,23 @@ Ball orient_ball_rows(const CertDisc& ca, const CertDisc& cb, const CertDisc& cc
 }  // namespace
 
 Failure contact(const CertDisc& ca, const CertDisc& cb) {
-  // Co-moving discs: relative velocity exactly 0, so b = 0 and the pair is "receding" (no
-  // event), exactly.
-  if (comoving(ca, cb)) return {Outcome::none};
   const MovingDisc<double>&a = ca.m, &b = cb.m;
   const DiscError &ea = ca.e, &eb = cb.e;
   // The same operations as polynomial::collision_time, each with its bound.
   const double dx = a.p.x - b.p.x, dy = a.p.y - b.p.y, dvx = a.v.x - b.v.x, dvy = a.v.y - b.v.y;
-  const double sigma = a.r + b.r;
   const double P = std::max(std::fabs(dx), std::fabs(dy)), V = std::max(std::fabs(dvx), std::fabs(dvy));
   const double dP = kUp * (ea.dp + eb.dp + u * P), dV = kUp * (dv_of(ea) + dv_of(eb) + u * V);
   const double bb = dx * dvx + dy * dvy;
   const double eb_ = kUp * (6 * u * P * V + 2 * (dP * V + P * dV + dP * dV));
   // b >= 0: receding. An exactly zero relative velocity (V = dV = 0) is exact.
   if (bb >= eb_ && (eb_ > kTiny || (V == 0 && dV == 0))) return {Outcome::none};
+  // Co-moving discs: relative velocity exactly 0, so b = 0 and the pair is "receding" (no
+  // event), exactly. Their computed velocities are the same doubles (the same motion, time
+  // and gravity: cert_disc), so dvx = dvy = 0 and V = 0; only then is the test (two loads
+  // through the motions' pointers) run. The answer is the one of testing it first.
+  if (V == 0 && comoving(ca, cb)) return {Outcome::none};
   if (!(-bb > eb_ + kTiny)) return {};
+  const double sigma = a.r + b.r;
   const double c = dx * dx + dy * dy - sigma * sigma;
   const double ec = kUp * (8 * u * P * P + 7 * u * sigma * sigma + 2 * dP * (2 * P + dP));
   if (c <= -(ec + kTiny)) return {Outcome::root, 0, 0};  // approaching and touching: now
