@@ -285,7 +285,7 @@ TEST(CertifiedBitIdentity, ContactAgreesWithTheSignEnclosures) {
   // enclosures of the same exact time overlap. Soundness against CGAL:
   // CertifiedBalls.ContactEnclosuresHoldTheExactTime.
   std::mt19937_64 rng(32);
-  int roots = 0, both = 0, narrower = 0;
+  int roots = 0, both = 0, narrower = 0, comoving = 0;
   for (int trial = 0; trial < 40000; ++trial) {
     Discs d = random_discs(rng, 2, trial);
     if (trial % 3 == 0) {
@@ -295,10 +295,22 @@ TEST(CertifiedBitIdentity, ContactAgreesWithTheSignEnclosures) {
       b.m.p.x = d.cert[0].m.p.x + (d.cert[0].m.r + b.m.r) * (1 + gap);
       b.m.p.y = d.cert[0].m.p.y;
       b.m.v.x = d.cert[0].m.v.x - 1.0;
+      // Its motion gets that velocity too (no gravity on these trials: the velocity at now is
+      // the motion's), so that a disc co-moving with disc 0 by its motion (trial % 7 == 1)
+      // stops claiming it: a co-moving pair with different velocities is no state the engine
+      // makes (cert_disc gives co-moving discs the same doubles), and contact tests co-moving
+      // discs only where the relative velocity is 0 (docs/certified.md, section 13).
+      d.motion[1].vx = b.m.v.x;
     }
     const pc::Failure fast = kinetic::certified::contact(d.cert[0], d.cert[1]);
     const pc::Failure ref = scalar_contact(d.cert[0], d.cert[1]);
     roots += fast.outcome == pc::Outcome::root && fast.hi > 0;
+    // Co-moving discs never meet, whichever test decides it (the receding one or the
+    // co-moving one).
+    if (kinetic::certified::comoving(d.cert[0], d.cert[1])) {
+      ++comoving;
+      ASSERT_EQ(fast.outcome, pc::Outcome::none) << trial;
+    }
     if (fast.outcome == pc::Outcome::uncertain || ref.outcome == pc::Outcome::uncertain) continue;
     ASSERT_EQ(fast.outcome, ref.outcome) << trial;
     if (fast.outcome != pc::Outcome::root) continue;
@@ -309,8 +321,9 @@ TEST(CertifiedBitIdentity, ContactAgreesWithTheSignEnclosures) {
     narrower += fast.hi - fast.lo <= ref.hi - ref.lo;
   }
   std::cout << "[bit identity] contact enclosures: " << roots << " roots, " << both << " decided by both, "
-            << narrower << " no wider than the sign enclosure\n";
+            << narrower << " no wider than the sign enclosure, " << comoving << " co-moving pairs\n";
   EXPECT_GT(roots, 5000);
+  EXPECT_GT(comoving, 1000);
   EXPECT_GT(narrower, both * 9 / 10);
 }
 
