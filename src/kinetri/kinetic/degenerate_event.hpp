@@ -304,6 +304,59 @@ bool Engine<T>::defer_past_impact(const Event<T>& top) {
 }
 
 template <class T>
+bool Engine<T>::drop_spurious_flip_at_clock(const Event<T>& top) {
+  // Finding 13: a flip event due at the clock itself was scheduled at this very clock with
+  // T's certificate reading "fails now" (negative at now_, or a root less than half an ulp
+  // after it). Near a cocircular instant that reading can be the rounding of a certificate
+  // that is exactly positive and growing: equal discs on a dyadic grid, an impact of one of
+  // the quadrilateral's discs while it is cocircular up to ~1e-44 (positions ~1e-6), and T
+  // reads both diagonals' certificates negative at now_. The flip then makes the other
+  // diagonal, exactly illegal and getting worse, and its certificate, sought after it
+  // turns valid as a new diagonal's is, never turns valid in T: no event, an illegal edge
+  // for good. So such a flip is decided exactly first, as hull events are (finding 10): it
+  // is right iff the exact certificate is negative just after the event time (its exact
+  // failure within the window, or now_ when it has failed already). When it is not, the
+  // edge is re-queued at its exact failure rounded up (beyond the window, so strictly after
+  // the clock: no cycle at one instant) or its contact if earlier, and nothing is flipped
+  // (no event, no hash entry). Off the common path: gas-1024 and periodic-gas-1024 have no
+  // flip at the clock in their first 60,000 events.
+  if (top.kind != EventKind::flip || top.data != 0 || !(top.time == now_)) return false;
+  VertexId v[4];
+  if (edge_certificate(top.slot, v) != EventKind::flip) return false;
+  using R = number::Rational;
+  const polynomial::RationalPolynomial c =
+      -polynomial::power_polynomial(exact_state(v[0]), exact_state(v[1]), exact_state(v[2]), exact_state(v[3]));
+  std::optional<polynomial::ExactTime> f;
+  if (!c.is_zero()) {
+    polynomial::ExactTime t = polynomial::ExactTime::point(R(0));
+    if (const std::optional<polynomial::ExactTime> near = near_exact_failure(c)) t = *near;
+    if (degenerate::sign_just_after(c, t) == Sign::negative) return false;  // T is right
+    f = polynomial::exact_failure(c, R(0), false);
+  }
+  std::optional<T> when;
+  if (f) {
+    // As after a rebuild: narrow a wide bracket, take now_ plus its upper end, rounded up.
+    if (!f->is_point) {
+      const auto [lo, hi] = polynomial::enclose(*f, R(0));
+      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
+    }
+    double up = std::max(polynomial::enclose(*f, R(0)).second, std::numeric_limits<double>::denorm_min());
+    when = T(now_ + Traits::from_double(up));
+    while (!(now_ < *when)) {
+      up *= 2;
+      when = T(now_ + Traits::from_double(up));
+    }
+  }
+  ++spurious_flips_;
+  const Moving mu = moving(v[0]), mw = moving(v[1]);
+  const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+  if (tc && (!when || T(now_ + *tc) < *when)) queue_.set({now_ + *tc, EventKind::disc_disc, top.slot, 0});
+  else if (when) queue_.set({*when, EventKind::flip, top.slot, 0});
+  else queue_.erase(top.slot);
+  return true;
+}
+
+template <class T>
 [[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(
     VertexId v) const {
   const Moving s = moving(v);

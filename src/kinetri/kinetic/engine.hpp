@@ -122,6 +122,9 @@ class Engine {
   std::uint64_t degenerate_rebuilds() const { return degenerate_rebuilds_; }
   /// Plain engine: certificate events deferred past an impact tied with them exactly.
   std::uint64_t deferred_events() const { return deferred_events_; }
+  /// Plain engine: flip events due at the clock that the exact certificate refuted (not
+  /// applied; the edge was re-queued at its exact failure).
+  std::uint64_t spurious_flips() const { return spurious_flips_; }
   std::uint64_t event_hash() const { return hash_; }
   /// Largest r1 + r2 - distance seen at a disc-disc collision (and r - gap at a wall), 0 if none.
   double max_overlap() const { return max_overlap_; }
@@ -270,6 +273,11 @@ class Engine {
   /// exactly at or before the certificate's exact failure (true: e was re-queued).
   bool defer_past_impact(const Event<T>& e);
   std::uint64_t deferred_events_ = 0;
+  /// Plain engine: when flip event e is due at the clock itself (T's certificate read
+  /// "fails now") but the exact certificate holds just after now_, re-queues the edge at
+  /// its exact failure, or its contact, instead of flipping (true: e was replaced).
+  bool drop_spurious_flip_at_clock(const Event<T>& e);
+  std::uint64_t spurious_flips_ = 0;
   /// The exact time, relative to now_, just after which the event of edge h is repaired
   /// (false with error_ when certified mode has none).
   bool degenerate_event_time(triangulation::HalfEdge h, const std::vector<polynomial::MovingDisc<number::Rational>>& d,

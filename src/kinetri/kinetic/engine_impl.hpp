@@ -631,7 +631,8 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   if (certified_) return step_certified(until, observer);
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
-  // Nor is a certificate event deferred past a tied impact (degenerate_event.hpp).
+  // Nor is a certificate event deferred past a tied impact, or a flip at the clock that
+  // the exact certificate refutes (degenerate_event.hpp).
   do {
     while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
            ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
@@ -644,7 +645,9 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       else schedule_wall(r.slot - wall_slot0_);
     }
     if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
-  } while (triangulated_ && !periodic_ && defer_past_impact(queue_.top()));
+  } while (triangulated_ && !periodic_ &&
+           (defer_past_impact(queue_.top()) ||
+            (queue_.top().time == now_ && drop_spurious_flip_at_clock(queue_.top()))));
   const Event<T> e = queue_.top();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
   if (same_time_events_ > 1000 + 100 * disc_.size()) {
