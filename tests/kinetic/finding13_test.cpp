@@ -47,9 +47,12 @@ void expect_finding13_clean(std::uint64_t max_events, bool spurious) {
     if (!(t > e.now())) return;  // a cluster of events at one clock: checked after it
     ++checked;
     std::ostringstream out;
-    if (e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t) && e.contact_edge_violations(0, t).empty()) return;
+    if (e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t) &&
+        e.contact_edge_violations(0, t).empty())
+      return;
     if (violations++ == 0)
-      first = "after event " + std::to_string(events) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
+      first = "after event " + std::to_string(events) + " (t = " +
+              std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
   };
   check(engine);
   engine.run(1e30, max_events, [&](const Engine<T>& e, const Event<T>&) {
@@ -62,8 +65,8 @@ void expect_finding13_clean(std::uint64_t max_events, bool spurious) {
   EXPECT_GT(checked, events / 2) << name;
   EXPECT_EQ(violations, 0u) << name << ", first " << first;
   std::printf("[finding13] %s: %llu events, %llu checked, %llu spurious flips, %llu rebuilds\n", name.c_str(),
-              (unsigned long long)events, (unsigned long long)checked, (unsigned long long)engine.spurious_flips(),
-              (unsigned long long)engine.degenerate_rebuilds());
+              (unsigned long long)events, (unsigned long long)checked,
+              (unsigned long long)engine.spurious_flips(), (unsigned long long)engine.degenerate_rebuilds());
 }
 
 // Before the fix, double: the impact 8-12 at t = 0x1.4d843bedc2bfdp-48 rescheduled edge 10-11

@@ -318,14 +318,15 @@ bool Engine<T>::drop_spurious_flip_at_clock(const Event<T>& top) {
   // failure within the window, or now_ when it has failed already). When it is not, the
   // edge is re-queued at its exact failure rounded up (beyond the window, so strictly after
   // the clock: no cycle at one instant) or its contact if earlier, and nothing is flipped
-  // (no event, no hash entry). Off the common path: gas-1024 and periodic-gas-1024 have no
-  // flip at the clock in their first 60,000 events.
+  // (no event, no hash entry). Off the common path: step() calls this only for an event at
+  // the clock, and gas-1024 and periodic-gas-1024 have no flip at the clock in their first
+  // 60,000 events (gas-1024: none in 2,000,000).
   if (top.kind != EventKind::flip || top.data != 0 || !(top.time == now_)) return false;
   VertexId v[4];
   if (edge_certificate(top.slot, v) != EventKind::flip) return false;
   using R = number::Rational;
-  const polynomial::RationalPolynomial c =
-      -polynomial::power_polynomial(exact_state(v[0]), exact_state(v[1]), exact_state(v[2]), exact_state(v[3]));
+  const degenerate::ExactDisc d0 = exact_state(v[0]), d1 = exact_state(v[1]), d2 = exact_state(v[2]);
+  const polynomial::RationalPolynomial c = -polynomial::power_polynomial(d0, d1, d2, exact_state(v[3]));
   std::optional<polynomial::ExactTime> f;
   if (!c.is_zero()) {
     polynomial::ExactTime t = polynomial::ExactTime::point(R(0));
