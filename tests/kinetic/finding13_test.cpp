@@ -14,8 +14,10 @@
 namespace kinetri::kinetic {
 namespace {
 
-// The reproducer, decoded (KINETRI_FUZZ_VERBOSE=1): 14 kept discs, no gravity, e = 1.
-EngineConfig finding13() {
+// The reproducer, decoded (KINETRI_FUZZ_VERBOSE=1): 14 kept discs, no gravity, e = 1. A
+// mutant (data/fuzz/.../finding13_diagonal_fails_again_after_an_impact) differs only in the
+// x velocity of disc 10, vx10.
+EngineConfig finding13(double vx10 = 0x1p-30) {
   EngineConfig c;
   c.width = 0x1.24ep-21;
   c.height = 0x1.2cep-21;
@@ -29,7 +31,7 @@ EngineConfig finding13() {
              {0x1.efp-24, 0x1.5bcp-22, 0x1.4p-27, 2, 0x1.6p-30, 0x1p-33},
              {0x1.a7cp-22, 0x1.05ep-21, 0x1p-29, 3, -0x1.4cp-27, 0x1p-33},
              {0x1.abcp-22, 0x1.13ep-21, 0x1p-29, 1, -0x1.34p-27, 0x1p-33},
-             {0x1.bbcp-22, 0x1.23ep-21, 0x1p-29, 2, 0x1p-30, 0x1p-33},
+             {0x1.bbcp-22, 0x1.23ep-21, 0x1p-29, 2, vx10, 0x1p-33},
              {0x1.23ep-21, 0x1.bbcp-22, 0x1p-29, 3, 0x1.6p-28, 0x1p-33},
              {0x1.a4bfffffffffep-22, 0x1.07p-21, 0x1.cp-30, 2, 0x1.88p-28, -0x1.54p-27},
              {0x1.efp-24, 0x1.efp-24, 0x1.4p-27, 3, 0x1.78p-28, 0x1.88p-28}};
@@ -37,9 +39,9 @@ EngineConfig finding13() {
 }
 
 template <class T>
-void expect_finding13_clean(std::uint64_t max_events, bool spurious) {
+void expect_finding13_clean(double vx10, std::uint64_t max_events, bool spurious) {
   const std::string name = number::NumberTraits<T>::name();
-  Engine<T> engine(finding13());
+  Engine<T> engine(finding13(vx10));
   std::uint64_t events = 0, checked = 0, violations = 0;
   std::string first;
   const auto check = [&](const Engine<T>& e) {
@@ -77,10 +79,23 @@ void expect_finding13_clean(std::uint64_t max_events, bool spurious) {
 // at every later check. Now the flip at the clock is decided exactly first and dropped.
 // mpfr-256 never flipped there; it must stay clean.
 TEST(Finding13, FlipAtTheClockOfACocircularImpactIsDecidedExactly) {
-  expect_finding13_clean<double>(200, true);
-  expect_finding13_clean<long double>(200, false);
+  expect_finding13_clean<double>(0x1p-30, 200, true);
+  expect_finding13_clean<long double>(0x1p-30, 200, false);
   number::set_mpfr_bits(256);
-  expect_finding13_clean<number::Mpfr>(200, false);
+  expect_finding13_clean<number::Mpfr>(0x1p-30, 200, false);
+}
+
+// The mutant, before the second part of the fix, double: edge 8-10 (apices 9, 11) failed
+// exactly just before the impact 8-12, which T applied first; after it the certificate is
+// -1e-44 (failed: the flip at the clock stands) and turns back positive 4.7e-16 s later. T
+// read the new diagonal 9-11's certificate as 0 at now with a negative slope and, seeking
+// its failure after it turns valid, skipped that root: 9-11 illegal for good. Now the
+// diagonal is scheduled at its exact failure and flips back there.
+TEST(Finding13, DiagonalOfAFlipAtTheClockTakesItsExactFailure) {
+  expect_finding13_clean<double>(-0x1.ep-28, 200, false);
+  expect_finding13_clean<long double>(-0x1.ep-28, 200, false);
+  number::set_mpfr_bits(256);
+  expect_finding13_clean<number::Mpfr>(-0x1.ep-28, 200, false);
 }
 
 }  // namespace

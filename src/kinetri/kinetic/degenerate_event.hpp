@@ -327,27 +327,40 @@ bool Engine<T>::drop_spurious_flip_at_clock(const Event<T>& top) {
   using R = number::Rational;
   const degenerate::ExactDisc d0 = exact_state(v[0]), d1 = exact_state(v[1]), d2 = exact_state(v[2]);
   const polynomial::RationalPolynomial c = -polynomial::power_polynomial(d0, d1, d2, exact_state(v[3]));
+  // An exact time after now_ as the first T after it at or beyond it (as after a rebuild:
+  // a wide bracket narrowed first, then now_ plus its upper end, rounded up).
+  const auto rounded_up = [&](polynomial::ExactTime f) {
+    if (!f.is_point) {
+      const auto [lo, hi] = polynomial::enclose(f, R(0));
+      if (hi - lo > 0x1p-40 * hi) polynomial::refine(f, R(hi) * R(0x1p-44));
+    }
+    double up = std::max(polynomial::enclose(f, R(0)).second, std::numeric_limits<double>::denorm_min());
+    T when = T(now_ + Traits::from_double(up));
+    while (!(now_ < when)) {
+      up *= 2;
+      when = T(now_ + Traits::from_double(up));
+    }
+    return when;
+  };
   std::optional<polynomial::ExactTime> f;
   if (!c.is_zero()) {
     polynomial::ExactTime t = polynomial::ExactTime::point(R(0));
     if (const std::optional<polynomial::ExactTime> near = near_exact_failure(c)) t = *near;
-    if (degenerate::sign_just_after(c, t) == Sign::negative) return false;  // T is right
+    if (degenerate::sign_just_after(c, t) == Sign::negative) {
+      // T is right: the flip stands. Its new diagonal's certificate is -c, positive just
+      // after t, but not necessarily for long: when the old certificate failed before an
+      // impact that T applied first (the same grid, another mutant), -c fails again soon
+      // after now_ (~5e-16 s there), a root that T's "just flipped" search takes for the
+      // flip's own. apply_flip schedules the diagonal at that exact failure when T's event
+      // is later by more than the window, or missing.
+      if (const std::optional<polynomial::ExactTime> g = polynomial::exact_failure_after(-c, t, false))
+        diagonal_failure_ = rounded_up(*g);
+      return false;
+    }
     f = polynomial::exact_failure(c, R(0), false);
   }
   std::optional<T> when;
-  if (f) {
-    // As after a rebuild: narrow a wide bracket, take now_ plus its upper end, rounded up.
-    if (!f->is_point) {
-      const auto [lo, hi] = polynomial::enclose(*f, R(0));
-      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
-    }
-    double up = std::max(polynomial::enclose(*f, R(0)).second, std::numeric_limits<double>::denorm_min());
-    when = T(now_ + Traits::from_double(up));
-    while (!(now_ < *when)) {
-      up *= 2;
-      when = T(now_ + Traits::from_double(up));
-    }
-  }
+  if (f) when = rounded_up(*f);
   ++spurious_flips_;
   const Moving mu = moving(v[0]), mw = moving(v[1]);
   const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);

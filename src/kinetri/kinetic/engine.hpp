@@ -278,6 +278,9 @@ class Engine {
   /// its exact failure, or its contact, instead of flipping (true: e was replaced).
   bool drop_spurious_flip_at_clock(const Event<T>& e);
   std::uint64_t spurious_flips_ = 0;
+  /// Set by drop_spurious_flip_at_clock for a flip at the clock that stands: the exact
+  /// failure (rounded up) of its new diagonal, which apply_flip schedules when T's is later.
+  std::optional<T> diagonal_failure_;
   /// The exact time, relative to now_, just after which the event of edge h is repaired
   /// (false with error_ when certified mode has none).
   bool degenerate_event_time(triangulation::HalfEdge h, const std::vector<polynomial::MovingDisc<number::Rational>>& d,

@@ -11,6 +11,7 @@
 #include <limits>
 #include <type_traits>
 #include <unordered_set>
+#include <utility>
 
 #include <boost/math/constants/constants.hpp>
 
@@ -488,6 +489,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   using triangulation::next;
   using triangulation::prev;
   const HalfEdge g = tds_.twin(h);
+  const std::optional<T> diagonal_failure = std::exchange(diagonal_failure_, std::nullopt);
   // The new diagonal must not exist yet; it can only when the arithmetic has ordered
   // events inconsistently. Stop with a message rather than corrupt the structure.
   const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
@@ -518,6 +520,14 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   const HalfEdge diagonal = periodic_ ? triangulation::flip_periodic(tds_, cells_, h) : tds_.flip(h);
   // The new diagonal's certificate is the old one negated: it just became valid.
   schedule(diagonal, true);
+  if (diagonal_failure) {
+    // A flip at the clock decided exactly (drop_spurious_flip_at_clock, finding 13): the
+    // diagonal's exact failure replaces T's event when T's is later by more than the window.
+    const HalfEdge slot = edge_slot(diagonal);
+    const T window = Traits::from_double(0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_))));
+    if (!queue_.contains(slot) || T(*diagonal_failure + window) < queue_.at(slot).time)
+      queue_.set({*diagonal_failure, EventKind::flip, slot, 0});
+  }
   schedule(h, false);
   schedule(g, false);
   schedule(around[0], false);
