@@ -444,10 +444,10 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
     tds_.for_each_outgoing(v, [&](HalfEdge h) {
       if (tds_.target(h) != kInfinite) return;
       const VertexId a = tds_.apex(h), b = tds_.apex(tds_.twin(h));
-      f(b, v, a);  // v's own turn, then its hull neighbours' turns, which read v
+      f(b, v, a, h);  // v's own turn, then its hull neighbours' turns, which read v; with the spoke
       for (const VertexId x : {a, b})
         tds_.for_each_outgoing(x, [&](HalfEdge k) {
-          if (tds_.target(k) == kInfinite) f(tds_.apex(tds_.twin(k)), x, tds_.apex(k));
+          if (tds_.target(k) == kInfinite) f(tds_.apex(tds_.twin(k)), x, tds_.apex(k), k);
         });
     });
   };
@@ -470,7 +470,7 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
       if (!face_filter_ccw(dv, dq, dr)) suspect = true;
     });
     if (!suspect)
-      for_each_turn(v, [&](VertexId p, VertexId x, VertexId q) {
+      for_each_turn(v, [&](VertexId p, VertexId x, VertexId q, HalfEdge) {
         if (!suspect && !face_proven_ccw(p, x, q)) suspect = true;
       });
   };
@@ -482,20 +482,61 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
   if (!degenerate_event_time(triangulation::kNoEdge, d, t)) return false;
   degenerate::JustAfterGeometry geometry(d, t);
   bool flat = false;
+  // The edges whose certificates guard a face or turn the filter could not prove (its three
+  // edges' for a face, the spoke for a turn): the candidates of finding 12 below.
+  std::vector<HalfEdge> unproven;
   const auto exact_scan = [&](std::uint32_t v) {
     tds_.for_each_outgoing(v, [&](HalfEdge h) {
       const VertexId p = tds_.origin(h), q = tds_.target(h), r = tds_.apex(h);
-      if (!flat && q != kInfinite && r != kInfinite && geometry.orient(p, q, r) != Sign::positive) flat = true;
+      if (flat || q == kInfinite || r == kInfinite || face_proven_ccw(p, q, r)) return;
+      if (geometry.orient(p, q, r) != Sign::positive) flat = true;
+      else unproven.insert(unproven.end(), {h, triangulation::next(h), triangulation::prev(h)});
     });
     // A hull turn may be flat for ever (the chain's middle vertex); reflex is the failure.
-    if (!flat)
-      for_each_turn(v, [&](VertexId p, VertexId x, VertexId q) {
-        if (!flat && geometry.orient(p, x, q) == Sign::negative) flat = true;
-      });
+    for_each_turn(v, [&](VertexId p, VertexId x, VertexId q, HalfEdge spoke) {
+      if (flat || face_proven_ccw(p, x, q)) return;
+      if (geometry.orient(p, x, q) == Sign::negative) flat = true;
+      else unproven.push_back(spoke);
+    });
   };
   exact_scan(i);
   if (j != i) exact_scan(j);
-  return !flat || rebuild_after_degenerate_event(triangulation::kNoEdge);
+  if (flat) return rebuild_after_degenerate_event(triangulation::kNoEdge);
+  if (certified_) return true;
+  // Finding 12: every face and turn is right just after the impact, but one the filter
+  // could not prove may fail exactly a few ulps later, before T's event for it: the impact
+  // leaves a disc of a collinear chain off the chain's line by the rounding of its new
+  // position, on the convex side, moving out; T's certificate, from that rounded state,
+  // fails later than the exact one (double: 32 ulps of the clock after the impact, the exact
+  // crossing within 16), and a state query in between sees the hull reflex or a face
+  // clockwise, in mpfr-256 as in double. So each certificate guarding such a face or turn takes its exact failure
+  // (rounded up to T) when that comes before T's event for it, as after a rebuild
+  // (finding 7). A failure before the first T after now_ leaves no T time at which the
+  // triangulation is valid: rebuild (the rebuild moves on to that failure, finding 9).
+  using R = number::Rational;
+  const R now_r = Traits::to_rational(now_);
+  const R next = Traits::to_rational(physics::detail::neighbour(now_, true)) - now_r;
+  for (const HalfEdge k : unproven) {
+    const HalfEdge slot = edge_slot(k);
+    VertexId v[4];
+    const EventKind kind = edge_certificate(slot, v);
+    const polynomial::RationalPolynomial c =
+        kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
+                                : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
+    if (c.is_zero()) continue;
+    std::optional<polynomial::ExactTime> f = polynomial::exact_failure(c, R(0), false);
+    if (!f) continue;
+    if (polynomial::compare(*f, next) < 0) return rebuild_after_degenerate_event(triangulation::kNoEdge);
+    if (!f->is_point) {
+      const auto [lo, hi] = polynomial::enclose(*f, R(0));
+      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
+    }
+    // f >= next: now_ plus its upper end, rounded, is a T after now_.
+    const T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
+    if (queue_.contains(slot) && !(when < queue_.at(slot).time)) continue;  // T's event (or the contact) first
+    queue_.set({when, kind, slot, 0});
+  }
+  return true;
 }
 
 template <class T>
@@ -538,10 +579,11 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     // at 73 with ulp 2^-46 (finding 9, the same ratio in every precision, so mpfr-256 fails
     // alike). So the event's time moves on to the first such failure and the triangulation
     // is rebuilt just after it, until none fails before the next T (a few rounds at most:
-    // each moves strictly later, to an exact failure of a sub-ulp interval).
+    // each moves strictly later, to an exact failure of a sub-ulp interval; after 8 the run
+    // stops with an error rather than go on with a triangulation no T time sees valid).
     const number::Rational now_r = Traits::to_rational(now_);
     const number::Rational next = Traits::to_rational(physics::detail::neighbour(now_, true)) - now_r;
-    for (int round = 0; round < 8; ++round) {
+    for (int round = 0;; ++round) {
       std::optional<polynomial::ExactTime> first;
       tds_.for_each_edge([&](HalfEdge k) {
         VertexId v[4];
@@ -556,6 +598,14 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
         if (!first || polynomial::compare(*f, *first) < 0) first = std::move(f);
       });
       if (!first) break;
+      if (round == 8) {
+        // Each round moves strictly later within one ulp of the clock; more than a few means
+        // the exact failures do not settle there (no case known). Continuing would hold a
+        // triangulation no T time sees valid: stop with the reason, as an invariant failure.
+        error_ = "degenerate event" + at + ": the rebuilt triangulation still has a certificate failing before the next " +
+                 Traits::name() + " time after 8 rebuilds within one ulp of the clock";
+        return false;
+      }
       t_event = std::move(*first);
       if (!build_at(t_event)) return false;
     }

@@ -1,0 +1,106 @@
+// Finding 12 (docs/fuzzing.md, degenerate_event.hpp repair_faces_after_impact): a face or
+// hull turn the double filter cannot prove is exactly right just after an impact but fails
+// exactly a few ulps later, before T's event for it, so a state query in between saw a
+// clockwise face or a reflex hull, in mpfr-256 as in double. The scenes are decoded from
+// the fuzz reproducers (data/fuzz/fuzz_triangulation_updates/finding12_*);
+// after every event the triangulation must be valid and regular at check_time (exact
+// predicates) and every touching pair an edge, strictly, in double and mpfr-256.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "kinetri/kinetic/engine.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+// Finding 5 (d)'s scene mutated: discs 0, 1, 3 on y = x under gravity, 1 the flat hull
+// vertex between 0 and 3; the impact 0-4 at t = 2.72253 gives 0 a velocity off the line
+// from a position rounded 2 ulps off it on the convex side: the turn at 1 crosses zero
+// less than 7e-15 later, T's hull event for it came 32 ulps after the impact.
+EngineConfig knocked_to_the_convex_side() {
+  EngineConfig c;
+  c.width = c.height = 0x1.b06d990f49006p-4;
+  c.gy = -0x1p-7;
+  c.discs = {{0x1.1dcp-4, 0x1.1dcp-4, 0x1.6ep-8, 1, -0x1p-13, -0x1p-13},
+             {0x1.4b7fffffa48p-4, 0x1.4b7fffffa48p-4, 0x1.c97e92p-8, 2, -0x1p-13, -0x1p-13},
+             {0x1.4b7fffffa48p-4, 0x1.eab8ffff49p-5, 0x1.c97e92p-8, 3, -0x1p-13, -0x1p-13},
+             {0x1.84afd23f32206p-4, 0x1.84afd23f32206p-4, 0x1.1dee3680b7p-7, 2, -0x1p-13, -0x1p-13},
+             {0x1.ffee256849p-5, 0x1.ff0801fb66p-5, 0x1.743186p-9, 3, 0x1.cp-11, 0x0p+0},
+             {0x1.d95a27b89b082p-5, 0x1.d2ea0bf7cec15p-5, 0x1.452136df46p-9, 1, 0x1.cp-11, 0x0p+0}};
+  return c;
+}
+
+// Finding 10's scene under gravity gy = -2^15: impacts along the chain 5, 0, 1, 2 leave
+// it collinear only up to T's rounding.
+EngineConfig chain_impacts_under_gravity() {
+  EngineConfig c;
+  c.width = 0x1.00a6p+13;
+  c.height = 0x1.fbeffb7ff8p+12;
+  c.gy = -0x1p+15;
+  c.discs = {{0x1.c9p+11, 0x1.f5ep+12, 0x1p+4, 1, -0x1p+9, -0x1p+9},
+             {0x1.ccfffffff8p+11, 0x1.f7dffffffcp+12, 0x1.3fffp+4, 2, -0x1p+9, -0x1p+9},
+             {0x1.d1fffbffeep+11, 0x1.fa5ffdfff7p+12, 0x1.8ffd8001p+4, 3, -0x1p+9, -0x1p+9},
+             {0x1.fbap+12, 0x1.8bep+12, 0x1.6bp+6, 3, 0x1.a4p+15, 0x1.d8p+15},
+             {0x1.9bp+8, 0x1.1bp+8, 0x1.7p+5, 1, 0x1.7cp+15, 0x1.7cp+15},
+             {0x1.ae03cc0035f88p+11, 0x1.e861e6001afc4p+12, 0x1.9p+4, 2, 0x1.ccp+15, 0x1.ccp+15}};
+  return c;
+}
+
+// Runs `events` events (or to `until`), checking exactly after each one (skipped only when
+// check_time() == now, as the fuzzer does); every check must pass and the run must reach
+// `reach` (past the instant of the finding).
+template <class T>
+void expect_clean(const EngineConfig& c, std::uint64_t events, double reach, const char* scene) {
+  const std::string name = std::string(scene) + ", " + number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
+  Engine<T> engine(c);
+  ASSERT_TRUE(engine.has_triangulation()) << name;
+  std::uint64_t seen = 0, checked = 0, violations = 0;
+  std::string first;
+  const auto check = [&](const Engine<T>& e) {
+    const T t = e.check_time();
+    if (!(t > e.now())) return;
+    ++checked;
+    std::ostringstream out;
+    bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
+    if (ok && !e.contact_edge_violations(0, t).empty()) out << "a touching pair is no edge", ok = false;
+    if (!ok && violations++ == 0)
+      first = "after event " + std::to_string(seen) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
+              "): " + out.str();
+  };
+  check(engine);
+  engine.run(1e9, events, [&](const Engine<T>& e, const Event<T>&) {
+    ++seen;
+    check(e);
+  });
+  EXPECT_EQ(engine.error(), "") << name;
+  EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), reach) << name << ": the run ends before the finding's instant";
+  EXPECT_GT(checked, seen / 2) << name;
+  EXPECT_EQ(violations, 0u) << name << ", first " << first;
+  std::printf("[finding12] %s: %llu events, %llu checked, %llu rebuilds\n", name.c_str(), (unsigned long long)seen,
+              (unsigned long long)checked, (unsigned long long)engine.degenerate_rebuilds());
+}
+
+void expect_clean_double_and_mpfr(const EngineConfig& c, std::uint64_t events, double reach, const char* scene) {
+  expect_clean<double>(c, events, reach, scene);
+  number::set_mpfr_bits(256);
+  expect_clean<number::Mpfr>(c, events, reach, scene);
+}
+
+TEST(Finding12, ImpactKnocksAChainDiscOffItsLineToTheConvexSide) {
+  // Before the fix, double and mpfr-256: "edge 1-inf ... the hull is not convex there" after
+  // the impact 0-4. Now the impact repair takes the turn's exact failure, before T's event.
+  expect_clean_double_and_mpfr(knocked_to_the_convex_side(), 300, 2.73, "knocked to the convex side");
+}
+
+TEST(Finding12, ImpactsAlongAChainUnderGravity) {
+  // Before the fix, double and mpfr-256: "face (0, 1, 2) is not counterclockwise" (mpfr-256)
+  // and "edge 0-inf (apices 5, 1) ... not convex" (double). Now three impacts take an exact
+  // failure before T's event.
+  expect_clean_double_and_mpfr(chain_impacts_under_gravity(), 300, 0.006, "chain impacts under gravity");
+}
+
+}  // namespace
+}  // namespace kinetri::kinetic
