@@ -101,5 +101,66 @@ TYPED_TEST(EventQueueTest, MatchesAnOrderedSetUnderRandomOperations) {
   }
 }
 
+// A heap past EventQueue's prefetch threshold (16,384 events: the sift down then also loads
+// the grandchildren), with the largest data an Event holds: the same top as the reference
+// after every operation, and every slot's event at the end.
+TEST(EventQueueLarge, MatchesAnOrderedSetBeyondThePrefetchThreshold) {
+  using T = double;
+  const std::uint32_t slots = 60000;
+  std::mt19937 rng(7);
+  EventQueue<T> q;
+  q.resize(slots);
+  std::set<Event<T>, ByLess<T>> ref;
+  std::map<std::uint32_t, Event<T>> of_slot;
+  const std::uint32_t data_max = Event<T>::kDataLimit - 1;
+  for (int op = 0; op < 400000; ++op) {
+    const std::uint32_t s = static_cast<std::uint32_t>(rng() % slots);
+    const int what = op < 100000 ? 0 : static_cast<int>(rng() % 20);  // 70% sets, 15% erases, 15% pops
+    if (what < 14) {
+      const std::uint32_t data = rng() % 2 ? data_max : static_cast<std::uint32_t>(rng() % 5);
+      const Event<T> e{static_cast<double>(rng() % 4096) / 64, static_cast<EventKind>(rng() % 4), s, data};
+      ASSERT_EQ(e.data, data);
+      if (of_slot.count(s)) ref.erase(of_slot.at(s));
+      ref.insert(e);
+      of_slot.insert_or_assign(s, e);
+      q.set(e);
+    } else if (what < 17) {
+      if (of_slot.count(s)) {
+        ref.erase(of_slot.at(s));
+        of_slot.erase(s);
+      }
+      q.erase(s);
+    } else if (!ref.empty()) {
+      const Event<T> top = *ref.begin();
+      ASSERT_EQ(q.top().slot, top.slot) << "operation " << op;
+      ref.erase(ref.begin());
+      of_slot.erase(top.slot);
+      q.erase(top.slot);
+    }
+    ASSERT_EQ(q.size(), ref.size());
+    if (!ref.empty()) {
+      const Event<T>& top = q.top();
+      const Event<T>& want = *ref.begin();
+      ASSERT_TRUE(top.time == want.time && top.kind == want.kind && top.slot == want.slot && top.data == want.data)
+          << "operation " << op;
+    }
+  }
+  EXPECT_GE(q.size(), 16384u) << "the heap should have been past the prefetch threshold";
+  for (std::uint32_t k = 0; k < slots; ++k) {
+    ASSERT_EQ(q.contains(k), of_slot.count(k) == 1) << "slot " << k;
+    if (q.contains(k)) {
+      const Event<T>& e = q.at(k);
+      const Event<T>& want = of_slot.at(k);
+      ASSERT_TRUE(e.slot == k && e.time == want.time && e.kind == want.kind && e.data == want.data) << "slot " << k;
+    }
+  }
+  while (!ref.empty()) {
+    ASSERT_EQ(q.top().slot, ref.begin()->slot);
+    q.erase(ref.begin()->slot);
+    ref.erase(ref.begin());
+  }
+  EXPECT_TRUE(q.empty());
+}
+
 }  // namespace
 }  // namespace kinetri::kinetic

@@ -343,13 +343,14 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
     Event<T> ev;
     ev.slot = r.u32();
     const std::uint8_t kind = r.u8();
-    ev.data = r.u32();
+    const std::uint32_t data = r.u32();
     ev.time = r.num<T>();
     if (ev.slot >= slots || (k > 0 && ev.slot <= last_slot) ||
-        kind > static_cast<std::uint8_t>(EventKind::disc_wall))
-      throw CheckpointError("engine state: event " + std::to_string(k) + " has an invalid slot or kind");
+        kind > static_cast<std::uint8_t>(EventKind::disc_wall) || data >= Event<T>::kDataLimit)
+      throw CheckpointError("engine state: event " + std::to_string(k) + " has an invalid slot, kind or data");
     last_slot = ev.slot;
     ev.kind = static_cast<EventKind>(kind);
+    ev.data = data;
     e.queue_.set(ev);
   }
   const std::uint32_t wall_slot0 = r.u32();

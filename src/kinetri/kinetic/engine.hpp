@@ -230,6 +230,11 @@ class Engine {
   Moving moving(triangulation::VertexId v) const;
   /// Starts loading what moving(v) reads (v may be kInfinite: nothing). Changes nothing.
   void prefetch_disc(triangulation::VertexId v) const;
+  /// Starts loading the discs of the event most likely to come next (the earliest of the heap
+  /// root's children), while the top one is applied. Changes nothing. Only from
+  /// kPrefetchNextFrom discs: below that everything stays in the caches.
+  void prefetch_next_event() const;
+  static constexpr std::size_t kPrefetchNextFrom = 8192;
   std::uint32_t wall_slot(std::uint32_t disc) const { return wall_slot0_ + disc; }
   std::uint32_t edge_slot(triangulation::HalfEdge h) const { return std::min(h, tds_.twin(h)); }
 

@@ -235,6 +235,27 @@ template <class T>
 }
 
 template <class T>
+void Engine<T>::prefetch_next_event() const {
+  // At N = 1e5 an event's first reads (its discs' records, then their faces) miss the caches
+  // one after the other. The next event is almost always the earliest of the root's
+  // children now: the ~20 events this one schedules lie a mean free time ahead, the runner-up
+  // about N times closer. Its slot's discs load while this event is applied.
+  const std::vector<Event<T>>& heap = queue_.heap();
+  const std::size_t end = std::min<std::size_t>(heap.size(), 1 + EventQueue<T>::kArity);
+  if (end < 2) return;
+  std::size_t m = 1;
+  for (std::size_t c = 2; c < end; ++c)
+    if (EventQueue<T>::less(heap[c], heap[m])) m = c;
+  const std::uint32_t s = heap[m].slot;
+  if (s >= wall_slot0_) {
+    prefetch_disc(s - wall_slot0_);
+  } else {
+    prefetch_disc(tds_.origin(s));
+    prefetch_disc(tds_.target(s));
+  }
+}
+
+template <class T>
 void Engine<T>::build_schedule() {
   if (triangulated_) {
     tds_.for_each_edge([&](HalfEdge h) { schedule(h, false); });
@@ -646,6 +667,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
     if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
   } while (triangulated_ && !periodic_ && defer_past_impact(queue_.top()));
   const Event<T> e = queue_.top();
+  if (triangulated_ && !periodic_ && disc_.size() >= kPrefetchNextFrom) prefetch_next_event();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
   if (same_time_events_ > 1000 + 100 * disc_.size()) {
     error_ = "event cycle: more than " + std::to_string(same_time_events_) +

@@ -4,6 +4,7 @@
 // by the slot id: the order of equal-time events is the same on every run and machine.
 #pragma once
 
+#include <algorithm>
 #include <cassert>
 #include <cstdint>
 #include <utility>
@@ -25,13 +26,24 @@ inline const char* to_string(EventKind k) {
   return "?";
 }
 
+/// One scheduled event. Built as {time, kind, slot, data}. For double it is 16 bytes (kind
+/// and data share one word), so four siblings of the 4-ary heap take 64 bytes, where the
+/// plain layout (24) took 96: at N = 1e5 the heap (~4N events) outgrows the caches and
+/// every sift level costs its lines.
 template <class T>
 struct Event {
-  T time;
-  EventKind kind;
-  std::uint32_t slot;  // which holder scheduled it
-  std::uint32_t data;  // kind-specific: the wall for disc_wall
+  static constexpr std::uint32_t kDataLimit = 1u << 24;  // data < kDataLimit
+  Event() = default;
+  Event(T time_, EventKind kind_, std::uint32_t slot_, std::uint32_t data_)
+      : time(std::move(time_)), slot(slot_), kind(kind_), data(data_) {
+    assert(data_ < kDataLimit);
+  }
+  T time{};
+  std::uint32_t slot = 0;                   // which holder scheduled it
+  EventKind kind : 8 = EventKind::flip;
+  std::uint32_t data : 24 = 0;              // kind-specific: the wall for disc_wall, rechecks left for a flip
 };
+static_assert(sizeof(Event<double>) == 16, "kind and data share one word");
 
 template <class T>
 class EventQueue {
@@ -139,9 +151,11 @@ class EventQueue {
   template <class E>
   void sift_down(std::uint32_t i, E&& e) {
     const std::uint32_t n = static_cast<std::uint32_t>(heap_.size());
+    const bool deep = n >= kPrefetchFrom;
     for (;;) {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
+      if (deep) prefetch_grandchildren(first, n);
       const std::uint32_t end = first + kArity < n ? first + kArity : n;
       std::uint32_t m = first;
       for (std::uint32_t c = first + 1; c < end; ++c)
@@ -151,6 +165,21 @@ class EventQueue {
       i = m;
     }
     place(i, std::forward<E>(e));
+  }
+  // A sift down from near the root (the pop: the applied event's slot rescheduled or erased)
+  // crosses about nine levels at N = 1e5, the lower ones beyond the caches, each level's load
+  // waiting for the one before. Loading the grandchildren (16 consecutive events, the next
+  // level's four candidate sibling groups) while this level's children are compared
+  // overlaps those waits. Below kPrefetchFrom events the heap stays in the caches.
+  static constexpr std::uint32_t kPrefetchFrom = 1u << 14;
+  [[gnu::always_inline]] void prefetch_grandchildren(std::uint32_t first, std::uint32_t n) const {
+    const std::uint32_t g = kArity * first + 1;
+    if (g >= n) return;
+    const std::uint32_t last = std::min(n - 1, g + kArity * kArity - 1);
+    const char* p = reinterpret_cast<const char*>(heap_.data() + g);
+    const char* end = reinterpret_cast<const char*>(heap_.data() + last);
+    for (; p <= end; p += 64) __builtin_prefetch(p);
+    __builtin_prefetch(end);
   }
   template <class E>
   void place(std::uint32_t i, E&& e) {
