@@ -49,6 +49,44 @@ EngineConfig chain_impacts_under_gravity() {
   return c;
 }
 
+// Finding 7's scene mutated: 7 discs under gravity, 3, 4, 5 collinear up to the rounding
+// of earlier impacts. At t = 0x1.1126a128bc08ap+1 the spoke event of 5 (new face (5, 4, 3))
+// came at T's root, 7 ulps of the clock before the exact failure, with the flip of slot 4
+// at the same exact instant 9 ulps later; the check between them saw the face clockwise.
+EngineConfig finding7_mutant() {
+  EngineConfig c;
+  c.width = 0x1.1281d22997cfap+0;
+  c.height = 0x1.1681d22997cfap+0;
+  c.gy = -0x1p-5;
+  c.discs = {{0x1.00bp+0, 0x1.00bp+0, 0x1.92p-6, 1, -0x1.8p-7, 0x1.04p-5},
+             {0x1.04ap+0, 0x1.05fp+0, 0x1.2p-10, 2, -0x1.2p-8, -0x1.ap-8},
+             {0x1.026p+0, 0x1.07ap+0, 0x1.44p-9, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.0885454530ep+0, 0x1.0885454530ep+0, 0x1.aad30ep-7, 1, -0x1.88p-6, -0x1.88p-6},
+             {0x1.10d65f0c728fap+0, 0x1.10d65f0c728fap+0, 0x1.ab731d254p-8, 2, 0x0p+0, 0x0p+0},
+             {0x1.158p-3, 0x1.158p-3, 0x1p-9, 3, -0x1.88p-6, -0x1.88p-6},
+             {0x1.4acp-2, 0x1.4acp-2, 0x1p-9, 2, 0x1.08p-6, 0x1.08p-6}};
+  return c;
+}
+
+// The CI input (`.ci/fuzz`, FUZZ_SEED=1): 8 discs, no gravity; the impacts 3-5 and 4-2 leave
+// 2, 4, 5 collinear up to rounding. At t = 0x1.5dc4b057afa7ap+4 the hull event of slot 10
+// came at T's root before its exact failure, with the flip of slot 2 at the same clock (it
+// rebuilt); the check after it saw "edge 4-inf (apices 2, 5) is illegal".
+EngineConfig ci_input() {
+  EngineConfig c;
+  c.width = 0x1.418p+19;
+  c.height = 0x1.0f8p+19;
+  c.discs = {{0x1.178p+18, 0x1.178p+18, 0x1p+11, 1, 0, 0},
+             {0x1.35cp+19, 0x1.03cp+19, 0x1.ep+12, 2, 0, 0},
+             {0x1.ep+12, 0x1.ep+12, 0x1p+8, 3, 0, 0},
+             {0x1.08p+13, 0x1.ep+12, 0x1p+8, 3, 0, 0},
+             {0x1.ffffffffcp+12, 0x1.ffffffffcp+12, 0x1.3fffp+7, 2, -0x1p+9, -0x1p+9},
+             {0x1.13ffefffb8002p+13, 0x1.13ffefffb8002p+13, 0x1.8ffd8001p+8, 3, -0x1p+9, -0x1p+9},
+             {0x1.17ffffffep+13, 0x1.ed00417fcp+12, 0x1.00ap+6, 2, 0, 0x1.8p+10},
+             {0x1.1ep+16, 0x1.ep+12, 0x1p+8, 3, 0, 0}};
+  return c;
+}
+
 // Runs `events` events (or to `until`), checking exactly after each one (skipped only when
 // check_time() == now, as the fuzzer does); every check must pass and the run must reach
 // `reach` (past the instant of the finding).
@@ -100,6 +138,19 @@ TEST(Finding12, ImpactsAlongAChainUnderGravity) {
   // and "edge 0-inf (apices 5, 1) ... not convex" (double). Now three impacts take an exact
   // failure before T's event.
   expect_clean_double_and_mpfr(chain_impacts_under_gravity(), 300, 0.006, "chain impacts under gravity");
+}
+
+TEST(Finding12, HullEventBeforeItsExactFailureWithASimultaneousFlipNext) {
+  // Before the fix, double and mpfr-256: "face (5, 4, 3) is not counterclockwise" between the
+  // spoke event of 5 and the flip of slot 4 a few ulps later. Now the hull event, with the
+  // next event within its root's error, is re-queued at its exact failure.
+  expect_clean_double_and_mpfr(finding7_mutant(), 300, 2.2, "finding 7 mutant");
+}
+
+TEST(Finding12, HullEventAmongNoiseCertificatesOfTheCiInput) {
+  // Before the fix, double and mpfr-256: "edge 4-inf (apices 2, 5) is illegal" after the
+  // flip that shares the hull event's clock. Now the hull event waits for its exact failure.
+  expect_clean_double_and_mpfr(ci_input(), 300, 22.0, "CI input");
 }
 
 }  // namespace

@@ -371,6 +371,110 @@ bool Engine<T>::drop_spurious_flip_at_clock(const Event<T>& top) {
 }
 
 template <class T>
+bool Engine<T>::defer_hull_event_to_exact_failure(const Event<T>& top) {
+  // Finding 12 (the finding-7 mutant): a hull event at T's root, a few ulps of the clock
+  // before the certificate's exact failure F (T's ordinary root error: double 7 ulps there),
+  // with the next event closer than that error (an exactly simultaneous flip at F that
+  // rebuilds: 9 ulps later in double, 2^-253 relative in mpfr-256, the same exact instant).
+  // Applied first, the spoke flip leaves its new face clockwise until F, and a state query
+  // between the two events (check_time(), their midpoint) sees it, in mpfr-256 as in double.
+  // So when the next event lies within a few times T's root error of this one, the exact
+  // certificate decides: when F comes only after the first T after the event's time, the
+  // event is re-queued at F rounded up (or the edge's contact if earlier), as
+  // defer_past_impact re-queues; no event, no hash entry. Off the common path: the next
+  // event must be queued within 2^-30 max(1, |t|) of this one (the heap root's children,
+  // as in defer_past_impact), then the root's error is bounded in double: the orientation
+  // c(tau) = c0 + c1 tau + c2 tau^2 at the event's time (tau from now_; differences are
+  // linear in time, gravity being common), bounded as in hull_event_is_spurious; T's root
+  // lies within err(c0) / (|c1| - err(c1) - 2 c2 limit) of the exact one.
+  if (top.data != 0) return false;
+  const double scale = std::max(1.0, std::fabs(Traits::to_double(top.time)));
+  const double limit = 0x1p-30 * scale;
+  double gap = limit;
+  {
+    const std::vector<Event<T>>& heap = queue_.heap();
+    const std::size_t end = std::min<std::size_t>(heap.size(), 1 + EventQueue<T>::kArity);
+    bool near_any = false;
+    for (std::size_t c = 1; c < end; ++c) {
+      const double d = Traits::to_double(T(heap[c].time - top.time));
+      if (d <= limit) near_any = true, gap = std::min(gap, d);
+    }
+    if (!near_any) return false;
+  }
+  VertexId v[4];
+  if (edge_certificate(top.slot, v) != EventKind::hull) return false;
+  const double tau = Traits::to_double(T(top.time - now_));
+  {
+    double x[3], y[3], vx[3], vy[3], m = 0, mv = 0;
+    const double g = std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y));
+    for (int k = 0; k < 3; ++k) {
+      const Moving s = moving(v[k]);
+      x[k] = Traits::to_double(s.p.x), y[k] = Traits::to_double(s.p.y);
+      vx[k] = Traits::to_double(s.v.x), vy[k] = Traits::to_double(s.v.y);
+      const Motion<T>& mo = motion(v[k]);
+      const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
+      const double speed = std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy)) + g * dt;
+      m = std::max(m, std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) + speed * dt + g * dt * dt);
+      mv = std::max(mv, speed);
+    }
+    const double eps = 0x1p-46 * m, ev = 0x1p-46 * mv, u = 0x1p-53;
+    // d: the position differences at tau, q: the velocity differences, with their errors.
+    double d[4], q[4], e = 0, eq = 0, dmax = 0, qmax = 0;
+    for (int k = 0; k < 2; ++k) {
+      const double px = x[k + 1] - x[0], py = y[k + 1] - y[0];
+      q[2 * k] = vx[k + 1] - vx[0], q[2 * k + 1] = vy[k + 1] - vy[0];
+      const double sx = q[2 * k] * tau, sy = q[2 * k + 1] * tau;
+      d[2 * k] = px + sx, d[2 * k + 1] = py + sy;
+      e = std::max({e, 4 * u * (std::fabs(px) + std::fabs(sx)), 4 * u * (std::fabs(py) + std::fabs(sy))});
+      eq = std::max({eq, 2 * u * std::fabs(q[2 * k]), 2 * u * std::fabs(q[2 * k + 1])});
+      dmax = std::max({dmax, std::fabs(d[2 * k]), std::fabs(d[2 * k + 1])});
+      qmax = std::max({qmax, std::fabs(q[2 * k]), std::fabs(q[2 * k + 1])});
+    }
+    e += 2 * eps + 2 * ev * std::fabs(tau);
+    eq += 2 * ev;
+    const double l = d[0] * d[3], r = d[1] * d[2];
+    const double err0 = 2 * (4 * e * (dmax * (1 + 0x1p-50) + e) + 4 * u * (std::fabs(l) + std::fabs(r)));
+    const double a1 = d[0] * q[3], a2 = d[1] * q[2], a3 = q[0] * d[3], a4 = q[1] * d[2];
+    const double c1 = a1 - a2 + a3 - a4;
+    const double err1 = 2 * (8 * (e * (qmax + eq) + eq * (dmax + e)) +
+                             8 * u * (std::fabs(a1) + std::fabs(a2) + std::fabs(a3) + std::fabs(a4)));
+    const double c2 = std::fabs(q[0] * q[3]) + std::fabs(q[1] * q[2]) + 4 * eq * (qmax + eq);
+    const double slope = std::fabs(c1) - err1 - 2 * c2 * limit;
+    // Skip when the root's error bound, four times over, is below the gap to the next event.
+    if (std::isfinite(err0) && std::isfinite(slope) && slope > 0 && 4 * err0 < gap * slope) return false;
+  }
+  using R = number::Rational;
+  const polynomial::RationalPolynomial c =
+      polynomial::orient_polynomial(exact_state(v[0]), exact_state(v[1]), exact_state(v[2]));
+  if (c.is_zero()) return false;  // flat for ever: hull_event_is_spurious rebuilds
+  std::optional<polynomial::ExactTime> f = polynomial::exact_failure(c, R(0), false);
+  if (!f) return false;  // never fails: spurious, hull_event_is_spurious rebuilds
+  const R now_r = Traits::to_rational(now_);
+  const R next = Traits::to_rational(physics::detail::neighbour(top.time, true)) - now_r;
+  if (polynomial::compare(*f, next) <= 0) return false;  // failed by the first T after the event: it stands
+  if (!f->is_point) {
+    const auto [lo, hi] = polynomial::enclose(*f, R(0));
+    if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
+  }
+  // f > next: now_ plus its upper end, rounded, is a T after the event's time.
+  T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
+  while (!(top.time < when)) when = physics::detail::neighbour(when, true);
+  const VertexId u = tds_.origin(top.slot), w = tds_.target(top.slot);
+  if (u != kInfinite && w != kInfinite) {
+    const Moving mu = moving(u), mw = moving(w);
+    const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+    if (tc && T(now_ + *tc) < when) {
+      queue_.set({now_ + *tc, EventKind::disc_disc, top.slot, 0});
+      ++deferred_events_;
+      return true;
+    }
+  }
+  queue_.set({when, EventKind::hull, top.slot, 0});
+  ++deferred_events_;
+  return true;
+}
+
+template <class T>
 [[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(
     VertexId v) const {
   const Moving s = moving(v);

@@ -286,6 +286,11 @@ class Engine {
   /// Set by drop_spurious_flip_at_clock for a flip at the clock that stands: the exact
   /// failure (rounded up) of its new diagonal, which apply_flip schedules when T's is later.
   std::optional<T> diagonal_failure_;
+  /// Plain engine: when hull event e's T certificate is too ill-conditioned for T's root to
+  /// be trusted to the clock's resolution and the exact certificate fails only after the
+  /// first T after e's time, re-queues e at that exact failure, rounded up (true: e was
+  /// re-queued; counted in deferred_events()).
+  bool defer_hull_event_to_exact_failure(const Event<T>& e);
   /// The exact time, relative to now_, just after which the event of edge h is repaired
   /// (false with error_ when certified mode has none).
   bool degenerate_event_time(triangulation::HalfEdge h, const std::vector<polynomial::MovingDisc<number::Rational>>& d,

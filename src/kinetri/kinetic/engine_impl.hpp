@@ -662,8 +662,9 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
   if (certified_) return step_certified(until, observer);
   // A recheck is no event: the certificate's bound ran out, solve it exactly now.
   // So is a moving-wall search that ran out: search on from here.
-  // Nor is a certificate event deferred past a tied impact, or a flip at the clock that
-  // the exact certificate refutes (degenerate_event.hpp).
+  // Nor is a certificate event deferred past a tied impact, a flip at the clock that the
+  // exact certificate refutes, or a hull event re-queued at its exact failure when the next
+  // event lies within its T root's error and that failure comes later (degenerate_event.hpp).
   do {
     while (!wall_search_stuck_ && !queue_.empty() && !(until < queue_.top().time) &&
            ((queue_.top().kind == EventKind::flip && queue_.top().data != 0) ||
@@ -678,7 +679,8 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
     if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;
   } while (triangulated_ && !periodic_ &&
            (defer_past_impact(queue_.top()) ||
-            (queue_.top().time == now_ && drop_spurious_flip_at_clock(queue_.top()))));
+            (queue_.top().time == now_ && drop_spurious_flip_at_clock(queue_.top())) ||
+            (queue_.top().kind == EventKind::hull && defer_hull_event_to_exact_failure(queue_.top()))));
   const Event<T> e = queue_.top();
   if (triangulated_ && !periodic_ && disc_.size() >= kPrefetchNextFrom) prefetch_next_event();
   same_time_events_ = e.time == now_ ? same_time_events_ + 1 : 0;
