@@ -223,6 +223,32 @@ TEST(DegenerateHull, CollinearMomentPassesItsDegenerateInstant) {
               (unsigned long long)engine.counts().total, (unsigned long long)engine.degenerate_rebuilds());
 }
 
+// The rebuild rounds of finding 9 stop after 8 and the run goes on (degenerate_event.hpp):
+// data/scenes/grid.json (equal discs on a grid: cocircular cells) in double reaches that
+// limit at t = 0.9636. A stop there (tried: an error after 8 rounds) failed the shipped
+// campaign example; going on, the run passes its checks: the triangulation is valid again
+// within the rounding policy's transients, and at the end.
+TEST(DegenerateHull, RoundLimitOnTheGridSceneIsCountedAndTheRunGoesOn) {
+  auto scene = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/grid.json");
+  ASSERT_TRUE(scene) << scene.error().format();
+  const EngineConfig config = engine_config(scene.value());
+  const Outcome<double> o = run_checked<double>(config, 1000, 1e9);
+  EXPECT_EQ(o.error, "");
+  EXPECT_EQ(o.events, 1000u);
+  // Double's transients on this exactly cocircular start (15 events from event 3, long before
+  // the round limit: data/extremes' cocircular-grid reports the same class) stay within
+  // the 16-event repair window fuzz_triangulation_updates allows.
+  EXPECT_LE(o.longest, 16u) << o.first;
+  Engine<double> engine(config);
+  engine.run(1e9, 1000, {});
+  EXPECT_GE(engine.degenerate_round_limits(), 1u);
+  std::printf("[degenerate] grid, double: %llu events, %llu checks, %llu violations (longest run %llu), %llu rebuilds, "
+              "%llu round limits\n",
+              (unsigned long long)o.events, (unsigned long long)o.checked, (unsigned long long)o.violations,
+              (unsigned long long)o.longest, (unsigned long long)o.rebuilds,
+              (unsigned long long)engine.degenerate_round_limits());
+}
+
 // Finding 5 (d) (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1, 2 on one
 // line with the same velocity under gravity (the line falls; their orientation stays
 // identically zero), discs 3 and 4 near them.

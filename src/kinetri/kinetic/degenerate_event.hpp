@@ -751,7 +751,7 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     // alike). So the event's time moves on to the first such failure and the triangulation
     // is rebuilt just after it, until none fails before the next T (a few rounds at most:
     // each moves strictly later, to an exact failure of a sub-ulp interval; after 8 the run
-    // stops with an error rather than go on with a triangulation no T time sees valid).
+    // goes on with the last one, counted in degenerate_round_limits()).
     const number::Rational now_r = Traits::to_rational(now_);
     const number::Rational next = Traits::to_rational(physics::detail::neighbour(now_, true)) - now_r;
     for (int round = 0;; ++round) {
@@ -770,12 +770,14 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
       });
       if (!first) break;
       if (round == 8) {
-        // Each round moves strictly later within one ulp of the clock; more than a few means
-        // the exact failures do not settle there (no case known). Continuing would hold a
-        // triangulation no T time sees valid: stop with the reason, as an invariant failure.
-        error_ = "degenerate event" + at + ": the rebuilt triangulation still has a certificate failing before the next " +
-                 Traits::name() + " time after 8 rebuilds within one ulp of the clock";
-        return false;
+        // Each round moves strictly later within one ulp of the clock; when 8 do not settle,
+        // the run goes on with the last rebuild (valid just after its exact time, so a T
+        // time within the ulp may see it invalid: a transient violation, the rounding
+        // policy's) and counts it. Stopping here would end runs that are fine afterwards:
+        // data/scenes/grid.json in double reaches it at t = 0.9636 and its 1000 events pass
+        // every check (DegenerateHull.RoundLimitOnTheGridSceneIsCountedAndTheRunGoesOn).
+        ++degenerate_round_limits_;
+        break;
       }
       t_event = std::move(*first);
       if (!build_at(t_event)) return false;

@@ -120,6 +120,9 @@ class Engine {
   std::uint64_t rechecks() const { return rechecks_; }
   /// Degenerate events repaired by rebuilding the triangulation (degenerate_event.hpp).
   std::uint64_t degenerate_rebuilds() const { return degenerate_rebuilds_; }
+  /// Rebuilds whose exact failures within one ulp of the clock did not settle in 8 rounds
+  /// (degenerate_event.hpp): the run went on with the last one.
+  std::uint64_t degenerate_round_limits() const { return degenerate_round_limits_; }
   /// Plain engine: certificate events deferred past an impact tied with them exactly.
   std::uint64_t deferred_events() const { return deferred_events_; }
   /// Plain engine: flip events due at the clock that the exact certificate refuted (not
@@ -314,6 +317,7 @@ class Engine {
   /// (with error_) if it cannot. h: the edge of a flip or hull event, kNoEdge after an impact.
   bool rebuild_after_degenerate_event(triangulation::HalfEdge h);
   std::uint64_t degenerate_rebuilds_ = 0;
+  std::uint64_t degenerate_round_limits_ = 0;
   void apply_collision(std::uint32_t i, std::uint32_t j);
   void apply_wall(std::uint32_t i, std::uint32_t wall);
   /// The impact law between discs i and j (wall: j = kWallPartner + k), after the TC model.
