@@ -373,9 +373,15 @@ TEST(DegenerateHull, Finding9ChainEndBouncesOffTheFloorAndBackAcrossTheLine) {
   // saw "face (1, 0, 2) is not counterclockwise". Now the rebuild moves on to the crossing.
   expect_clean_on(finding9(), 300, 1e9, {true, true, true, false});
 }
-// Certified mode on the same scene (not what the fuzzer runs): face (2, 1, 4) clockwise after
-// event 8, t = 106.44, 52 violations in 300 events; open (docs/fuzzing.md, finding 9 (b)).
-TEST(DegenerateHull, DISABLED_Finding9InCertifiedMode) {
+// Certified mode on the same scene (not what the fuzzer runs; docs/fuzzing.md, finding 9
+// (b)). Before the fix: face (2, 1, 4) clockwise after event 8, t = 106.44, 52 violations in
+// 300 events, each a query before the exact time F of the flip or hull event just applied.
+// Disc 1 crosses the line of the co-moving discs 2 and 4 (0 off it by the rounding of an
+// earlier impact): the spoke event of 2 is applied at its enclosure's lower end, 2.4e-10 s
+// before F, and the flip of 4-2 that follows 1.2e-13 s after F has a quarter-ulp enclosure,
+// so check_time(), halfway between the two lower ends, lay before F. Now such an event moves
+// the clock on to F rounded down.
+TEST(DegenerateHull, Finding9InCertifiedMode) {
   expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
 }
 

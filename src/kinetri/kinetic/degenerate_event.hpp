@@ -799,14 +799,8 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
       // time before it, where its faces are clockwise. So the clock moves on to F rounded
       // down, as a recheck moves it: every queued event's exact time is >= F, the one of
       // the event applied, so nothing is skipped, and a lower end may lie behind the clock.
-      polynomial::ExactTime f = t_event;
       const number::Rational at(now_);
-      if (!f.is_point) {
-        const double approx = std::fabs(polynomial::round_down(at + f.lo));
-        const double ulp = std::nextafter(approx, std::numeric_limits<double>::infinity()) - approx;
-        polynomial::refine(f, number::Rational(ulp) / 4);
-      }
-      const double lo = polynomial::enclose(f, at).first;
+      const double lo = detail::exact_time_rounded_down(t_event, now_);
       if (now_ < lo) {
         if (event_exact_) event_exact_ = polynomial::shifted(*event_exact_, at - number::Rational(lo));
         now_ = lo;

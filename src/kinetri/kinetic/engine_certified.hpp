@@ -48,6 +48,18 @@ inline bool odd_permutation(const triangulation::VertexId* a, const triangulatio
     for (int j = i + 1; j < n; ++j) inversions += pos[i] > pos[j];
   return inversions % 2 == 1;
 }
+
+/// The exact time f (relative to the double `at`) as a double at or below it: f refined to
+/// a quarter of an ulp first, so the result is F rounded down up to that refinement.
+inline double exact_time_rounded_down(polynomial::ExactTime f, double at) {
+  const number::Rational r(at);
+  if (!f.is_point) {
+    const double approx = std::fabs(polynomial::round_down(r + f.lo));
+    const double ulp = std::nextafter(approx, std::numeric_limits<double>::infinity()) - approx;
+    polynomial::refine(f, number::Rational(ulp) / 4);
+  }
+  return polynomial::enclose(f, r).first;
+}
 }  // namespace detail
 
 template <class T>
@@ -758,8 +770,39 @@ bool Engine<T>::step_certified(const T& until, const EventObserver<T>& observer)
           p.mi = motion(p.i);
         }
       }
+      const std::uint64_t rebuilds = degenerate_rebuilds_;
       const bool applied = apply_event(e, a, b);
       diagonal_negative_ = false;
+      if (applied && error_.empty() && event_w_ > 0 && (e.kind == EventKind::flip || e.kind == EventKind::hull) &&
+          rebuilds == degenerate_rebuilds_ && !queue_.empty()) {
+        // The flip is applied at the clock lo, up to the enclosure's width before its exact
+        // time F, and the triangulation it leaves is that of just after F: before F its new
+        // edge is illegal (its certificate is the old one negated). The state is queried
+        // at check_time(), halfway to the next event's lower end; when that comes before F
+        // the query sees the flip before it happened. It does when the next event lies
+        // closer to F than the enclosure's width and has a tight lower end: a holder this
+        // flip rescheduled whose exact event follows F within a rounding-sized time
+        // (fuzzing finding 9 (b): disc 1 crossing the line of the co-moving discs 2 and 4,
+        // with 0 off that line by the rounding of an earlier impact: the spoke event of 2 at
+        // F, enclosure 4.8e-10 s wide, then the flip of 4-2 1.2e-13 s after F, decided
+        // exactly from F with a quarter-ulp enclosure; the query 1.2e-10 s before F). So
+        // then the clock moves on to F rounded down, as after a rebuild (findings 5 (b),
+        // (e)): every queued exact time is >= F, so nothing is skipped. The test is one
+        // comparison, and the exact time is computed only when the query would lie within
+        // the event's enclosure and before F.
+        const double query = now_ + (queue_.top().time - now_) / 2;  // check_time()'s arithmetic
+        if (query < event_upper_) {
+          polynomial::ExactTime* f = event_time_exact();
+          if (!f) return false;
+          if (polynomial::compare(*f, number::Rational(query) - number::Rational(now_)) >= 0) {
+            const double lo = detail::exact_time_rounded_down(*f, now_);
+            if (now_ < lo) {
+              now_ = lo;
+              ++stamp_;
+            }
+          }
+        }
+      }
       if (event_w_ > 0) {
         event_w_ = 0;
         event_exact_.reset();
