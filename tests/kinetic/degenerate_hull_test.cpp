@@ -385,6 +385,25 @@ TEST(DegenerateHull, Finding9InCertifiedMode) {
   expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
 }
 
+// The same cause on a shipped scene: data/scenes/grid.json in certified mode (400 equal discs
+// on a grid, every cell cocircular) had 7 checks in its first 300 events (45 in 3000) before
+// the exact time of the flip just applied: a flip with a wide enclosure, applied at its lower
+// end, then a flip of a neighbouring cell within a rounding-sized time after it, decided
+// exactly with a tight lower end. Strict: certified mode must pass every check.
+TEST(DegenerateHull, GridSceneInCertifiedModeIsCheckedAfterEachFlipsExactTime) {
+  auto scene = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/grid.json");
+  ASSERT_TRUE(scene) << scene.error().format();
+  EngineConfig config = engine_config(scene.value());
+  config.certified = true;
+  const Outcome<double> o = run_checked<double>(config, 300, 1e9);
+  EXPECT_EQ(o.error, "");
+  EXPECT_EQ(o.events, 300u);
+  EXPECT_GT(o.checked, o.events / 2);
+  EXPECT_EQ(o.violations, 0u) << o.first;
+  std::printf("[degenerate] grid, certified: %llu events, %llu checks, %llu violations\n", (unsigned long long)o.events,
+              (unsigned long long)o.checked, (unsigned long long)o.violations);
+}
+
 // Finding 10 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 5, 0, 1, 2 (nearly)
 // on y = x + 4374, all moving along it; 5 runs fast into the chain, and the impacts 1-0,
 // 0-5, 2-1 along the line leave the chain collinear only up to T's rounding.
