@@ -260,6 +260,15 @@ class Engine {
   void schedule_wall(std::uint32_t i);
   /// Reschedules every certificate that reads disc i or j (each edge once).
   void reschedule_discs(std::uint32_t i, std::uint32_t j);
+  /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs).
+  /// For double on an AVX2 CPU the interior edges' flip certificates and bounds are computed
+  /// first, four edges at a time (flip_batch.hpp, the same bits), then each edge is decided
+  /// and queued in touched_'s order, so the queue sees the calls of the scalar loop.
+  void schedule_touched();
+  /// schedule_edge's last step, shared by the batch: the earlier of contact and certificate
+  /// failure goes into the queue (a tentative certificate as a recheck), or nothing.
+  void set_edge_event(std::uint32_t slot, const std::optional<T>& t_contact, const std::optional<T>& t_cert,
+                      EventKind kind, bool tentative, std::uint32_t rechecks_left);
   void collect_edges(std::uint32_t i);
   /// Flips h's edge and reschedules its quadrilateral; false (with error_) if the flip
   /// would duplicate an edge.
@@ -412,6 +421,13 @@ class Engine {
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
+  // Scratch for schedule_touched's batch: per touched edge its index among the interior
+  // edges (or kNotBatched), their discs (p, q, r, s of flip_coefficients, four an edge), and
+  // the kernel's results (detail::kFlipBatchStride doubles an edge, flip_batch.hpp).
+  static constexpr std::uint32_t kNotBatched = ~std::uint32_t(0);
+  std::vector<std::uint32_t> batch_index_;
+  std::vector<const Moving*> batch_discs_;
+  std::vector<double> batch_out_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
   ImpactObserver<T> impact_observer_;

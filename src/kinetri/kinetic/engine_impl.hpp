@@ -18,6 +18,7 @@
 #include "kinetri/kinetic/certificates.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/exact_geometry.hpp"
+#include "kinetri/kinetic/flip_batch.hpp"
 #include "kinetri/physics/impact.hpp"
 #include "kinetri/physics/wall_roots.hpp"
 #include "kinetri/triangulation/regular_triangulation.hpp"
@@ -331,6 +332,13 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
       }
     }
   }
+  set_edge_event(slot, t_contact, t_cert, kind, tentative, rechecks_left);
+}
+
+template <class T>
+[[gnu::always_inline]] inline void Engine<T>::set_edge_event(std::uint32_t slot, const std::optional<T>& t_contact,
+                                                             const std::optional<T>& t_cert, EventKind kind,
+                                                             bool tentative, std::uint32_t rechecks_left) {
   if (t_contact && (!t_cert || *t_contact < *t_cert)) {
     queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
   } else if (t_cert) {
@@ -338,6 +346,79 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
   } else {
     queue_.erase(slot);
   }
+}
+
+template <class T>
+void Engine<T>::schedule_touched() {
+#ifdef KINETRI_POWER_AVX2
+  if constexpr (std::is_same_v<T, double>) {
+    if (detail::have_avx2()) {
+      // First every interior edge's four discs (refreshing their cached states, which the
+      // scalar path would read the same), then the certificates and bounds four edges at a
+      // time, then schedule_edge's decisions edge by edge in touched_'s order. Nothing the
+      // kernel reads changes in between (no disc moves, the triangulation stays), so each
+      // edge gets the numbers its schedule_edge call would compute and the queue sees the
+      // same calls in the same order. Hull edges and spokes keep schedule_edge.
+      const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving* {
+        const DiscState& d = disc_[v];
+        if (d.stamp != stamp_) {
+          d.at.p = d.motion.position_at(now_, g_);
+          d.at.v = d.motion.velocity_at(now_, g_);
+          d.stamp = stamp_;
+        }
+        return &d.at;
+      };
+      const std::size_t n = touched_.size();
+      batch_index_.resize(n);
+      batch_discs_.resize(4 * n);
+      std::uint32_t m = 0;
+      for (std::size_t e = 0; e < n; ++e) {
+        const HalfEdge slot = edge_slot(touched_[e]);
+        const HalfEdge tw = tds_.twin(slot);
+        const VertexId u = tds_.origin(slot), w = tds_.target(slot);
+        const VertexId a = tds_.apex(slot), b = tds_.apex(tw);
+        if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) {
+          batch_index_[e] = kNotBatched;
+          continue;
+        }
+        batch_index_[e] = m;
+        const Moving** out = &batch_discs_[4 * m];
+        out[0] = mv(u);
+        out[1] = mv(w);
+        out[2] = mv(a);
+        out[3] = mv(b);
+        ++m;
+      }
+      batch_out_.resize(detail::kFlipBatchStride * m);
+      if (m > 0) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
+      for (std::size_t e = 0; e < n; ++e) {
+        const std::uint32_t k = batch_index_[e];
+        if (k == kNotBatched) {
+          schedule_edge(touched_[e], false);
+          continue;
+        }
+        // schedule_edge(touched_[e], false) from here on, its interior branch.
+        const HalfEdge slot = edge_slot(touched_[e]);
+        queue_.erase(tds_.twin(slot));
+        const double* r = &batch_out_[detail::kFlipBatchStride * k];
+        std::optional<T> t_contact;
+        if (r[7] != 0) t_contact = r[6];
+        const double bound = r[5];
+        std::optional<T> t_cert;
+        const bool tentative = bound > 0;
+        if (tentative) {
+          if (bound < std::numeric_limits<double>::infinity()) t_cert = bound;
+        } else {
+          const double d[5] = {r[0], r[1], r[2], r[3], r[4]};
+          t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
+        }
+        set_edge_event(slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);
+      }
+      return;
+    }
+  }
+#endif
+  for (HalfEdge h : touched_) schedule_edge(h, false);
 }
 
 template <class T>
@@ -464,7 +545,7 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
       queue_.prefetch(h);
       queue_.prefetch_position(tds_.twin(h));  // schedule_edge erases the twin slot
     }
-    for (HalfEdge h : touched_) schedule_edge(h, false);
+    schedule_touched();
   } else if (triangulated_) {
     touched_.clear();
     collect_edges(i);

@@ -1,0 +1,221 @@
+// Flip certificates of many edges at once, for double on AVX2: one edge per lane of a
+// 256-bit vector. At a collision the engine reschedules about 18 edges; each builds its
+// quartic (flip_coefficients) and bounds its first root (no_root_before), scalar code full
+// of divisions and square roots whose latencies one edge cannot hide. Four edges side by
+// side run the same operations in the same order, each IEEE-rounded (the target is avx2
+// alone: GCC contracts to FMA only with fma), so every lane's result is the scalar one bit
+// for bit, signs of zeros included (tests/kinetic/flip_batch_test.cpp), and the engine's
+// event sequence cannot move. Other CPUs and compilers keep the scalar path.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "kinetri/kinetic/certificates.hpp"
+
+#ifdef KINETRI_POWER_AVX2
+#include <immintrin.h>
+
+namespace kinetri::kinetic::detail {
+
+/// no_root_before(Polynomial::negated(d)) in each lane, from the determinant's coefficients
+/// d[k] (k = 0..4) of four certificates: the certificate's c_k is -d[k] (+0 above its degree,
+/// where d[k] is zero or NaN: negated() trims those, and they are never negative), so c0 =
+/// -d[0] and the negative terms are those with d[k] > 0, |c_k| = d[k] exactly. Each lane
+/// computes no_root_before's operations in its order; its early returns are masks applied at
+/// the end (a masked-out lane computes garbage, never used). The cube root stays scalar, for
+/// the lanes whose argument does not exceed 1.0001 bound^3 (the rare ones).
+__attribute__((target("avx2"), always_inline)) inline __m256d no_root_before_x4(const __m256d d[5]) {
+  const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256d c0 = _mm256_xor_pd(d[0], sign);  // -d[0]
+  // !(c0 > 0) || !isfinite(c0): the certificate is not valid now (or double cannot say).
+  __m256d bad = _mm256_or_pd(_mm256_cmp_pd(c0, zero, _CMP_NGT_UQ), _mm256_cmp_pd(c0, inf, _CMP_NLT_UQ));
+  __m256d neg[5], m = zero;
+  const __m256d one = _mm256_set1_pd(1.0);
+  for (int k = 1; k <= 4; ++k) {
+    const __m256d is_neg = _mm256_cmp_pd(d[k], zero, _CMP_GT_OQ);  // c_k < 0
+    neg[k] = _mm256_and_pd(is_neg, d[k]);
+    bad = _mm256_or_pd(bad, _mm256_cmp_pd(neg[k], inf, _CMP_EQ_OQ));  // !isfinite(neg[k])
+    m = _mm256_add_pd(m, _mm256_and_pd(is_neg, one));                 // ++m (exact small integers)
+  }
+  const __m256d none = _mm256_cmp_pd(m, zero, _CMP_EQ_OQ);
+  const __m256d four_m = _mm256_mul_pd(_mm256_set1_pd(4.0), m);  // 4.0 * m
+  const __m256d shrink = _mm256_set1_pd(1 - 0x1p-40);
+  __m256d bound = inf;
+  // The least of the per-term roots, in no_root_before's order: k = 1, 2, 4, then the cube.
+  for (int k : {1, 2, 4}) {
+    const __m256d has = _mm256_cmp_pd(neg[k], zero, _CMP_NEQ_UQ);
+    const __m256d x = _mm256_div_pd(c0, _mm256_mul_pd(four_m, neg[k]));
+    const __m256d root = k == 1 ? x : k == 2 ? _mm256_sqrt_pd(x) : _mm256_sqrt_pd(_mm256_sqrt_pd(x));
+    const __m256d r = _mm256_mul_pd(root, shrink);
+    // std::min(bound, r) is (r < bound) ? r : bound.
+    const __m256d take = _mm256_and_pd(has, _mm256_cmp_pd(r, bound, _CMP_LT_OQ));
+    bound = _mm256_blendv_pd(bound, r, take);
+  }
+  {
+    const __m256d has = _mm256_cmp_pd(neg[3], zero, _CMP_NEQ_UQ);
+    const __m256d x = _mm256_div_pd(c0, _mm256_mul_pd(four_m, neg[3]));
+    const __m256d cube = _mm256_mul_pd(_mm256_mul_pd(bound, bound), bound);
+    // !(x > 1.0001 * bound^3), in lanes that have the term and are not returned early.
+    const __m256d need = _mm256_andnot_pd(
+        _mm256_or_pd(bad, none),
+        _mm256_and_pd(has, _mm256_cmp_pd(x, _mm256_mul_pd(_mm256_set1_pd(1.0001), cube), _CMP_NGT_UQ)));
+    const int lanes = _mm256_movemask_pd(need);
+    if (lanes != 0) {
+      alignas(32) double b[4], xs[4];
+      _mm256_store_pd(b, bound);
+      _mm256_store_pd(xs, x);
+      for (int l = 0; l < 4; ++l)
+        if (lanes & (1 << l)) {
+          const double r = std::cbrt(xs[l]) * (1 - 0x1p-40);
+          if (r < b[l]) b[l] = r;
+        }
+      bound = _mm256_load_pd(b);
+    }
+  }
+  // Double while q(2 bound) > c0 / 4, at most six times, lane by lane.
+  const __m256d two = _mm256_set1_pd(2.0), quarter_c0 = _mm256_div_pd(c0, _mm256_set1_pd(4.0));
+  __m256d active = _mm256_andnot_pd(_mm256_or_pd(bad, none), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+  for (int step = 0; step < 6 && _mm256_movemask_pd(active) != 0; ++step) {
+    const __m256d t = _mm256_mul_pd(two, bound);
+    // q(t) = c0 - t * (neg1 + t * (neg2 + t * (neg3 + t * neg4)))
+    const __m256d h = _mm256_add_pd(neg[1], _mm256_mul_pd(t, _mm256_add_pd(neg[2], _mm256_mul_pd(t, _mm256_add_pd(neg[3], _mm256_mul_pd(t, neg[4]))))));
+    const __m256d q = _mm256_sub_pd(c0, _mm256_mul_pd(t, h));
+    active = _mm256_and_pd(active, _mm256_cmp_pd(q, quarter_c0, _CMP_GT_OQ));
+    bound = _mm256_blendv_pd(bound, _mm256_mul_pd(bound, two), active);
+  }
+  // isfinite(bound) ? bound : 0, then the early returns: 0 when bad, infinity when m == 0.
+  bound = _mm256_and_pd(_mm256_cmp_pd(bound, inf, _CMP_LT_OQ), bound);
+  bound = _mm256_blendv_pd(bound, inf, none);
+  return _mm256_andnot_pd(bad, bound);
+}
+
+/// no_root_before_x4 on arrays (d[k][lane] in, out[lane] out), for the tests.
+__attribute__((target("avx2"), noinline)) inline void no_root_before_x4(const double d[5][4], double out[4]) {
+  __m256d v[5];
+  for (int k = 0; k < 5; ++k) v[k] = _mm256_loadu_pd(d[k]);
+  _mm256_storeu_pd(out, no_root_before_x4(v));
+}
+
+/// The discs of four edges in lanes: g[disc][field], lane l from edge l's discs e[l][0..3]
+/// (flip_coefficients' p, q, r, s), fields x, y, vx, vy, r.
+__attribute__((target("avx2"), always_inline)) inline void gather_x4(const MovingDisc<double>* const* const e[4], __m256d g[4][5]) {
+  for (int disc = 0; disc < 4; ++disc) {
+    const MovingDisc<double>&m0 = *e[0][disc], &m1 = *e[1][disc], &m2 = *e[2][disc], &m3 = *e[3][disc];
+    g[disc][0] = _mm256_set_pd(m3.p.x, m2.p.x, m1.p.x, m0.p.x);
+    g[disc][1] = _mm256_set_pd(m3.p.y, m2.p.y, m1.p.y, m0.p.y);
+    g[disc][2] = _mm256_set_pd(m3.v.x, m2.v.x, m1.v.x, m0.v.x);
+    g[disc][3] = _mm256_set_pd(m3.v.y, m2.v.y, m1.v.y, m0.v.y);
+    g[disc][4] = _mm256_set_pd(m3.r, m2.r, m1.r, m0.r);
+  }
+}
+
+/// A row of the power determinant in four lanes: X = x + u t, Y = y + v t, Z = z0 + z1 t + z2 t^2.
+struct PowerRowX4 {
+  __m256d x, u, y, v, z0, z1, z2;
+};
+
+// (Functions, not lambdas: a lambda does not inherit the target attribute, so the
+// intrinsics could not be inlined into it.)
+__attribute__((target("avx2"), always_inline)) inline PowerRowX4 power_row_x4(const __m256d e[5], const __m256d s[5]) {
+  PowerRowX4 o;
+  o.x = _mm256_sub_pd(e[0], s[0]);
+  o.u = _mm256_sub_pd(e[2], s[2]);
+  o.y = _mm256_sub_pd(e[1], s[1]);
+  o.v = _mm256_sub_pd(e[3], s[3]);
+  // z0 = x x + y y - (r - r_s)(r + r_s)
+  o.z0 = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(o.x, o.x), _mm256_mul_pd(o.y, o.y)),
+                       _mm256_mul_pd(_mm256_sub_pd(e[4], s[4]), _mm256_add_pd(e[4], s[4])));
+  o.z1 = _mm256_mul_pd(_mm256_set1_pd(2.0), _mm256_add_pd(_mm256_mul_pd(o.x, o.u), _mm256_mul_pd(o.y, o.v)));
+  o.z2 = _mm256_add_pd(_mm256_mul_pd(o.u, o.u), _mm256_mul_pd(o.v, o.v));
+  return o;
+}
+
+/// d -/+= X_i (Y_j Z_k - Y_k Z_j), power_coefficients' term.
+__attribute__((target("avx2"), always_inline)) inline void power_term_x4(const PowerRowX4& i, const PowerRowX4& j,
+                                                                        const PowerRowX4& k, bool negate,
+                                                                        __m256d d[5]) {
+  const __m256d m0 = _mm256_sub_pd(_mm256_mul_pd(j.y, k.z0), _mm256_mul_pd(k.y, j.z0));
+  // ((j.y k.z1 + j.v k.z0) - k.y j.z1) - k.v j.z0, and m2 alike
+  const __m256d m1 = _mm256_sub_pd(
+      _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(j.y, k.z1), _mm256_mul_pd(j.v, k.z0)), _mm256_mul_pd(k.y, j.z1)),
+      _mm256_mul_pd(k.v, j.z0));
+  const __m256d m2 = _mm256_sub_pd(
+      _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(j.y, k.z2), _mm256_mul_pd(j.v, k.z1)), _mm256_mul_pd(k.y, j.z2)),
+      _mm256_mul_pd(k.v, j.z1));
+  const __m256d m3 = _mm256_sub_pd(_mm256_mul_pd(j.v, k.z2), _mm256_mul_pd(k.v, j.z2));
+  const __m256d t[5] = {_mm256_mul_pd(i.x, m0), _mm256_add_pd(_mm256_mul_pd(i.x, m1), _mm256_mul_pd(i.u, m0)),
+                        _mm256_add_pd(_mm256_mul_pd(i.x, m2), _mm256_mul_pd(i.u, m1)),
+                        _mm256_add_pd(_mm256_mul_pd(i.x, m3), _mm256_mul_pd(i.u, m2)), _mm256_mul_pd(i.u, m3)};
+  for (int n = 0; n < 5; ++n) d[n] = negate ? _mm256_sub_pd(d[n], t[n]) : _mm256_add_pd(d[n], t[n]);
+}
+
+/// power_coefficients' determinant coefficients of four edges (gather_x4's lanes): the rows of
+/// p, q, r relative to s, then the terms (a, b, c), (b, a, c), (c, a, b) into d from +0, with
+/// the scalar expressions in the scalar order (flip_coefficients computes the same bits).
+__attribute__((target("avx2"), always_inline)) inline void power_coefficients_x4(const __m256d g[4][5],
+                                                                                __m256d d[5]) {
+  const PowerRowX4 a = power_row_x4(g[0], g[3]), b = power_row_x4(g[1], g[3]), c = power_row_x4(g[2], g[3]);
+  for (int n = 0; n < 5; ++n) d[n] = _mm256_setzero_pd();
+  power_term_x4(a, b, c, false, d);
+  power_term_x4(b, a, c, true, d);
+  power_term_x4(c, a, b, false, d);
+}
+
+/// contact_time of discs 0 and 1 of gather_x4's lanes (an edge's endpoints u, w), i.e.
+/// polynomial::collision_time(dx, dy, dvx, dvy, r_u + r_w) with its operations in its order:
+/// `time` in the lanes where `has` is set (all bits), the others hold garbage.
+__attribute__((target("avx2"), always_inline)) inline void contact_time_x4(const __m256d g[4][5], __m256d& time, __m256d& has) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d dx = _mm256_sub_pd(g[0][0], g[1][0]), dy = _mm256_sub_pd(g[0][1], g[1][1]);
+  const __m256d dvx = _mm256_sub_pd(g[0][2], g[1][2]), dvy = _mm256_sub_pd(g[0][3], g[1][3]);
+  const __m256d sigma = _mm256_add_pd(g[0][4], g[1][4]);
+  const __m256d b = _mm256_add_pd(_mm256_mul_pd(dx, dvx), _mm256_mul_pd(dy, dvy));
+  const __m256d approaching = _mm256_cmp_pd(b, zero, _CMP_LT_OQ);  // else no contact
+  const __m256d c = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(sigma, sigma));
+  const __m256d touching = _mm256_cmp_pd(c, zero, _CMP_NGT_UQ);  // !(c > 0): contact now, time +0
+  const __m256d a = _mm256_add_pd(_mm256_mul_pd(dvx, dvx), _mm256_mul_pd(dvy, dvy));
+  const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, c));
+  const __m256d misses = _mm256_cmp_pd(disc, zero, _CMP_LT_OQ);
+  const __m256d minus_b = _mm256_xor_pd(b, _mm256_set1_pd(-0.0));
+  const __m256d t = _mm256_div_pd(c, _mm256_add_pd(minus_b, _mm256_sqrt_pd(disc)));
+  time = _mm256_andnot_pd(touching, t);  // +0 where touching
+  has = _mm256_and_pd(approaching, _mm256_or_pd(touching, _mm256_andnot_pd(misses, approaching)));
+}
+
+/// What schedule_edge computes for an interior edge, per edge, kFlipBatchStride doubles:
+/// [0, 5) the coefficients of flip_coefficients(p, q, r, s), [5] no_root_before of the
+/// negated certificate, [6] contact_time(u, w) and [7] 1 if there is one (else 0, and [6]
+/// is garbage).
+inline constexpr std::size_t kFlipBatchStride = 8;
+
+/// For n edges (edge i: discs e[4 i .. 4 i + 3], flip_coefficients' p, q, r, s, with u = p
+/// and w = q the edge's endpoints): out[8 i ...] as kFlipBatchStride says, bit for bit the
+/// scalar results. Four edges at a time; the last group repeats its last edge in the unused
+/// lanes.
+__attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const MovingDisc<double>* const* e,
+                                                                      std::size_t n, double* out) {
+  for (std::size_t i = 0; i < n; i += 4) {
+    const MovingDisc<double>* const* q[4];
+    for (std::size_t l = 0; l < 4; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
+    __m256d g[4][5];
+    gather_x4(q, g);
+    __m256d v[8];
+    power_coefficients_x4(g, v);
+    v[5] = no_root_before_x4(v);
+    contact_time_x4(g, v[6], v[7]);
+    v[7] = _mm256_and_pd(v[7], _mm256_set1_pd(1.0));
+    // Transpose the 8 x 4 results into 4 edges of 8 doubles.
+    const std::size_t lanes = n - i < 4 ? n - i : 4;
+    alignas(32) double tmp[8][4];
+    for (int k = 0; k < 8; ++k) _mm256_store_pd(tmp[k], v[k]);
+    for (std::size_t l = 0; l < lanes; ++l)
+      for (int k = 0; k < 8; ++k) out[kFlipBatchStride * (i + l) + static_cast<std::size_t>(k)] = tmp[k][l];
+  }
+}
+
+}  // namespace kinetri::kinetic::detail
+#endif

@@ -1,0 +1,187 @@
+// The batched flip certificates (kinetic/flip_batch.hpp: four edges in the lanes of AVX2
+// vectors) against the scalar code the engine runs otherwise, bit for bit: the coefficients
+// against flip_coefficients (signs of zeros included), the bounds against no_root_before of
+// the negated certificate. The engine's event sequence depends on every bit of both.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "kinetri/kinetic/flip_batch.hpp"
+
+namespace kinetri::kinetic {
+namespace {
+
+#ifdef KINETRI_POWER_AVX2
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+/// The scalar bound of the certificate -d, as schedule_edge computes it.
+double scalar_bound(const double d[5]) {
+  const double dd[5] = {d[0], d[1], d[2], d[3], d[4]};
+  return no_root_before(polynomial::Polynomial<double>::negated(dd));
+}
+
+/// The branches no_root_before takes for -d: 0 not valid or not finite, 1 no negative term
+/// (infinity), 2 the cube root computed, 3 + s: s doublings (s = 0..6).
+int scalar_path(const double d[5]) {
+  const double c0 = -d[0];
+  if (!(c0 > 0) || !std::isfinite(c0)) return 0;
+  double neg[5] = {0, 0, 0, 0, 0};
+  int m = 0;
+  for (int k = 1; k <= 4; ++k)
+    if (d[k] > 0) {
+      if (!std::isfinite(d[k])) return 0;
+      neg[k] = d[k];
+      ++m;
+    }
+  if (m == 0) return 1;
+  double bound = std::numeric_limits<double>::infinity();
+  for (int k : {1, 2, 4})
+    if (neg[k] != 0) {
+      const double x = c0 / (4.0 * m * neg[k]);
+      bound = std::min(bound, (k == 1 ? x : k == 2 ? std::sqrt(x) : std::sqrt(std::sqrt(x))) * (1 - 0x1p-40));
+    }
+  bool cube = false;
+  if (neg[3] != 0) {
+    const double x = c0 / (4.0 * m * neg[3]);
+    if (!(x > 1.0001 * (bound * bound * bound))) {
+      cube = true;
+      bound = std::min(bound, std::cbrt(x) * (1 - 0x1p-40));
+    }
+  }
+  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
+  int steps = 0;
+  while (steps < 6 && q(2 * bound) > c0 / 4) {
+    bound *= 2;
+    ++steps;
+  }
+  return cube ? 2 : 3 + steps;
+}
+
+TEST(FlipBatch, BoundsAreNoRootBeforeBitForBit) {
+  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> mant(0.5, 1.0);
+  std::uniform_int_distribution<int> expo(-40, 40), kind(0, 15), lane(0, 3);
+  const double specials[] = {0.0,
+                             -0.0,
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::max(),
+                             -std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::min()};
+  std::array<int, 10> paths{};
+  const int trials = 400000;
+  for (int trial = 0; trial < trials; ++trial) {
+    // Coefficients over many orders of magnitude (and at the ends of the range, where
+    // 4 m |c_k| overflows or x underflows), mixed signs, zeros of both signs, infinities
+    // and NaNs; mostly valid certificates (d0 < 0).
+    double d[5][4];
+    for (int l = 0; l < 4; ++l)
+      for (int k = 0; k < 5; ++k) {
+        const int t = kind(rng);
+        const int e = expo(rng) * (t == 15 ? 25 : 1);
+        double x = t < 3 ? 0.0 : std::ldexp(mant(rng), std::clamp(e, -1070, 1020));
+        if (t == 1) x = -0.0;
+        if (t == 2) x = specials[lane(rng) + 5 * (trial % 2)];
+        if (t >= 3 && t < 9) x = -x;
+        if (k == 0 && trial % 8 != 0 && t != 2) x = -std::fabs(x);
+        d[k][l] = x;
+      }
+    // Lane copies and related lanes: the batch must not mix its lanes.
+    if (trial % 5 == 0)
+      for (int k = 0; k < 5; ++k) d[k][3] = d[k][0];
+    double got[4];
+    detail::no_root_before_x4(d, got);
+    for (int l = 0; l < 4; ++l) {
+      const double one[5] = {d[0][l], d[1][l], d[2][l], d[3][l], d[4][l]};
+      const double want = scalar_bound(one);
+      ASSERT_EQ(bits(got[l]), bits(want)) << "trial " << trial << ", lane " << l << ": " << got[l] << " vs "
+                                          << want << " (d = " << one[0] << ", " << one[1] << ", " << one[2] << ", "
+                                          << one[3] << ", " << one[4] << ")";
+      ++paths[static_cast<std::size_t>(scalar_path(one))];
+    }
+  }
+  // Every branch was taken often: invalid, no negative term, the cube root, 0 to 3
+  // doublings (more are rare: the bound is limited by q, not by the cap).
+  std::printf("paths: invalid %d, none negative %d, cube root %d, doublings 0-6:", paths[0], paths[1], paths[2]);
+  for (int s = 0; s <= 6; ++s) std::printf(" %d", paths[3 + s]);
+  std::printf("\n");
+  for (int p = 0; p < 7; ++p) EXPECT_GT(paths[static_cast<std::size_t>(p)], 100) << "path " << p;
+}
+
+TEST(FlipBatch, CoefficientsAndBoundsAreTheScalarOnesBitForBit) {
+  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-30, 30), pick(0, 7), count(1, 23), which(0, 5);
+  int zeros = 0, tentative = 0, exact = 0, edges = 0, contacts = 0, contacts_now = 0;
+  for (int trial = 0; trial < 30000; ++trial) {
+    // A pool of discs at mixed scales with the degeneracies certificates meet (equal
+    // velocities, coincident centres, a disc repeated in an edge: the zero polynomial), and
+    // batches of 1-23 edges drawn from it (the engine's are ~18; the last group is partial).
+    MovingDisc<double> pool[6];
+    for (auto& m : pool) {
+      const double scale = std::ldexp(1.0, expo(rng));
+      m = {{unit(rng) * scale, unit(rng) * scale}, {unit(rng) * scale, unit(rng)}, std::fabs(unit(rng)) * scale};
+      if (pick(rng) == 0) m.v = {0, 0};
+      if (pick(rng) == 0) m.p = {0, 0};
+      if (pick(rng) == 0) m.v.y = -m.v.y;
+      // Now and then a value whose products overflow (infinities, then NaNs, in every step).
+      if (trial % 16 == 0 && pick(rng) == 0) m.p.x = std::ldexp(unit(rng), 600);
+    }
+    if (pick(rng) == 0) pool[1].v = pool[0].v;
+    if (pick(rng) == 0) pool[2].p.y = pool[3].p.y;
+    const int n = count(rng);
+    std::vector<const MovingDisc<double>*> discs(4 * static_cast<std::size_t>(n));
+    for (auto& p : discs) p = &pool[which(rng)];
+    std::vector<double> out(detail::kFlipBatchStride * static_cast<std::size_t>(n));
+    detail::flip_bounds_avx2(discs.data(), static_cast<std::size_t>(n), out.data());
+    for (int e = 0; e < n; ++e) {
+      const MovingDisc<double>* const* q = &discs[4 * static_cast<std::size_t>(e)];
+      const double* r = &out[detail::kFlipBatchStride * static_cast<std::size_t>(e)];
+      double want[5];
+      polynomial::power_coefficients(*q[0], *q[1], *q[2], *q[3],
+                                     [](const MovingDisc<double>& m) { return disc_view(m); }, want);
+      for (int k = 0; k < 5; ++k) {
+        ASSERT_EQ(bits(r[k]), bits(want[k])) << "trial " << trial << ", edge " << e << ", coefficient " << k << ": "
+                                             << r[k] << " vs " << want[k];
+        zeros += want[k] == 0;
+      }
+      const double w = scalar_bound(want);
+      ASSERT_EQ(bits(r[5]), bits(w)) << "trial " << trial << ", edge " << e << ": " << r[5] << " vs " << w;
+      const std::optional<double> tc = contact_time(q[0]->p, q[0]->v, q[0]->r, q[1]->p, q[1]->v, q[1]->r);
+      ASSERT_EQ(r[7] != 0, tc.has_value()) << "trial " << trial << ", edge " << e;
+      if (tc) {
+        ASSERT_EQ(bits(r[6]), bits(*tc)) << "trial " << trial << ", edge " << e << ": " << r[6] << " vs " << *tc;
+        ++(*tc == 0 ? contacts_now : contacts);
+      }
+      ++edges;
+      if (w > 0) ++tentative;
+      else ++exact;
+    }
+  }
+  std::printf("%d edges: %d bounded, %d without a bound (exact solve), %d zero coefficients, %d contacts (%d now)\n",
+              edges, tentative, exact, zeros, contacts, contacts_now);
+  EXPECT_GT(zeros, edges / 10);
+  EXPECT_GT(tentative, edges / 10);
+  EXPECT_GT(exact, edges / 10);
+  EXPECT_GT(contacts, edges / 10);
+  EXPECT_GT(contacts_now, 100);
+}
+
+#endif  // (without KINETRI_POWER_AVX2 there is no kernel: the engine runs the scalar path)
+
+}  // namespace
+}  // namespace kinetri::kinetic
