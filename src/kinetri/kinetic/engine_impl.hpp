@@ -389,7 +389,7 @@ void Engine<T>::schedule_touched() {
         out[3] = mv(b);
         ++m;
       }
-      batch_out_.resize(detail::kFlipBatchStride * m);
+      batch_out_.resize(detail::flip_batch_size(m));
       if (m > 0) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];
@@ -400,16 +400,16 @@ void Engine<T>::schedule_touched() {
         // schedule_edge(touched_[e], false) from here on, its interior branch.
         const HalfEdge slot = edge_slot(touched_[e]);
         queue_.erase(tds_.twin(slot));
-        const double* r = &batch_out_[detail::kFlipBatchStride * k];
+        const double* r = &batch_out_[detail::flip_batch_index(k, 0)];  // field f at r[4 f]
         std::optional<T> t_contact;
-        if (r[7] != 0) t_contact = r[6];
-        const double bound = r[5];
+        if (r[28] != 0) t_contact = r[24];
+        const double bound = r[20];
         std::optional<T> t_cert;
         const bool tentative = bound > 0;
         if (tentative) {
           if (bound < std::numeric_limits<double>::infinity()) t_cert = bound;
         } else {
-          const double d[5] = {r[0], r[1], r[2], r[3], r[4]};
+          const double d[5] = {r[0], r[4], r[8], r[12], r[16]};
           t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
         }
         set_edge_event(slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);

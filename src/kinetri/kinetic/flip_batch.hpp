@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 #include "kinetri/kinetic/certificates.hpp"
@@ -101,14 +102,21 @@ __attribute__((target("avx2"), noinline)) inline void no_root_before_x4(const do
 }
 
 /// The discs of four edges in lanes: g[disc][field], lane l from edge l's discs e[l][0..3]
-/// (flip_coefficients' p, q, r, s), fields x, y, vx, vy, r.
+/// (flip_coefficients' p, q, r, s), fields x, y, vx, vy, r. A disc's x, y, vx, vy are one
+/// 32-byte load, then a 4 x 4 transpose (moves only: the values are not touched).
 __attribute__((target("avx2"), always_inline)) inline void gather_x4(const MovingDisc<double>* const* const e[4], __m256d g[4][5]) {
+  static_assert(sizeof(Vec2<double>) == 16 && offsetof(MovingDisc<double>, v) == 16 &&
+                offsetof(MovingDisc<double>, r) == 32, "a disc's x, y, vx, vy, r are consecutive doubles");
   for (int disc = 0; disc < 4; ++disc) {
     const MovingDisc<double>&m0 = *e[0][disc], &m1 = *e[1][disc], &m2 = *e[2][disc], &m3 = *e[3][disc];
-    g[disc][0] = _mm256_set_pd(m3.p.x, m2.p.x, m1.p.x, m0.p.x);
-    g[disc][1] = _mm256_set_pd(m3.p.y, m2.p.y, m1.p.y, m0.p.y);
-    g[disc][2] = _mm256_set_pd(m3.v.x, m2.v.x, m1.v.x, m0.v.x);
-    g[disc][3] = _mm256_set_pd(m3.v.y, m2.v.y, m1.v.y, m0.v.y);
+    const __m256d r0 = _mm256_loadu_pd(&m0.p.x), r1 = _mm256_loadu_pd(&m1.p.x);
+    const __m256d r2 = _mm256_loadu_pd(&m2.p.x), r3 = _mm256_loadu_pd(&m3.p.x);
+    const __m256d x01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1
+    const __m256d x23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
+    g[disc][0] = _mm256_permute2f128_pd(x01, x23, 0x20);
+    g[disc][1] = _mm256_permute2f128_pd(y01, y23, 0x20);
+    g[disc][2] = _mm256_permute2f128_pd(x01, x23, 0x31);
+    g[disc][3] = _mm256_permute2f128_pd(y01, y23, 0x31);
     g[disc][4] = _mm256_set_pd(m3.r, m2.r, m1.r, m0.r);
   }
 }
@@ -186,34 +194,36 @@ __attribute__((target("avx2"), always_inline)) inline void contact_time_x4(const
   has = _mm256_and_pd(approaching, _mm256_or_pd(touching, _mm256_andnot_pd(misses, approaching)));
 }
 
-/// What schedule_edge computes for an interior edge, per edge, kFlipBatchStride doubles:
-/// [0, 5) the coefficients of flip_coefficients(p, q, r, s), [5] no_root_before of the
-/// negated certificate, [6] contact_time(u, w) and [7] 1 if there is one (else 0, and [6]
-/// is garbage).
-inline constexpr std::size_t kFlipBatchStride = 8;
+/// What schedule_edge computes for an interior edge, field f of edge i at
+/// out[flip_batch_index(i, f)]: f = 0..4 the coefficients of flip_coefficients(p, q, r, s),
+/// 5 no_root_before of the negated certificate, 6 contact_time(u, w) and 7 whether there is
+/// one (1, else 0 and field 6 is garbage). Groups of four edges, field-major within a group
+/// (the vectors as computed: no transpose).
+inline constexpr std::size_t kFlipBatchFields = 8;
+inline std::size_t flip_batch_index(std::size_t edge, std::size_t field) {
+  return 4 * kFlipBatchFields * (edge / 4) + 4 * field + edge % 4;
+}
+/// The doubles flip_bounds_avx2 writes for n edges.
+inline std::size_t flip_batch_size(std::size_t n) { return 4 * kFlipBatchFields * ((n + 3) / 4); }
 
 /// For n edges (edge i: discs e[4 i .. 4 i + 3], flip_coefficients' p, q, r, s, with u = p
-/// and w = q the edge's endpoints): out[8 i ...] as kFlipBatchStride says, bit for bit the
-/// scalar results. Four edges at a time; the last group repeats its last edge in the unused
-/// lanes.
+/// and w = q the edge's endpoints): out as flip_batch_index says, bit for bit the scalar
+/// results. Four edges at a time; the last group repeats its last edge in the unused lanes.
 __attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const MovingDisc<double>* const* e,
                                                                       std::size_t n, double* out) {
-  for (std::size_t i = 0; i < n; i += 4) {
+  for (std::size_t i = 0; i < n; i += 4, out += 4 * kFlipBatchFields) {
     const MovingDisc<double>* const* q[4];
     for (std::size_t l = 0; l < 4; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
     __m256d g[4][5];
     gather_x4(q, g);
-    __m256d v[8];
+    __m256d v[5];
     power_coefficients_x4(g, v);
-    v[5] = no_root_before_x4(v);
-    contact_time_x4(g, v[6], v[7]);
-    v[7] = _mm256_and_pd(v[7], _mm256_set1_pd(1.0));
-    // Transpose the 8 x 4 results into 4 edges of 8 doubles.
-    const std::size_t lanes = n - i < 4 ? n - i : 4;
-    alignas(32) double tmp[8][4];
-    for (int k = 0; k < 8; ++k) _mm256_store_pd(tmp[k], v[k]);
-    for (std::size_t l = 0; l < lanes; ++l)
-      for (int k = 0; k < 8; ++k) out[kFlipBatchStride * (i + l) + static_cast<std::size_t>(k)] = tmp[k][l];
+    for (int k = 0; k < 5; ++k) _mm256_storeu_pd(out + 4 * k, v[k]);
+    _mm256_storeu_pd(out + 20, no_root_before_x4(v));
+    __m256d time, has;
+    contact_time_x4(g, time, has);
+    _mm256_storeu_pd(out + 24, time);
+    _mm256_storeu_pd(out + 28, _mm256_and_pd(has, _mm256_set1_pd(1.0)));
   }
 }
 
