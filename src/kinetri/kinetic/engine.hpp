@@ -260,10 +260,11 @@ class Engine {
   void schedule_wall(std::uint32_t i);
   /// Reschedules every certificate that reads disc i or j (each edge once).
   void reschedule_discs(std::uint32_t i, std::uint32_t j);
-  /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs).
-  /// For double on an AVX2 CPU the interior edges' flip certificates and bounds are computed
-  /// first, four edges at a time (flip_batch.hpp, the same bits), then each edge is decided
-  /// and queued in touched_'s order, so the queue sees the calls of the scalar loop.
+  /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs
+  /// and apply_flip). For double on an AVX2 CPU the interior edges' flip certificates, bounds
+  /// and contact times are computed first, four edges at a time (flip_batch.hpp, the same
+  /// bits), then each edge is decided and queued in touched_'s order, so the queue sees the
+  /// calls of the scalar loop.
   void schedule_touched();
   /// schedule_edge's last step, shared by the batch: the earlier of contact and certificate
   /// failure goes into the queue (a tentative certificate as a recheck), or nothing.
@@ -423,7 +424,7 @@ class Engine {
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
   // Scratch for schedule_touched's batch: per touched edge its index among the interior
   // edges (or kNotBatched), their discs (p, q, r, s of flip_coefficients, four an edge), and
-  // the kernel's results (detail::kFlipBatchStride doubles an edge, flip_batch.hpp).
+  // the kernel's results (laid out as detail::flip_batch_index says, flip_batch.hpp).
   static constexpr std::uint32_t kNotBatched = ~std::uint32_t(0);
   std::vector<std::uint32_t> batch_index_;
   std::vector<const Moving*> batch_discs_;

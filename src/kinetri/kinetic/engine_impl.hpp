@@ -630,10 +630,16 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     if (!queue_.contains(slot) || T(*diagonal_failure + window) < queue_.at(slot).time)
       queue_.set({*diagonal_failure, EventKind::flip, slot, 0});
   }
-  schedule(h, false);
-  schedule(g, false);
-  schedule(around[0], false);
-  schedule(around[2], false);
+  if (!certified_ && !periodic_) {
+    // The same four schedule_edge calls in this order, their certificates batched.
+    touched_.assign({h, g, around[0], around[2]});
+    schedule_touched();
+  } else {
+    schedule(h, false);
+    schedule(g, false);
+    schedule(around[0], false);
+    schedule(around[2], false);
+  }
   return true;
 }
 
