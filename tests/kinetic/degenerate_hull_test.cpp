@@ -373,10 +373,35 @@ TEST(DegenerateHull, Finding9ChainEndBouncesOffTheFloorAndBackAcrossTheLine) {
   // saw "face (1, 0, 2) is not counterclockwise". Now the rebuild moves on to the crossing.
   expect_clean_on(finding9(), 300, 1e9, {true, true, true, false});
 }
-// Certified mode on the same scene (not what the fuzzer runs): face (2, 1, 4) clockwise after
-// event 8, t = 106.44, 52 violations in 300 events; open (docs/fuzzing.md, finding 9 (b)).
-TEST(DegenerateHull, DISABLED_Finding9InCertifiedMode) {
+// Certified mode on the same scene (not what the fuzzer runs; docs/fuzzing.md, finding 9
+// (b)). Before the fix: face (2, 1, 4) clockwise after event 8, t = 106.44, 52 violations in
+// 300 events, each a query before the exact time F of the flip or hull event just applied.
+// Disc 1 crosses the line of the co-moving discs 2 and 4 (0 off it by the rounding of an
+// earlier impact): the spoke event of 2 is applied at its enclosure's lower end, 2.4e-10 s
+// before F, and the flip of 4-2 that follows 1.2e-13 s after F has a quarter-ulp enclosure,
+// so check_time(), halfway between the two lower ends, lay before F. Now such an event moves
+// the clock on to F rounded down.
+TEST(DegenerateHull, Finding9InCertifiedMode) {
   expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
+}
+
+// The same cause on a shipped scene: data/scenes/grid.json in certified mode (400 equal discs
+// on a grid, every cell cocircular) had 7 checks in its first 300 events (45 in 3000) before
+// the exact time of the flip just applied: a flip with a wide enclosure, applied at its lower
+// end, then a flip of a neighbouring cell within a rounding-sized time after it, decided
+// exactly with a tight lower end. Strict: certified mode must pass every check.
+TEST(DegenerateHull, GridSceneInCertifiedModeIsCheckedAfterEachFlipsExactTime) {
+  auto scene = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/grid.json");
+  ASSERT_TRUE(scene) << scene.error().format();
+  EngineConfig config = engine_config(scene.value());
+  config.certified = true;
+  const Outcome<double> o = run_checked<double>(config, 300, 1e9);
+  EXPECT_EQ(o.error, "");
+  EXPECT_EQ(o.events, 300u);
+  EXPECT_GT(o.checked, o.events / 2);
+  EXPECT_EQ(o.violations, 0u) << o.first;
+  std::printf("[degenerate] grid, certified: %llu events, %llu checks, %llu violations\n", (unsigned long long)o.events,
+              (unsigned long long)o.checked, (unsigned long long)o.violations);
 }
 
 // Finding 10 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 5, 0, 1, 2 (nearly)
