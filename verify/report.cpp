@@ -74,6 +74,8 @@ nlohmann::json VerifyReport::to_json() const {
   j["oracle_checks"] = oracle_checks;
   j["oracle_deferred"] = oracle_deferred;
   j["oracle_unplaced"] = oracle_unplaced;
+  j["oracle_deferred_checked"] = oracle_deferred_checked;
+  j["oracle_deferred_mismatches"] = oracle_deferred_mismatches;
   j["pop_mismatches"] = pop_mismatches;
   j["oracle_mismatches"] = oracle_mismatches;
   j["contact_edge_violations"] = contact_edge_violations;

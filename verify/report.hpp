@@ -80,6 +80,10 @@ struct VerifyReport {
   // came before the exact time of an event applied, and a final check that could not be
   // placed at all (counted, not made).
   std::uint64_t oracle_deferred = 0, oracle_unplaced = 0;
+  // Of the deferred checks, those that still decided the triangulation and the contact edges
+  // at their own time (exact; every deferred check of a triangulated run), and the failures
+  // found there (also counted in oracle_mismatches or contact_edge_violations).
+  std::uint64_t oracle_deferred_checked = 0, oracle_deferred_mismatches = 0;
   std::uint64_t pop_mismatches = 0;  // step applied another event than the one checked as the pop
   std::uint64_t contact_edge_violations = 0, overlaps = 0;
   // A cylinder (one periodic direction, docs/periodic.md): pairs within the contact

@@ -1172,6 +1172,7 @@ struct ShadowVerifier<T>::State {
       if (!(to_dyadic(x.hi) < tcd) && applied_exact(x).compare(to_rational(tcd)) >= 0) {
         ++rep.oracle_deferred;
         deferred_last = true;
+        deferred_state_check(tc);
         return false;
       }
     pending.clear();
@@ -1212,6 +1213,34 @@ struct ShadowVerifier<T>::State {
     const double err = scale > 0 ? std::fabs(gap.to_double()) / scale : std::fabs(gap.to_double());
     rep.energy_balance_error = std::max(rep.energy_balance_error, err);
     return true;
+  }
+  /// A state check moved to a later event still decides, exactly, the triangulation a state
+  /// query sees at tc: certified mode promises it valid and regular there (docs/certified.md,
+  /// "The clock after a flip or hull event"), and the later check sees another state. Before
+  /// that promise was kept (fuzzing finding 15: a flip applied 1.4e-8 s before its exact
+  /// time, the next event 3.4e-13 s after it, the new diagonal illegal at every time
+  /// between), every failing check was one of these and the verifier reported the run clean.
+  /// The tests' strict check: O(N) exact (filtered) predicates and the contact edges, as the
+  /// state check's own first tests.
+  void deferred_state_check(const T& tc) {
+    if (!Insp::triangulated(engine)) return;
+    ++rep.oracle_deferred_checked;
+    if (!engine.triangulation_is_valid(nullptr, tc)) {
+      ++rep.oracle_mismatches;
+      ++rep.oracle_deferred_mismatches;
+      find("oracle", {},
+           "the triangulation is not valid and regular halfway to the next event (exact), which lies before "
+           "the exact time of an event applied at the lower end of its enclosure",
+           1, true);
+    }
+    const auto cv = engine.contact_edge_violations(opt.contact_tolerance, tc);
+    rep.contact_edge_violations += cv.size();
+    rep.oracle_deferred_mismatches += cv.size();
+    for (std::size_t k = 0; k < cv.size() && k < 3; ++k)
+      find("contact_edge", {cv[k].first, cv[k].second},
+           "discs within the contact tolerance are not an edge halfway to the next event, before the exact time "
+           "of an event applied",
+           1, true);
   }
   /// Discs past a moving wall at tc (exact state, MPFI wall position), beyond the documented
   /// tolerance (verify/state_checks.hpp): overlaps; what the enclosure cannot place: counted.

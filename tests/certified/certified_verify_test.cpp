@@ -73,9 +73,12 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
               << " rechecks, " << r.slots_checked << " slots, " << r.oracle_checks << " state checks, "
               << r.kernel_solves << " kernel solves, flip error " << r.flip_roots.max_rel_error
               << ", contact error " << r.collision_times.max_rel_error << ", moving walls unchecked "
-              << r.wall_moving_unchecked << ", state checks deferred " << r.oracle_deferred << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
+              << r.wall_moving_unchecked << ", state checks deferred " << r.oracle_deferred << " (" << r.oracle_deferred_checked
+              << " decided at their own time)" << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
     verify::testing::expect_certified_clean(r, name);
     EXPECT_GE(r.oracle_checks, 1u) << name;
+    if (engine.has_triangulation())  // every deferred check still decided at its own time
+      EXPECT_EQ(r.oracle_deferred_checked, r.oracle_deferred) << name;
     int shown = 0;
     for (const verify::Finding& f : r.worst)
       if (f.violation && !broken.empty() && shown++ < 3) {
@@ -85,6 +88,38 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
       }
   }
   if (!std::getenv("KINETRI_CERTIFIED_CASES")) EXPECT_GE(checked, 19u);  // the three periodic scenes included
+}
+
+// Fuzzing finding 15 (tests/kinetic/finding15_test.cpp): discs 2, 5, 6 co-moving on one
+// line. Before finding 9 (b)'s clock move, five checks halfway to the next event lay before
+// the exact time of the flip or hull event just applied, where its new edge is illegal; the
+// verifier moved each such state check to a later event (oracle_deferred), where the state
+// was regular again, and reported the run clean. Now the engine's clock moves past those
+// exact times, and a deferred check still decides the triangulation at its own time.
+TEST(CertifiedVerify, Finding15StateChecksAmongCoMovingCollinearDiscs) {
+  kinetic::EngineConfig c;
+  c.width = 0x1.418p+19;
+  c.height = 0x1.0fcp+19;
+  c.discs = {{0x1.178p+18, 0x1.18p+18, 0x1p+11, 1, 0, 0},
+             {0x1.35cp+19, 0x1.04p+19, 0x1.ep+12, 2, 0, 0},
+             {0x1.ep+12, 0x1p+13, 0x1p+8, 3, 0, 0},
+             {0x1.05p+16, 0x1p+13, 0x1p+8, 2, 0x1p+9, 0x1.6p+14},
+             {0x1.8fp+17, 0x1p+13, 0x1p+8, 3, 0, 0},
+             {0x1.ffffffffcp+12, 0x1.0fffffffep+13, 0x1.3fffp+8, 2, -0x1p+9, -0x1p+9},
+             {0x1.13ffefffb8002p+13, 0x1.23ffefffb8002p+13, 0x1.8ffd8001p+8, 3, -0x1p+9, -0x1p+9},
+             {0x1.8ffffffffep+17, 0x1.e0417fffcp+12, 0x1.a2dp+6, 2, 0, 0},
+             {0x1.c78p+18, 0x1p+13, 0x1p+8, 1, 0, 0}};
+  c.certified = true;
+  const verify::VerifyReport r = verify::testing::verify(c, 400, 1);
+  std::cout << "[certified verify] finding 15: " << r.events_checked << " events, " << r.oracle_checks
+            << " state checks, " << r.oracle_deferred << " deferred (" << r.oracle_deferred_checked
+            << " decided at their own time, " << r.oracle_deferred_mismatches << " not regular there)\n";
+  verify::testing::expect_certified_clean(r, "finding 15");
+  EXPECT_EQ(r.events_checked, 400u);
+  EXPECT_EQ(r.oracle_deferred_checked, r.oracle_deferred);
+  EXPECT_EQ(r.oracle_deferred_mismatches, 0u);
+  // Every event's check is made, but those whose next event shares the clock.
+  EXPECT_GE(r.oracle_checks + r.oracle_deferred, 390u);
 }
 
 }  // namespace
