@@ -91,7 +91,7 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
 }
 
 // Fuzzing finding 15 (tests/kinetic/finding15_test.cpp): discs 2, 5, 6 co-moving on one
-// line. Before finding 9 (b)'s clock move, five checks halfway to the next event lay before
+// line. Before finding 9 (b)'s clock move, seven checks halfway to the next event lay before
 // the exact time of the flip or hull event just applied, where its new edge is illegal; the
 // verifier moved each such state check to a later event (oracle_deferred), where the state
 // was regular again, and reported the run clean. Now the engine's clock moves past those

@@ -1,9 +1,11 @@
 // Finding 15 (docs/fuzzing.md): a mutant of finding 12's CI input, 9 discs, no gravity; 2, 5
 // and 6 move along one line after wall bounces (velocities equal up to a few ulps, positions
 // on the line up to rounding). Certified mode failed strict checks after events 252, 272,
-// 293, 302 and 307: right after a flip or hull event among 2, 5, 6 an edge next to it was
-// illegal (or a face clockwise) at the event's own clock while no event was due before the
-// next one, 1.4e-8 s later. Certified mode promises that every check passes, so after every
+// 293, 302, 307, 326 and 386 (on 6029117): a flip or hull event among 2, 5, 6 was applied at
+// the lower end of its enclosure, 1e-10 .. 1.4e-8 s before its exact time F, and the next
+// event, which it rescheduled, was decided exactly from F and came within 3e-12 s after F;
+// so check_time() lay before F, where the new edge is illegal (or its face clockwise).
+// Finding 9 (b)'s clock move (to F rounded down) repairs it. Certified mode promises that every check passes, so after every
 // event the triangulation must be valid and regular at check_time (exact predicates on the
 // exact motions) and every touching pair an edge, strictly.
 //
@@ -75,8 +77,9 @@ void expect_clean(const EngineConfig& c, std::uint64_t events, double reach, con
 }
 
 TEST(Finding15, CertifiedModeStaysRegularAmongThreeCollinearMovingDiscs) {
-  // Before the fix: "edge 2-6 (apices 5, 0) is illegal: not locally regular" after the flip
-  // of edge 6-5 at event 252 (t = 431.3), and 4 more failures by event 307 (t = 502).
+  // Before finding 9 (b)'s clock move: "edge 2-6 (apices 5, 0) is illegal: not locally
+  // regular" after the flip of edge 0-5 at event 252 (t = 431.3), and 6 more failures by
+  // event 386 (t = 606).
   EngineConfig c = finding15_scene();
   c.certified = true;
   expect_clean<double>(c, 400, 600.0, "finding 15");
