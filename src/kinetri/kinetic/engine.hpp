@@ -429,6 +429,10 @@ class Engine {
   std::vector<std::uint32_t> batch_index_;
   std::vector<const Moving*> batch_discs_;
   std::vector<double> batch_out_;
+  // On the torus: the quadrilaterals' images (four an edge, which batch_discs_ points at)
+  // and per batched edge whether it crosses a cylinder's padded seam (no contact there).
+  std::vector<Moving> batch_images_;
+  std::vector<std::uint8_t> batch_padded_;
   std::uint64_t stamp_ = 1;                         // bumped when now_ or a motion changes
   std::string error_;
   ImpactObserver<T> impact_observer_;

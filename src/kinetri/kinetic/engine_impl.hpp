@@ -358,7 +358,8 @@ void Engine<T>::schedule_touched() {
       // time, then schedule_edge's decisions edge by edge in touched_'s order. Nothing the
       // kernel reads changes in between (no disc moves, the triangulation stays), so each
       // edge gets the numbers its schedule_edge call would compute and the queue sees the
-      // same calls in the same order. Hull edges and spokes keep schedule_edge.
+      // same calls in the same order. Hull edges and spokes keep schedule_edge; on the torus
+      // (no hull) every edge is batched, its quadrilateral taken as the images its cells say.
       const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving* {
         const DiscState& d = disc_[v];
         if (d.stamp != stamp_) {
@@ -372,7 +373,27 @@ void Engine<T>::schedule_touched() {
       batch_index_.resize(n);
       batch_discs_.resize(4 * n);
       std::uint32_t m = 0;
-      for (std::size_t e = 0; e < n; ++e) {
+      if (periodic_) {
+        // schedule_periodic_edge's quadrilateral: u as it is, w, a and b as the images its
+        // cells say (image_of, the same values), and no contact across a padded seam.
+        batch_images_.resize(4 * n);
+        batch_padded_.resize(n);
+        for (std::size_t e = 0; e < n; ++e) {
+          const HalfEdge slot = edge_slot(touched_[e]);
+          const HalfEdge tw = tds_.twin(slot);
+          triangulation::Cell q[4];
+          triangulation::quad_cells(tds_, cells_, slot, q);
+          Moving* img = &batch_images_[4 * m];
+          img[0] = *mv(tds_.origin(slot));
+          img[1] = image_of(tds_.target(slot), q[1]);
+          img[2] = image_of(tds_.apex(slot), q[2]);
+          img[3] = image_of(tds_.apex(tw), q[3]);
+          batch_padded_[m] = q[1].x * padded_.x + q[1].y * padded_.y != 0;
+          for (int k = 0; k < 4; ++k) batch_discs_[4 * m + k] = &img[k];
+          batch_index_[e] = m++;
+        }
+      }
+      for (std::size_t e = 0; e < n && !periodic_; ++e) {
         const HalfEdge slot = edge_slot(touched_[e]);
         const HalfEdge tw = tds_.twin(slot);
         const VertexId u = tds_.origin(slot), w = tds_.target(slot);
@@ -402,7 +423,7 @@ void Engine<T>::schedule_touched() {
         queue_.erase(tds_.twin(slot));
         const double* r = &batch_out_[detail::flip_batch_index(k, 0)];  // field f at r[4 f]
         std::optional<T> t_contact;
-        if (r[28] != 0) t_contact = r[24];
+        if (r[28] != 0 && !(periodic_ && batch_padded_[k])) t_contact = r[24];
         const double bound = r[20];
         std::optional<T> t_cert;
         const bool tentative = bound > 0;
@@ -555,7 +576,7 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
     if (certified_) {
       for (HalfEdge h : touched_) schedule_edge_certified(h, false, kRechecks);
     } else {
-      for (HalfEdge h : touched_) schedule_edge(h, false);
+      schedule_touched();  // the torus (the plane took the branch above)
     }
   } else {
     for (std::uint32_t s = 0; s < pairs_.size(); ++s)
