@@ -522,7 +522,11 @@ bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
     polynomial::ExactTime t;
     if (!degenerate_event_time(h, d, t)) return false;  // error_ is set; the caller stops
     const degenerate::JustAfterGeometry geometry(d, t);
-    return wrong(geometry);
+    if (wrong(geometry)) return true;
+    // Right just after the event, but a new face may turn clockwise a moment later, before
+    // T's event for it (finding 14): apply_flip takes the exact failures from here.
+    if (!certified_) flip_exact_ = FlipExact{d, t};
+    return false;
   };
   if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) {
     // A hull or spoke flip creates no finite face other than the one whose orientation is
@@ -597,6 +601,87 @@ bool Engine<T>::flip_leaves_flat_face(HalfEdge h) {
   return decide([&](const degenerate::JustAfterGeometry& geometry) {
     return geometry.orient(b, w, a) != Sign::positive || geometry.orient(a, u, b) != Sign::positive;
   });
+}
+
+template <class T>
+bool Engine<T>::defer_flip_to_exact_failure(HalfEdge h) {
+  // Finding 15 (the plain engine's part): discs on two lines, a flip among them whose new
+  // faces the filter could not prove, right exactly just after its exact failure F; but T's
+  // root came before F (double: 2.1e-14 s, mpfr-256: 5e-76 s), and the next event, a hull
+  // event of the same geometric zero, only a little after F, so a state query in between
+  // (check_time(), the midpoint) fell before F, where the new diagonal is still illegal. When
+  // F comes only after the first T after now_, the flip is re-queued at F rounded up (or the
+  // edge's contact if earlier), as defer_hull_event_to_exact_failure re-queues hull events:
+  // at F it has failed already and stands. Interior flips only (a hull event's slot is not
+  // the flipped edge's); flip_exact_ is set only where the filter could not prove a new face.
+  const HalfEdge g = tds_.twin(h);
+  const VertexId u = tds_.origin(h), w = tds_.target(h);
+  if (u == kInfinite || w == kInfinite || tds_.apex(h) == kInfinite || tds_.apex(g) == kInfinite) return false;
+  using R = number::Rational;
+  polynomial::ExactTime f = flip_exact_->time;
+  const R next = Traits::to_rational(physics::detail::neighbour(now_, true)) - Traits::to_rational(now_);
+  if (polynomial::compare(f, next) < 0) return false;  // failed by the first T after now_: the flip stands
+  if (!f.is_point) {
+    const auto [lo, hi] = polynomial::enclose(f, R(0));
+    if (hi - lo > 0x1p-40 * hi) polynomial::refine(f, R(hi) * R(0x1p-44));
+  }
+  // f >= next: now_ plus its upper end, rounded, is a T after now_.
+  T when = T(now_ + Traits::from_double(polynomial::enclose(f, R(0)).second));
+  while (!(now_ < when)) when = physics::detail::neighbour(when, true);
+  flip_exact_.reset();
+  const HalfEdge slot = edge_slot(h);
+  const Moving mu = moving(u), mw = moving(w);
+  const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
+  if (tc && T(now_ + *tc) < when) queue_.set({now_ + *tc, EventKind::disc_disc, slot, 0});
+  else queue_.set({when, EventKind::flip, slot, 0});
+  ++deferred_events_;
+  return true;
+}
+
+template <class T>
+bool Engine<T>::take_exact_failures_after_flip(HalfEdge diagonal) {
+  // Finding 14: a flip whose new faces (or hull turns) the filter could not prove, decided
+  // exactly just after the event (flip_leaves_flat_face), is right there, but a new face may
+  // turn clockwise a moment later: five discs exactly on one line, an impact knocks one off
+  // it, and the flip's certificate and the hull events of the knocked disc all vanish where
+  // it crosses the line of the others, one geometric zero that each certificate computes
+  // with its own rounding (double: thousands of ulps apart; mpfr-256: 1e-74 s). T applied
+  // the flip first and its hull events 5.7e-12 s later (double), so a state query in between
+  // saw the new face clockwise, in mpfr-256 as in double. So, as after an impact (finding
+  // 12), each certificate of the new faces' edges takes its exact failure after the event
+  // (rounded up to T) when that comes before T's event for it, and one failing before the
+  // first T after now_ leaves no T time at which the flipped triangulation is valid: rebuild
+  // (the rebuild moves on to that failure, finding 9).
+  FlipExact x = std::move(*flip_exact_);
+  flip_exact_.reset();
+  using R = number::Rational;
+  const R next = Traits::to_rational(physics::detail::neighbour(now_, true)) - Traits::to_rational(now_);
+  const HalfEdge g = tds_.twin(diagonal);
+  const HalfEdge edges[5] = {diagonal, triangulation::next(diagonal), triangulation::prev(diagonal),
+                             triangulation::next(g), triangulation::prev(g)};
+  for (const HalfEdge k : edges) {
+    const HalfEdge slot = edge_slot(k);
+    VertexId v[4];
+    const EventKind kind = edge_certificate(slot, v);
+    const std::vector<degenerate::ExactDisc>& d = x.discs;
+    const polynomial::RationalPolynomial c =
+        kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
+                                : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
+    if (c.is_zero()) continue;
+    polynomial::ExactTime from = x.time;
+    std::optional<polynomial::ExactTime> f = polynomial::exact_failure_after(c, from, false);
+    if (!f) continue;
+    if (polynomial::compare(*f, next) < 0) return rebuild_after_degenerate_event(triangulation::kNoEdge);
+    if (!f->is_point) {
+      const auto [lo, hi] = polynomial::enclose(*f, R(0));
+      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
+    }
+    // f >= next: now_ plus its upper end, rounded, is a T after now_.
+    const T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
+    if (queue_.contains(slot) && !(when < queue_.at(slot).time)) continue;  // T's event (or the contact) first
+    queue_.set({when, kind, slot, 0});
+  }
+  return true;
 }
 
 template <class T>

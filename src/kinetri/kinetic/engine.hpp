@@ -289,6 +289,22 @@ class Engine {
   /// Set by drop_spurious_flip_at_clock for a flip at the clock that stands: the exact
   /// failure (rounded up) of its new diagonal, which apply_flip schedules when T's is later.
   std::optional<T> diagonal_failure_;
+  /// Set by flip_leaves_flat_face (plain engine) when the filter could not prove a new face
+  /// or hull turn and the exact test passed: the exact states and the event's exact time,
+  /// from which apply_flip takes the new faces' certificates' exact failures (finding 14).
+  struct FlipExact {
+    std::vector<polynomial::MovingDisc<number::Rational>> discs;
+    polynomial::ExactTime time;
+  };
+  std::optional<FlipExact> flip_exact_;
+  /// After a flip with flip_exact_ set: each certificate of the two new faces' edges takes its
+  /// exact failure when T's event is later; one failing before the first T after now_
+  /// rebuilds (false with error_ if that fails).
+  bool take_exact_failures_after_flip(triangulation::HalfEdge diagonal);
+  /// Before interior flip h with flip_exact_ set: when the exact failure comes only after the
+  /// first T after now_, re-queues the flip there (or the edge's contact if earlier) instead
+  /// of flipping (true: nothing was flipped; counted in deferred_events()).
+  bool defer_flip_to_exact_failure(triangulation::HalfEdge h);
   /// Plain engine: when hull event e's T certificate is too ill-conditioned for T's root to
   /// be trusted to the clock's resolution and the exact certificate fails only after the
   /// first T after e's time, re-queues e at that exact failure, rounded up (true: e was

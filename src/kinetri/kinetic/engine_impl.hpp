@@ -511,6 +511,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   using triangulation::prev;
   const HalfEdge g = tds_.twin(h);
   const std::optional<T> diagonal_failure = std::exchange(diagonal_failure_, std::nullopt);
+  flip_exact_.reset();
   // The new diagonal must not exist yet; it can only when the arithmetic has ordered
   // events inconsistently. Stop with a message rather than corrupt the structure.
   const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
@@ -525,6 +526,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   // A degenerate event (several certificates vanishing at once, e.g. a disc crossing a
   // permanently collinear chain): no flip repairs it, rebuild (degenerate_event.hpp).
   if (!periodic_ && (exists || flip_leaves_flat_face(h))) return error_.empty() && rebuild_after_degenerate_event(h);
+  if (flip_exact_ && defer_flip_to_exact_failure(h)) return true;  // T's root came early (finding 15)
   if (exists) {
     error_ = "inconsistent flip of edge " + std::to_string(tds_.origin(h)) + "-" +
              std::to_string(tds_.target(h)) + " at t = " + std::to_string(Traits::to_double(now_)) +
@@ -553,6 +555,9 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   schedule(g, false);
   schedule(around[0], false);
   schedule(around[2], false);
+  // A flip whose new faces were decided exactly (flip_leaves_flat_face): their certificates
+  // take their exact failures when T's events come later (finding 14, degenerate_event.hpp).
+  if (flip_exact_) return take_exact_failures_after_flip(diagonal);
   return true;
 }
 
