@@ -610,9 +610,9 @@ bool Engine<T>::defer_flip_to_exact_failure(HalfEdge h) {
   // root came before F (double: 2.1e-14 s, mpfr-256: 5e-76 s), and the next event, a hull
   // event of the same geometric zero, only a little after F, so a state query in between
   // (check_time(), the midpoint) fell before F, where the new diagonal is still illegal. When
-  // F comes only after the first T after now_, the flip is re-queued at F rounded up (or the
-  // edge's contact if earlier), as defer_hull_event_to_exact_failure re-queues hull events:
-  // at F it has failed already and stands. Interior flips only (a hull event's slot is not
+  // F comes only after the first T after now_, the flip is re-queued at F rounded up, as
+  // defer_hull_event_to_exact_failure re-queues hull events: at F it has failed already and
+  // stands. Interior flips only (a hull event's slot is not
   // the flipped edge's); flip_exact_ is set only where the filter could not prove a new face.
   const HalfEdge g = tds_.twin(h);
   const VertexId u = tds_.origin(h), w = tds_.target(h);
@@ -629,11 +629,10 @@ bool Engine<T>::defer_flip_to_exact_failure(HalfEdge h) {
   T when = T(now_ + Traits::from_double(polynomial::enclose(f, R(0)).second));
   while (!(now_ < when)) when = physics::detail::neighbour(when, true);
   flip_exact_.reset();
-  const HalfEdge slot = edge_slot(h);
-  const Moving mu = moving(u), mw = moving(w);
-  const std::optional<T> tc = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
-  if (tc && T(now_ + *tc) < when) queue_.set({now_ + *tc, EventKind::disc_disc, slot, 0});
-  else queue_.set({when, EventKind::flip, slot, 0});
+  // No contact test: u and w cannot touch before F, the edge being legal until then and
+  // illegal just after (touching discs share a regular edge). A contact_time call here also
+  // made GCC stop inlining collision_time into schedule_edge (+330 instructions an event).
+  queue_.set({when, EventKind::flip, edge_slot(h), 0});
   ++deferred_events_;
   return true;
 }

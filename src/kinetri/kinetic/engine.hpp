@@ -302,7 +302,7 @@ class Engine {
   /// rebuilds (false with error_ if that fails).
   bool take_exact_failures_after_flip(triangulation::HalfEdge diagonal);
   /// Before interior flip h with flip_exact_ set: when the exact failure comes only after the
-  /// first T after now_, re-queues the flip there (or the edge's contact if earlier) instead
+  /// first T after now_, re-queues the flip there instead
   /// of flipping (true: nothing was flipped; counted in deferred_events()).
   bool defer_flip_to_exact_failure(triangulation::HalfEdge h);
   /// Plain engine: when hull event e's T certificate is too ill-conditioned for T's root to
