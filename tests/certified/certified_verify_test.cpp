@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "kinetri/kinetic/engine.hpp"
+#include "support/strict_run.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
 #include "support/verify_support.hpp"
@@ -97,18 +98,7 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
 // was regular again, and reported the run clean. Now the engine's clock moves past those
 // exact times, and a deferred check still decides the triangulation at its own time.
 TEST(CertifiedVerify, Finding15StateChecksAmongCoMovingCollinearDiscs) {
-  kinetic::EngineConfig c;
-  c.width = 0x1.418p+19;
-  c.height = 0x1.0fcp+19;
-  c.discs = {{0x1.178p+18, 0x1.18p+18, 0x1p+11, 1, 0, 0},
-             {0x1.35cp+19, 0x1.04p+19, 0x1.ep+12, 2, 0, 0},
-             {0x1.ep+12, 0x1p+13, 0x1p+8, 3, 0, 0},
-             {0x1.05p+16, 0x1p+13, 0x1p+8, 2, 0x1p+9, 0x1.6p+14},
-             {0x1.8fp+17, 0x1p+13, 0x1p+8, 3, 0, 0},
-             {0x1.ffffffffcp+12, 0x1.0fffffffep+13, 0x1.3fffp+8, 2, -0x1p+9, -0x1p+9},
-             {0x1.13ffefffb8002p+13, 0x1.23ffefffb8002p+13, 0x1.8ffd8001p+8, 3, -0x1p+9, -0x1p+9},
-             {0x1.8ffffffffep+17, 0x1.e0417fffcp+12, 0x1.a2dp+6, 2, 0, 0},
-             {0x1.c78p+18, 0x1p+13, 0x1p+8, 1, 0, 0}};
+  kinetic::EngineConfig c = kinetic::testing::finding15_scene();
   c.certified = true;
   const verify::VerifyReport r = verify::testing::verify(c, 400, 1);
   std::cout << "[certified verify] finding 15: " << r.events_checked << " events, " << r.oracle_checks

@@ -1,0 +1,79 @@
+// Strict runs for the fuzz findings' regression tests: a scene stepped event by event and
+// checked exactly after each one at check_time() (valid, regular by exact predicates on the
+// exact motions, every touching pair an edge, tolerance 0); a check is skipped only when
+// check_time() == now (a cluster of events at one clock is checked after it), as the fuzzer
+// does. And the finding scenes that more than one test reads.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "kinetri/kinetic/engine.hpp"
+
+namespace kinetri::kinetic::testing {
+
+/// Finding 15 (docs/fuzzing.md item 15), decoded from its 181-byte mutant (the corpus file
+/// finding15_flip_on_two_lines_before_its_hull_events): 9 discs, no gravity, e = 1; 2, 5, 6
+/// on y = x + 512 as in finding 12's CI input, 2, 3, 4, 8 on y = 8192.
+inline EngineConfig finding15_scene() {
+  EngineConfig c;
+  c.width = 0x1.418p+19;
+  c.height = 0x1.0fcp+19;
+  c.discs = {{0x1.178p+18, 0x1.18p+18, 0x1p+11, 1, 0, 0},
+             {0x1.35cp+19, 0x1.04p+19, 0x1.ep+12, 2, 0, 0},
+             {0x1.ep+12, 0x1p+13, 0x1p+8, 3, 0, 0},
+             {0x1.05p+16, 0x1p+13, 0x1p+8, 2, 0x1p+9, 0x1.6p+14},
+             {0x1.8fp+17, 0x1p+13, 0x1p+8, 3, 0, 0},
+             {0x1.ffffffffcp+12, 0x1.0fffffffep+13, 0x1.3fffp+8, 2, -0x1p+9, -0x1p+9},
+             {0x1.13ffefffb8002p+13, 0x1.23ffefffb8002p+13, 0x1.8ffd8001p+8, 3, -0x1p+9, -0x1p+9},
+             {0x1.8ffffffffep+17, 0x1.e0417fffcp+12, 0x1.a2dp+6, 2, 0, 0},
+             {0x1.c78p+18, 0x1p+13, 0x1p+8, 1, 0, 0}};
+  return c;
+}
+
+/// Runs `events` events of c in T, checking strictly after each: every check must pass, the
+/// run must make all its events without an error and check more than half of them, and, when
+/// `reach` is given, its clock must pass it (the finding's instant).
+template <class T>
+void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const std::string& scene,
+                           double reach = -std::numeric_limits<double>::infinity()) {
+  const std::string name = scene + ", " + number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
+  Engine<T> engine(c);
+  ASSERT_TRUE(engine.has_triangulation()) << name;
+  std::uint64_t seen = 0, checked = 0, violations = 0;
+  std::string first;
+  const auto check = [&](const Engine<T>& e) {
+    const T t = e.check_time();
+    if (!(t > e.now())) return;
+    ++checked;
+    std::ostringstream out;
+    bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
+    if (ok && !e.contact_edge_violations(0, t).empty()) out << "a touching pair is no edge", ok = false;
+    if (!ok && violations++ == 0)
+      first = "after event " + std::to_string(seen) + " (t = " +
+              std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
+  };
+  check(engine);
+  engine.run(1e30, events, [&](const Engine<T>& e, const Event<T>&) {
+    ++seen;
+    check(e);
+  });
+  EXPECT_EQ(engine.error(), "") << name;
+  EXPECT_EQ(seen, events) << name;
+  if (reach > -std::numeric_limits<double>::infinity())
+    EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), reach)
+        << name << ": the run ends before the finding's instant";
+  EXPECT_GT(checked, seen / 2) << name;
+  EXPECT_EQ(violations, 0u) << name << ", first " << first;
+  std::printf("[strict run] %s: %llu events, %llu checked, %llu violations, %llu spurious flips, %llu rebuilds\n",
+              name.c_str(), (unsigned long long)seen, (unsigned long long)checked,
+              (unsigned long long)violations, (unsigned long long)engine.spurious_flips(),
+              (unsigned long long)engine.degenerate_rebuilds());
+}
+
+}  // namespace kinetri::kinetic::testing
