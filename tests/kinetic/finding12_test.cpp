@@ -7,11 +7,10 @@
 // predicates) and every touching pair an edge, strictly, in double and mpfr-256.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <sstream>
-#include <string>
+#include <cstdint>
 
 #include "kinetri/kinetic/engine.hpp"
+#include "support/strict_run.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -87,44 +86,12 @@ EngineConfig ci_input() {
   return c;
 }
 
-// Runs `events` events (or to `until`), checking exactly after each one (skipped only when
-// check_time() == now, as the fuzzer does); every check must pass and the run must reach
+// The strict run (tests/support/strict_run.hpp) in double and mpfr-256; the run must pass
 // `reach` (past the instant of the finding).
-template <class T>
-void expect_clean(const EngineConfig& c, std::uint64_t events, double reach, const char* scene) {
-  const std::string name = std::string(scene) + ", " + number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
-  Engine<T> engine(c);
-  ASSERT_TRUE(engine.has_triangulation()) << name;
-  std::uint64_t seen = 0, checked = 0, violations = 0;
-  std::string first;
-  const auto check = [&](const Engine<T>& e) {
-    const T t = e.check_time();
-    if (!(t > e.now())) return;
-    ++checked;
-    std::ostringstream out;
-    bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
-    if (ok && !e.contact_edge_violations(0, t).empty()) out << "a touching pair is no edge", ok = false;
-    if (!ok && violations++ == 0)
-      first = "after event " + std::to_string(seen) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
-              "): " + out.str();
-  };
-  check(engine);
-  engine.run(1e9, events, [&](const Engine<T>& e, const Event<T>&) {
-    ++seen;
-    check(e);
-  });
-  EXPECT_EQ(engine.error(), "") << name;
-  EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), reach) << name << ": the run ends before the finding's instant";
-  EXPECT_GT(checked, seen / 2) << name;
-  EXPECT_EQ(violations, 0u) << name << ", first " << first;
-  std::printf("[finding12] %s: %llu events, %llu checked, %llu rebuilds\n", name.c_str(), (unsigned long long)seen,
-              (unsigned long long)checked, (unsigned long long)engine.degenerate_rebuilds());
-}
-
 void expect_clean_double_and_mpfr(const EngineConfig& c, std::uint64_t events, double reach, const char* scene) {
-  expect_clean<double>(c, events, reach, scene);
+  testing::expect_strictly_clean<double>(c, events, scene, {.reach = reach});
   number::set_mpfr_bits(256);
-  expect_clean<number::Mpfr>(c, events, reach, scene);
+  testing::expect_strictly_clean<number::Mpfr>(c, events, scene, {.reach = reach});
 }
 
 TEST(Finding12, ImpactKnocksAChainDiscOffItsLineToTheConvexSide) {

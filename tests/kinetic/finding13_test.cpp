@@ -5,11 +5,8 @@
 // mpfr-256.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <sstream>
-#include <string>
-
 #include "kinetri/kinetic/engine.hpp"
+#include "support/strict_run.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -38,39 +35,6 @@ EngineConfig finding13(double vx10 = 0x1p-30) {
   return c;
 }
 
-template <class T>
-void expect_finding13_clean(double vx10, std::uint64_t max_events, bool spurious) {
-  const std::string name = number::NumberTraits<T>::name();
-  Engine<T> engine(finding13(vx10));
-  std::uint64_t events = 0, checked = 0, violations = 0;
-  std::string first;
-  const auto check = [&](const Engine<T>& e) {
-    const T t = e.check_time();
-    if (!(t > e.now())) return;  // a cluster of events at one clock: checked after it
-    ++checked;
-    std::ostringstream out;
-    if (e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t) &&
-        e.contact_edge_violations(0, t).empty())
-      return;
-    if (violations++ == 0)
-      first = "after event " + std::to_string(events) + " (t = " +
-              std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
-  };
-  check(engine);
-  engine.run(1e30, max_events, [&](const Engine<T>& e, const Event<T>&) {
-    ++events;
-    check(e);
-  });
-  EXPECT_EQ(engine.error(), "") << name;
-  EXPECT_EQ(events, max_events) << name;
-  if (spurious) EXPECT_GE(engine.spurious_flips(), 1u) << name << ": no flip at the clock was refuted";
-  EXPECT_GT(checked, events / 2) << name;
-  EXPECT_EQ(violations, 0u) << name << ", first " << first;
-  std::printf("[finding13] %s: %llu events, %llu checked, %llu spurious flips, %llu rebuilds\n", name.c_str(),
-              (unsigned long long)events, (unsigned long long)checked,
-              (unsigned long long)engine.spurious_flips(), (unsigned long long)engine.degenerate_rebuilds());
-}
-
 // Before the fix, double: the impact 8-12 at t = 0x1.4d843bedc2bfdp-48 rescheduled edge 10-11
 // (apices 9, 8), whose quadrilateral is cocircular up to ~1e-44 there; T read its certificate
 // "fails now" (exactly it is positive and growing) and flipped it at the impact's clock. The
@@ -79,10 +43,11 @@ void expect_finding13_clean(double vx10, std::uint64_t max_events, bool spurious
 // at every later check. Now the flip at the clock is decided exactly first and dropped.
 // mpfr-256 never flipped there; it must stay clean.
 TEST(Finding13, FlipAtTheClockOfACocircularImpactIsDecidedExactly) {
-  expect_finding13_clean<double>(0x1p-30, 200, true);
-  expect_finding13_clean<long double>(0x1p-30, 200, false);
+  const EngineConfig c = finding13(0x1p-30);
+  testing::expect_strictly_clean<double>(c, 200, "finding 13", {.spurious_flips = 1});
+  testing::expect_strictly_clean<long double>(c, 200, "finding 13");
   number::set_mpfr_bits(256);
-  expect_finding13_clean<number::Mpfr>(0x1p-30, 200, false);
+  testing::expect_strictly_clean<number::Mpfr>(c, 200, "finding 13");
 }
 
 // The mutant, before the second part of the fix, double: edge 8-10 (apices 9, 11) failed
@@ -92,10 +57,11 @@ TEST(Finding13, FlipAtTheClockOfACocircularImpactIsDecidedExactly) {
 // its failure after it turns valid, skipped that root: 9-11 illegal for good. Now the
 // diagonal is scheduled at its exact failure and flips back there.
 TEST(Finding13, DiagonalOfAFlipAtTheClockTakesItsExactFailure) {
-  expect_finding13_clean<double>(-0x1.ep-28, 200, false);
-  expect_finding13_clean<long double>(-0x1.ep-28, 200, false);
+  const EngineConfig c = finding13(-0x1.ep-28);
+  testing::expect_strictly_clean<double>(c, 200, "finding 13 mutant");
+  testing::expect_strictly_clean<long double>(c, 200, "finding 13 mutant");
   number::set_mpfr_bits(256);
-  expect_finding13_clean<number::Mpfr>(-0x1.ep-28, 200, false);
+  testing::expect_strictly_clean<number::Mpfr>(c, 200, "finding 13 mutant");
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ TEST(Finding15, CertifiedModeStaysRegularAmongThreeCollinearMovingDiscs) {
   // event 386 (t = 606).
   EngineConfig c = testing::finding15_scene();
   c.certified = true;
-  testing::expect_strictly_clean<double>(c, 400, "finding 15", 600.0);
+  testing::expect_strictly_clean<double>(c, 400, "finding 15", {.reach = 600.0});
 }
 
 }  // namespace

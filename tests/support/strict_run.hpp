@@ -36,12 +36,21 @@ inline EngineConfig finding15_scene() {
   return c;
 }
 
+/// What a strict run expects beyond its checks; the defaults expect nothing more.
+struct StrictRunExpects {
+  /// When finite, the run's clock must pass it (the finding's instant).
+  double reach = -std::numeric_limits<double>::infinity();
+  /// When > 0, at least this many flips at the clock must have been refuted exactly
+  /// (Engine::spurious_flips): the finding's repair must have acted in the run.
+  std::uint64_t spurious_flips = 0;
+};
+
 /// Runs `events` events of c in T, checking strictly after each: every check must pass, the
-/// run must make all its events without an error and check more than half of them, and, when
-/// `reach` is given, its clock must pass it (the finding's instant).
+/// run must make all its events without an error and check more than half of them, and what
+/// `expects` names must hold.
 template <class T>
 void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const std::string& scene,
-                           double reach = -std::numeric_limits<double>::infinity()) {
+                           const StrictRunExpects& expects = {}) {
   const std::string name = scene + ", " + number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
   Engine<T> engine(c);
   ASSERT_TRUE(engine.has_triangulation()) << name;
@@ -65,9 +74,13 @@ void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const st
   });
   EXPECT_EQ(engine.error(), "") << name;
   EXPECT_EQ(seen, events) << name;
-  if (reach > -std::numeric_limits<double>::infinity())
-    EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), reach)
+  if (expects.reach > -std::numeric_limits<double>::infinity()) {
+    EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), expects.reach)
         << name << ": the run ends before the finding's instant";
+  }
+  if (expects.spurious_flips > 0) {
+    EXPECT_GE(engine.spurious_flips(), expects.spurious_flips) << name << ": no flip at the clock was refuted";
+  }
   EXPECT_GT(checked, seen / 2) << name;
   EXPECT_EQ(violations, 0u) << name << ", first " << first;
   std::printf("[strict run] %s: %llu events, %llu checked, %llu violations, %llu spurious flips, %llu rebuilds\n",
