@@ -78,8 +78,9 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
               << " decided at their own time)" << (broken.empty() ? "" : ", broken:" + broken) << " (" << s << " s)\n";
     verify::testing::expect_certified_clean(r, name);
     EXPECT_GE(r.oracle_checks, 1u) << name;
-    if (engine.has_triangulation())  // every deferred check still decided at its own time
+    if (engine.has_triangulation()) {  // every deferred check still decided at its own time
       EXPECT_EQ(r.oracle_deferred_checked, r.oracle_deferred) << name;
+    }
     int shown = 0;
     for (const verify::Finding& f : r.worst)
       if (f.violation && !broken.empty() && shown++ < 3) {
@@ -88,7 +89,9 @@ TEST(CertifiedVerify, EveryShippedSceneAndExtremeCaseIsClean) {
         std::cout << ": " << f.what << " (" << f.value << ")\n";
       }
   }
-  if (!std::getenv("KINETRI_CERTIFIED_CASES")) EXPECT_GE(checked, 19u);  // the three periodic scenes included
+  if (!std::getenv("KINETRI_CERTIFIED_CASES")) {
+    EXPECT_GE(checked, 19u);  // the three periodic scenes included
+  }
 }
 
 // Fuzzing finding 15 (tests/kinetic/finding15_test.cpp): discs 2, 5, 6 co-moving on one
