@@ -14,6 +14,7 @@
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/from_scene.hpp"
 #include "kinetri/scene/reader.hpp"
+#include "support/strict_run.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -102,8 +103,11 @@ void expect_clean(const EngineConfig& c, std::uint64_t events, double until, boo
   EXPECT_EQ(o.error, "") << name;
   EXPECT_GE(o.rebuilds, 1u) << name << ": the degenerate path was not taken";
   EXPECT_GT(o.checked, o.events / 2) << name;
-  if (strict) EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
-  else EXPECT_LE(o.longest, 16u) << name << ", first " << o.first;
+  if (strict) {
+    EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
+  } else {
+    EXPECT_LE(o.longest, 16u) << name << ", first " << o.first;
+  }
   std::printf("[degenerate] %s: %llu events, %llu checked, %llu rebuilds, %llu transient violations\n", name.c_str(),
               (unsigned long long)o.events, (unsigned long long)o.checked, (unsigned long long)o.rebuilds,
               (unsigned long long)o.violations);
@@ -455,36 +459,8 @@ EngineConfig finding11() {
              {0x1.a52p-1, 0x1.0a8p-2, 0x1p-13, 1, 0x1.cp-13, -0x1.4cp-9}};
   return c;
 }
-template <class T>
-void expect_finding11_clean(bool deferred) {
-  const std::string name = number::NumberTraits<T>::name();
-  Engine<T> engine(finding11());
-  std::uint64_t events = 0, checked = 0, violations = 0;
-  std::string first;
-  const auto check = [&](const Engine<T>& e) {
-    const T t = e.check_time();
-    if (!(t > e.now())) return;
-    ++checked;
-    std::ostringstream out;
-    if (e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t) && e.contact_edge_violations(0, t).empty()) return;
-    if (violations++ == 0)
-      first = "after event " + std::to_string(events) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
-              "): " + out.str();
-  };
-  check(engine);
-  engine.run(520, 2000, [&](const Engine<T>& e, const Event<T>&) {
-    ++events;
-    check(e);
-  });
-  EXPECT_EQ(engine.error(), "") << name;
-  EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), 498.8) << name << ": the run ends before the wall instant";
-  if (deferred) EXPECT_GE(engine.deferred_events(), 1u) << name << ": no event was deferred past the tied impact";
-  EXPECT_GT(checked, events / 2) << name;
-  EXPECT_EQ(violations, 0u) << name << ", first " << first;
-  std::printf("[degenerate] %s: %llu events, %llu checked, %llu deferred, %llu rebuilds\n", name.c_str(),
-              (unsigned long long)events, (unsigned long long)checked, (unsigned long long)engine.deferred_events(),
-              (unsigned long long)engine.degenerate_rebuilds());
-}
+// Strict runs to t = 520, past disc 0's wall impact at t = 498.72, in fewer than 2000 events.
+constexpr testing::StrictRunExpects finding11_to_the_wall{.reach = 498.8, .until = 520, .all_events = false};
 TEST(DegenerateHull, Finding11DiscReachesTheWallOnTheLineOfTwoOthers) {
   // Before the fix, double and mpfr-256 alike: T put the spoke event of hull vertex 9 before
   // disc 0's wall impact (mpfr-256: at the same clock, flips sorting first; double: 5.1e-12
@@ -493,10 +469,12 @@ TEST(DegenerateHull, Finding11DiscReachesTheWallOnTheLineOfTwoOthers) {
   // spoke event is deferred past the impact, which reschedules it (no failure).
   // long double rounds disc 0's earlier impacts differently and meets no tie; it must stay
   // clean all the same.
-  expect_finding11_clean<double>(true);
-  expect_finding11_clean<long double>(false);
+  testing::StrictRunExpects deferring = finding11_to_the_wall;
+  deferring.deferred_events = 1;  // the spoke event deferred past the tied impact
+  testing::expect_strictly_clean<double>(finding11(), 2000, "finding 11", deferring);
+  testing::expect_strictly_clean<long double>(finding11(), 2000, "finding 11", finding11_to_the_wall);
   number::set_mpfr_bits(256);
-  expect_finding11_clean<number::Mpfr>(true);
+  testing::expect_strictly_clean<number::Mpfr>(finding11(), 2000, "finding 11", deferring);
 }
 
 }  // namespace

@@ -43,11 +43,20 @@ struct StrictRunExpects {
   /// When > 0, at least this many flips at the clock must have been refuted exactly
   /// (Engine::spurious_flips): the finding's repair must have acted in the run.
   std::uint64_t spurious_flips = 0;
+  /// The run's end time (Engine::run's `until`); by default none: the run ends after its events.
+  double until = 1e30;
+  /// Whether the run must make all its `events` events; false for a run to `until` that ends
+  /// there with fewer.
+  bool all_events = true;
+  /// When > 0, at least this many events must have been deferred (Engine::deferred_events):
+  /// the finding's repair must have acted in the run.
+  std::uint64_t deferred_events = 0;
 };
 
-/// Runs `events` events of c in T, checking strictly after each: every check must pass, the
-/// run must make all its events without an error and check more than half of them, and what
-/// `expects` names must hold.
+/// Runs `events` events of c in T (up to `expects.until`), checking strictly after each: every
+/// check must pass, the run must end without an error, make all its events (unless
+/// `expects.all_events` is false) and check more than half of them, and what `expects` names
+/// must hold.
 template <class T>
 void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const std::string& scene,
                            const StrictRunExpects& expects = {}) {
@@ -68,12 +77,14 @@ void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const st
               std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
   };
   check(engine);
-  engine.run(1e30, events, [&](const Engine<T>& e, const Event<T>&) {
+  engine.run(expects.until, events, [&](const Engine<T>& e, const Event<T>&) {
     ++seen;
     check(e);
   });
   EXPECT_EQ(engine.error(), "") << name;
-  EXPECT_EQ(seen, events) << name;
+  if (expects.all_events) {
+    EXPECT_EQ(seen, events) << name;
+  }
   if (expects.reach > -std::numeric_limits<double>::infinity()) {
     EXPECT_GT(number::NumberTraits<T>::to_double(engine.now()), expects.reach)
         << name << ": the run ends before the finding's instant";
@@ -81,12 +92,16 @@ void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const st
   if (expects.spurious_flips > 0) {
     EXPECT_GE(engine.spurious_flips(), expects.spurious_flips) << name << ": no flip at the clock was refuted";
   }
+  if (expects.deferred_events > 0) {
+    EXPECT_GE(engine.deferred_events(), expects.deferred_events) << name << ": no event was deferred";
+  }
   EXPECT_GT(checked, seen / 2) << name;
   EXPECT_EQ(violations, 0u) << name << ", first " << first;
-  std::printf("[strict run] %s: %llu events, %llu checked, %llu violations, %llu spurious flips, %llu rebuilds\n",
+  std::printf("[strict run] %s: %llu events, %llu checked, %llu violations, %llu spurious flips, %llu deferred, "
+              "%llu rebuilds\n",
               name.c_str(), (unsigned long long)seen, (unsigned long long)checked,
               (unsigned long long)violations, (unsigned long long)engine.spurious_flips(),
-              (unsigned long long)engine.degenerate_rebuilds());
+              (unsigned long long)engine.deferred_events(), (unsigned long long)engine.degenerate_rebuilds());
 }
 
 }  // namespace kinetri::kinetic::testing
