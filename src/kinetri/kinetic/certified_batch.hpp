@@ -21,9 +21,6 @@
 #include "kinetri/kinetic/certified.hpp"
 #include "kinetri/kinetic/flip_batch.hpp"
 
-#ifdef KINETRI_POWER_AVX2
-#include <immintrin.h>
-
 namespace kinetri::kinetic::detail {
 
 /// Field f of edge i of certified_bounds_avx2's output at certified_batch_index(i, f):
@@ -49,6 +46,13 @@ inline certified::Ball certified_batch_ball(const double* r) {
   b.n = 4;
   return b;
 }
+
+}  // namespace kinetri::kinetic::detail
+
+#ifdef KINETRI_POWER_AVX2
+#include <immintrin.h>
+
+namespace kinetri::kinetic::detail {
 
 /// The discs of four edges in lanes: g[disc][field], fields x, y, vx, vy, r, dp, dvx, dvy
 /// (a CertDisc's first eight doubles: two 32-byte loads and two 4 x 4 transposes, moves only).

@@ -359,6 +359,18 @@ class Engine {
   // Certified mode (engine_certified.hpp). Each slot's event time lies in
   // [Event::time, upper_[slot]]; origin_[slot] is the now_ it was computed at.
   void schedule_edge_certified(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
+  /// Its body; kBatched: an interior edge of schedule_touched_certified's batch (just_flipped
+  /// false, rechecks_left kRechecks, on the plane), with dd its four discs and pre its power
+  /// ball, tentative bound and contact from certified_bounds_avx2 (certified_batch.hpp: the
+  /// same doubles as the scalar calls).
+  template <bool kBatched>
+  void schedule_edge_certified_impl(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left,
+                                    const double* pre, const triangulation::VertexId* dd);
+  /// schedule_edge_certified(h, false, kRechecks) for each h of touched_, in order (the
+  /// plane's reschedule_discs and apply_flip in certified mode). On an AVX2 CPU the interior
+  /// edges' power balls, tentative bounds and contacts are computed first, four edges at a
+  /// time (certified_batch.hpp, the same bits), then each edge is decided in touched_'s order.
+  void schedule_touched_certified();
   void schedule_pair_certified(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
   void schedule_wall_certified(std::uint32_t i);
   bool step_certified(const T& until, const EventObserver<T>& observer);
@@ -513,6 +525,11 @@ class Engine {
   CertifiedStats cstats_;
   mutable std::vector<certified::CertDisc> ccache_;
   mutable std::vector<std::uint64_t> ccache_stamp_;
+  // Scratch for schedule_touched_certified's batch: four CertDiscs an interior edge (into
+  // ccache_) and the kernel's results (detail::certified_batch_index).
+  std::vector<const certified::CertDisc*> cbatch_discs_;
+  std::vector<triangulation::VertexId> cbatch_ids_;  // the same discs' ids
+  std::vector<double> cbatch_out_;
   std::vector<std::uint32_t> candidates_, scratch_;
   struct CachedExact {
     std::uint32_t slot;

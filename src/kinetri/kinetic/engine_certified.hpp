@@ -110,6 +110,19 @@ template <class T>
 
 template <class T>
 void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
+  schedule_edge_certified_impl<false>(h, just_flipped, rechecks_left, nullptr, nullptr);
+}
+
+// kBatched: an interior edge of schedule_touched_certified's batch on the plane, rescheduled
+// with just_flipped = false and rechecks_left = kRechecks; dd its discs (edge_certificate's),
+// pre certified_bounds_avx2's record of it (fields 4 apart: the power ball, its tentative
+// bound, the contact), the same doubles as the scalar calls. The decisions are the scalar
+// ones, statement for statement; only what the record holds is not recomputed, and the
+// ball is read only where the certificate is solved (most edges get a recheck).
+template <class T>
+template <bool kBatched>
+void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left,
+                                             const double* pre, const VertexId* dd) {
   if constexpr (std::is_same_v<T, double>) {
     using certified::Failure;
     using certified::Outcome;
@@ -118,7 +131,12 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
     const HalfEdge slot = edge_slot(h);
     queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
     VertexId d[4];
-    const EventKind kind = edge_certificate(slot, d);
+    EventKind kind = EventKind::flip;
+    if constexpr (kBatched) {
+      for (int k = 0; k < 4; ++k) d[k] = dd[k];
+    } else {
+      kind = edge_certificate(slot, d);
+    }
     begin_slot(slot, just_flipped);
     // The new diagonal of a flip whose certificate was proven positive up to now: its own
     // certificate (the old one negated) is negative now, exactly.
@@ -138,37 +156,69 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       return Failure{};
     };
     // On the torus, the quadrilateral's images (periodic_impl.hpp; no contact across a
-    // cylinder's padded seam).
-    triangulation::Cell q[4];
-    certified::CertDisc im[4];
-    const bool padded_seam = periodic_ && certificate_cells(slot, q);
+    // cylinder's padded seam). The batch runs on the plane only.
+    [[maybe_unused]] triangulation::Cell q[kBatched ? 1 : 4];
+    [[maybe_unused]] certified::CertDisc im[kBatched ? 1 : 4];
+    bool padded_seam = false;
+    if constexpr (!kBatched) padded_seam = periodic_ && certificate_cells(slot, q);
     const auto disc = [&](int k) -> const certified::CertDisc& {
-      return periodic_ && !(q[k] == triangulation::Cell{}) ? cimage(d[k], q[k], im[k]) : cmoving(d[k]);
+      if constexpr (kBatched) return cmoving(d[k]);
+      else return periodic_ && !(q[k] == triangulation::Cell{}) ? cimage(d[k], q[k], im[k]) : cmoving(d[k]);
     };
-    const certified::CertDisc& c0 = disc(0);
-    const certified::CertDisc& c1 = disc(1);
-    const certified::CertDisc& c2 = disc(2);
+    // The first three discs: looked up once (scalar), or where needed (batched: the record
+    // holds what they are needed for).
+    const certified::CertDisc* cd[3] = {nullptr, nullptr, nullptr};
+    if constexpr (!kBatched) {
+      cd[0] = &disc(0);
+      cd[1] = &disc(1);
+      cd[2] = &disc(2);
+    }
+    const auto cdisc = [&](int k) -> const certified::CertDisc& {
+      if constexpr (kBatched) return disc(k);
+      else return *cd[k];
+    };
     // A finite edge's discs are d[0], d[1] (in some order; the contact is symmetric).
     Failure contact{Outcome::none};
-    if (tds_.origin(slot) != kInfinite && tds_.target(slot) != kInfinite && !padded_seam)
-      contact = certified::contact(c0, c1);
-    const certified::Ball c = kind == EventKind::hull ? certified::orient_ball(c0, c1, c2)
-                                                      : certified::power_ball(c0, c1, c2, disc(3));
+    if constexpr (kBatched) {
+      const double code = pre[4 * 11];
+      if (code == detail::kContactScalar) contact = certified::contact(cdisc(0), cdisc(1));
+      else if (code == detail::kContactNone) contact = Failure{Outcome::none};
+      else if (code == detail::kContactRoot) contact = Failure{Outcome::root, pre[4 * 12], pre[4 * 13]};
+      else contact = Failure{};
+    } else {
+      if (tds_.origin(slot) != kInfinite && tds_.target(slot) != kInfinite && !padded_seam)
+        contact = certified::contact(cdisc(0), cdisc(1));
+    }
+    // The certificate's ball: computed now (scalar), read from the record where needed
+    // (batched).
+    const auto ball = [&]() -> certified::Ball {
+      if constexpr (kBatched) return detail::certified_batch_ball(pre);
+      else
+        return kind == EventKind::hull ? certified::orient_ball(cdisc(0), cdisc(1), cdisc(2))
+                                       : certified::power_ball(cdisc(0), cdisc(1), cdisc(2), disc(3));
+    };
+    [[maybe_unused]] certified::Ball c_scalar;
+    if constexpr (!kBatched) c_scalar = ball();
     Failure cert;
     double recheck = -1;  // >= 0: the certificate certainly has no failure on [0, recheck]
     if (kind == EventKind::flip && rechecks_left > 0) {
       // A tentative bound instead of a solve (most flip certificates are replaced before
       // they fail). Unlike the plain engine, also for a just-flipped certificate: once it
       // has turned positive (within rounding of now) it is an ordinary one.
-      const Sign s0 = !just_flipped ? Sign::positive : negative_now ? Sign::negative : pc::sign_at(c, 0.0);
       double bound = 0;
-      if (s0 == Sign::positive) {
-        bound = certified::no_root_before(c);
-      } else if (s0 == Sign::negative) {
-        double turned = 0;
-        bound = pc::positive_after_turn_until(c, negative_now, turned);
-        // The recheck must come after the turn: then the certificate is valid there.
-        if (bound > 0 && !(certified::next_down(now_ + bound) > certified::next_up(now_ + turned))) bound = 0;
+      if constexpr (kBatched) {
+        bound = pre[4 * 10];  // !just_flipped: s0 is positive
+      } else {
+        const certified::Ball& c = c_scalar;
+        const Sign s0 = !just_flipped ? Sign::positive : negative_now ? Sign::negative : pc::sign_at(c, 0.0);
+        if (s0 == Sign::positive) {
+          bound = certified::no_root_before(c);
+        } else if (s0 == Sign::negative) {
+          double turned = 0;
+          bound = pc::positive_after_turn_until(c, negative_now, turned);
+          // The recheck must come after the turn: then the certificate is valid there.
+          if (bound > 0 && !(certified::next_down(now_ + bound) > certified::next_up(now_ + turned))) bound = 0;
+        }
       }
       if (bound > 0) recheck = bound;
     }
@@ -200,15 +250,19 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       }
     }
     if (recheck < 0) {
+      certified::Ball c_batched;
+      if constexpr (kBatched) c_batched = ball();
+      const certified::Ball& c = kBatched ? c_batched : c_scalar;
       cert = failure_of(c);
       if (cert.outcome == Outcome::uncertain && kind == EventKind::flip) {
         // Co-moving discs: the exact certificate has lower degree than the bound can see.
-        if (const std::optional<certified::Ball> lower = certified::power_ball_comoving(c0, c1, c2, disc(3)))
+        if (const std::optional<certified::Ball> lower =
+                certified::power_ball_comoving(cdisc(0), cdisc(1), cdisc(2), disc(3)))
           cert = failure_of(*lower);
       } else if (cert.outcome == Outcome::uncertain) {
         // A hull certificate whose t^2 coefficient is exactly 0 (velocities equal and exact
         // along an axis): linear, which the degree-2 bound cannot see.
-        if (const std::optional<certified::Ball> lower = certified::orient_ball_still(c0, c1, c2)) {
+        if (const std::optional<certified::Ball> lower = certified::orient_ball_still(cdisc(0), cdisc(1), cdisc(2))) {
           cert = failure_of(*lower);
           if (cert.outcome != Outcome::uncertain) ++cstats_.still_hulls;
         }
@@ -243,8 +297,54 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
       schedule_exact(slot, just_flipped);
     }
   } else {
-    (void)h, (void)just_flipped, (void)rechecks_left;
+    (void)h, (void)just_flipped, (void)rechecks_left, (void)pre, (void)dd;
   }
+}
+
+template <class T>
+void Engine<T>::schedule_touched_certified() {
+#ifdef KINETRI_POWER_AVX2
+  if constexpr (std::is_same_v<T, double>) {
+    if (detail::have_avx2() && !periodic_) {
+      // First every interior edge's four discs (cmoving: the cached states the scalar calls
+      // would read, refreshed now instead of on the way), then the balls, bounds and
+      // contacts four edges at a time, then schedule_edge_certified's decisions edge by edge
+      // in touched_'s order. Nothing the kernel reads changes in between (no disc moves, the
+      // clock and the triangulation stay), so each edge gets the doubles its scalar call
+      // would compute and the queue sees the same calls in the same order. Hull edges and
+      // spokes keep the scalar call.
+      const std::size_t n = touched_.size();
+      batch_index_.resize(n);
+      cbatch_discs_.resize(4 * n);
+      cbatch_ids_.resize(4 * n);
+      std::uint32_t m = 0;
+      for (std::size_t e = 0; e < n; ++e) {
+        VertexId d[4];
+        if (edge_certificate(edge_slot(touched_[e]), d) != EventKind::flip) {
+          batch_index_[e] = kNotBatched;
+          continue;
+        }
+        const certified::CertDisc** out = &cbatch_discs_[4 * m];
+        for (int k = 0; k < 4; ++k) {
+          out[k] = &cmoving(d[k]);
+          cbatch_ids_[4 * m + k] = d[k];
+        }
+        batch_index_[e] = m++;
+      }
+      cbatch_out_.resize(detail::certified_batch_size(m));
+      if (m > 0) detail::certified_bounds_avx2(cbatch_discs_.data(), m, cbatch_out_.data());
+      for (std::size_t e = 0; e < n; ++e) {
+        const std::uint32_t k = batch_index_[e];
+        if (k == kNotBatched) schedule_edge_certified(touched_[e], false, kRechecks);
+        else
+          schedule_edge_certified_impl<true>(touched_[e], false, kRechecks,
+                                             &cbatch_out_[detail::certified_batch_index(k, 0)], &cbatch_ids_[4 * k]);
+      }
+      return;
+    }
+  }
+#endif
+  for (HalfEdge h : touched_) schedule_edge_certified(h, false, kRechecks);
 }
 
 template <class T>

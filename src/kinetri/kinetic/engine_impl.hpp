@@ -18,6 +18,7 @@
 #include "kinetri/kinetic/certificates.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/exact_geometry.hpp"
+#include "kinetri/kinetic/certified_batch.hpp"
 #include "kinetri/kinetic/flip_batch.hpp"
 #include "kinetri/physics/impact.hpp"
 #include "kinetri/physics/wall_roots.hpp"
@@ -574,7 +575,7 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
     std::sort(touched_.begin(), touched_.end());  // each edge once, in a fixed order
     touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
     if (certified_) {
-      for (HalfEdge h : touched_) schedule_edge_certified(h, false, kRechecks);
+      schedule_touched_certified();
     } else {
       schedule_touched();  // the torus (the plane took the branch above)
     }
@@ -653,10 +654,12 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     if (!queue_.contains(slot) || T(*diagonal_failure + window) < queue_.at(slot).time)
       queue_.set({*diagonal_failure, EventKind::flip, slot, 0});
   }
-  if (!certified_ && !periodic_) {
-    // The same four schedule_edge calls in this order, their certificates batched.
+  if (!periodic_) {
+    // The same four schedule_edge (or schedule_edge_certified) calls in this order, their
+    // certificates batched.
     touched_.assign({h, g, around[0], around[2]});
-    schedule_touched();
+    if (certified_) schedule_touched_certified();
+    else schedule_touched();
   } else {
     schedule(h, false);
     schedule(g, false);
