@@ -238,11 +238,14 @@ void check_static(const std::vector<Disc<double>>& discs, const verify::OracleTr
     check(&out);
     return out.str();
   };
-  KINETRI_FUZZ_CHECK(tds.is_valid(),
-                     "Tds::is_valid: " << why([&](std::ostream* o) { tds.is_valid(o); }) << ": " << ctx);
-  KINETRI_FUZZ_CHECK(triangulation::is_valid(tds, g),
-                     "not regular: " << why([&](std::ostream* o) { triangulation::is_valid(tds, g, o); })
-                                     << ": " << ctx);
+  // triangulation::is_valid runs Tds::is_valid first: one call checks both; a failure is
+  // told apart afterwards (combinatorics or regularity) for the message.
+  if (!triangulation::is_valid(tds, g)) {
+    KINETRI_FUZZ_CHECK(tds.is_valid(),
+                       "Tds::is_valid: " << why([&](std::ostream* o) { tds.is_valid(o); }) << ": " << ctx);
+    KINETRI_FUZZ_CHECK(false, "not regular: " << why([&](std::ostream* o) { triangulation::is_valid(tds, g, o); })
+                                              << ": " << ctx);
+  }
   const Edges edges = finite_edges(tds);
   if (non_overlapping) check_touching_edges(discs, edges, ctx);
   const bool input_order = !sweep && !order.empty() && std::is_sorted(order.begin(), order.end());
@@ -288,18 +291,24 @@ bool engine_ok(const kinetic::Engine<T>& e, std::string* why) {
   if (!(t > e.now())) return true;  // a cluster of simultaneous events: checked after it
   // The checks run without a message stream first (a stream per check costs more than the
   // combinatorial check), and again with one to say why when they fail.
-  if (!e.tds().is_valid()) {
+  const auto tds_invalid = [&] {
+    if (e.tds().is_valid()) return false;
     std::ostringstream out;
     e.tds().is_valid(&out);
     *why = "Tds::is_valid: " + out.str();
-    return false;
-  }
+    return true;
+  };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
   if constexpr (std::is_same_v<T, double>) {
     // The engine's exact observers' verdicts, rationals only where intervals cannot decide
     // (fuzz/engine_checks.hpp).
+    // fuzz::triangulation_is_valid is triangulation::is_valid over g when the scene is not
+    // periodic and has a triangulation, and that runs Tds::is_valid first; otherwise
+    // (periodic, or no triangulation yet) Tds::is_valid is checked here.
+    if ((e.periodic() || !e.has_triangulation()) && tds_invalid()) return false;
     const MotionGeometry g(e, t);
     if (!fuzz::triangulation_is_valid(e, g, t, nullptr)) {
+      if (tds_invalid()) return false;
       std::ostringstream out;
       fuzz::triangulation_is_valid(e, g, t, &out);
       *why = "not regular at check_time: " + out.str();
@@ -307,6 +316,7 @@ bool engine_ok(const kinetic::Engine<T>& e, std::string* why) {
     }
     contact_edges_ok(e, g, t, &bad);
   } else {
+    if (tds_invalid()) return false;
     if (!e.triangulation_is_valid(nullptr, t)) {
       std::ostringstream out;
       e.triangulation_is_valid(&out, t);
@@ -419,14 +429,20 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
   // CGAL's answer (Epeck's, cgal_fast_oracle.hpp) once per disc set: the raw set's also
   // serves the non-overlapping set when nothing was skipped or shrunk (the same values).
   const verify::OracleTriangulation cgal_raw = cgal_oracle(input.raw);
-  check_static(input.raw, cgal_raw, {}, false, "incremental, Hilbert order, raw discs");
+  // When nothing was skipped or shrunk, the non-overlapping set is the raw set value for
+  // value, and build_incremental in Hilbert order is a function of the values alone (its
+  // walk's generator is seeded per call): the non-overlapping Hilbert build would be this
+  // build again, so this one also takes its touching-pair check.
+  const bool same = input.discs.size() >= 3 && same_values(input.discs, input.raw);
+  check_static(input.raw, cgal_raw, {}, false,
+               same ? "incremental, Hilbert order, raw discs (= non-overlapping)" : "incremental, Hilbert order, raw discs",
+               same);
   check_static(input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
   if (input.discs.size() >= 3) {
-    const bool same = same_values(input.discs, input.raw);
     std::optional<verify::OracleTriangulation> own;
     if (!same) own.emplace(cgal_oracle(input.discs));
     const verify::OracleTriangulation& cgal = same ? cgal_raw : *own;
-    check_static(input.discs, cgal, {}, false, "incremental, non-overlapping", true);
+    if (!same) check_static(input.discs, cgal, {}, false, "incremental, non-overlapping", true);
     check_static(input.discs, cgal, {}, true, "sweep, non-overlapping", true);
     if (what & 1) {  // a byte-chosen insertion order
       std::vector<VertexId> order(input.discs.size());
