@@ -212,10 +212,12 @@ void check_touching_edges(const std::vector<Disc<double>>& discs, const Edges& e
 /// One static construction on `discs`, checked against `cgal`, CGAL's answer for exactly
 /// these discs in input order (`cgal_oracle(discs)`, computed once per disc set by the
 /// caller: it depends on the discs only, not on the construction under test).
-void check_static(const std::vector<Disc<double>>& discs, const verify::OracleTriangulation& cgal,
+/// `tds` is scratch space shared by the constructions of one input: both builders clear it
+/// first (Tds::clear keeps the vectors' capacity), so its earlier content does not matter,
+/// and the later constructions reuse its storage instead of growing new vectors.
+void check_static(Tds& tds, const std::vector<Disc<double>>& discs, const verify::OracleTriangulation& cgal,
                   const std::vector<VertexId>& order, bool sweep, const char* what, bool non_overlapping = false) {
   const triangulation::StaticGeometry g(discs);
-  Tds tds;
   const BuildResult built = sweep ? triangulation::build_sweep(tds, g) : triangulation::build_incremental(tds, g, order);
   const Context ctx{what, discs};
   if (sweep && !built.ok) {
@@ -429,26 +431,27 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
   // CGAL's answer (Epeck's, cgal_fast_oracle.hpp) once per disc set: the raw set's also
   // serves the non-overlapping set when nothing was skipped or shrunk (the same values).
   const verify::OracleTriangulation cgal_raw = cgal_oracle(input.raw);
+  Tds tds;  // scratch for every static construction (check_static)
   // When nothing was skipped or shrunk, the non-overlapping set is the raw set value for
   // value, and build_incremental in Hilbert order is a function of the values alone (its
   // walk's generator is seeded per call): the non-overlapping Hilbert build would be this
   // build again, so this one also takes its touching-pair check.
   const bool same = input.discs.size() >= 3 && same_values(input.discs, input.raw);
-  check_static(input.raw, cgal_raw, {}, false,
+  check_static(tds, input.raw, cgal_raw, {}, false,
                same ? "incremental, Hilbert order, raw discs (= non-overlapping)" : "incremental, Hilbert order, raw discs",
                same);
-  check_static(input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
+  check_static(tds, input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
   if (input.discs.size() >= 3) {
     std::optional<verify::OracleTriangulation> own;
     if (!same) own.emplace(cgal_oracle(input.discs));
     const verify::OracleTriangulation& cgal = same ? cgal_raw : *own;
-    if (!same) check_static(input.discs, cgal, {}, false, "incremental, non-overlapping", true);
-    check_static(input.discs, cgal, {}, true, "sweep, non-overlapping", true);
+    if (!same) check_static(tds, input.discs, cgal, {}, false, "incremental, non-overlapping", true);
+    check_static(tds, input.discs, cgal, {}, true, "sweep, non-overlapping", true);
     if (what & 1) {  // a byte-chosen insertion order
       std::vector<VertexId> order(input.discs.size());
       std::iota(order.begin(), order.end(), 0u);
       for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[in.u8() % (i + 1)]);
-      check_static(input.discs, cgal, order, false, "incremental, byte order, non-overlapping", true);
+      check_static(tds, input.discs, cgal, order, false, "incremental, byte order, non-overlapping", true);
     }
     if (what & 2) {  // rebuild of a byte-chosen subset, as after removals and insertions
       std::vector<Disc<double>> subset;
@@ -457,8 +460,8 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
       std::vector<VertexId> ids(subset.size());
       std::iota(ids.begin(), ids.end(), 0u);
       const verify::OracleTriangulation cgal_subset = cgal_oracle(subset);
-      check_static(subset, cgal_subset, ids, false, "incremental, input order, subset");
-      check_static(subset, cgal_subset, {}, false, "incremental, Hilbert order, subset");
+      check_static(tds, subset, cgal_subset, ids, false, "incremental, input order, subset");
+      check_static(tds, subset, cgal_subset, {}, false, "incremental, Hilbert order, subset");
     }
   }
 
