@@ -212,10 +212,12 @@ void check_touching_edges(const std::vector<Disc<double>>& discs, const Edges& e
 /// One static construction on `discs`, checked against `cgal`, CGAL's answer for exactly
 /// these discs in input order (`cgal_oracle(discs)`, computed once per disc set by the
 /// caller: it depends on the discs only, not on the construction under test).
-void check_static(const std::vector<Disc<double>>& discs, const verify::OracleTriangulation& cgal,
+/// `tds` is scratch space shared by the constructions of one input: both builders clear it
+/// first (Tds::clear keeps the vectors' capacity), so its earlier content does not matter,
+/// and the later constructions reuse its storage instead of growing new vectors.
+void check_static(Tds& tds, const std::vector<Disc<double>>& discs, const verify::OracleTriangulation& cgal,
                   const std::vector<VertexId>& order, bool sweep, const char* what, bool non_overlapping = false) {
   const triangulation::StaticGeometry g(discs);
-  Tds tds;
   const BuildResult built = sweep ? triangulation::build_sweep(tds, g) : triangulation::build_incremental(tds, g, order);
   const Context ctx{what, discs};
   if (sweep && !built.ok) {
@@ -238,11 +240,14 @@ void check_static(const std::vector<Disc<double>>& discs, const verify::OracleTr
     check(&out);
     return out.str();
   };
-  KINETRI_FUZZ_CHECK(tds.is_valid(),
-                     "Tds::is_valid: " << why([&](std::ostream* o) { tds.is_valid(o); }) << ": " << ctx);
-  KINETRI_FUZZ_CHECK(triangulation::is_valid(tds, g),
-                     "not regular: " << why([&](std::ostream* o) { triangulation::is_valid(tds, g, o); })
-                                     << ": " << ctx);
+  // triangulation::is_valid runs Tds::is_valid first: one call checks both; a failure is
+  // told apart afterwards (combinatorics or regularity) for the message.
+  if (!triangulation::is_valid(tds, g)) {
+    KINETRI_FUZZ_CHECK(tds.is_valid(),
+                       "Tds::is_valid: " << why([&](std::ostream* o) { tds.is_valid(o); }) << ": " << ctx);
+    KINETRI_FUZZ_CHECK(false, "not regular: " << why([&](std::ostream* o) { triangulation::is_valid(tds, g, o); })
+                                              << ": " << ctx);
+  }
   const Edges edges = finite_edges(tds);
   if (non_overlapping) check_touching_edges(discs, edges, ctx);
   const bool input_order = !sweep && !order.empty() && std::is_sorted(order.begin(), order.end());
@@ -288,18 +293,24 @@ bool engine_ok(const kinetic::Engine<T>& e, std::string* why) {
   if (!(t > e.now())) return true;  // a cluster of simultaneous events: checked after it
   // The checks run without a message stream first (a stream per check costs more than the
   // combinatorial check), and again with one to say why when they fail.
-  if (!e.tds().is_valid()) {
+  const auto tds_invalid = [&] {
+    if (e.tds().is_valid()) return false;
     std::ostringstream out;
     e.tds().is_valid(&out);
     *why = "Tds::is_valid: " + out.str();
-    return false;
-  }
+    return true;
+  };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> bad;
   if constexpr (std::is_same_v<T, double>) {
     // The engine's exact observers' verdicts, rationals only where intervals cannot decide
     // (fuzz/engine_checks.hpp).
+    // fuzz::triangulation_is_valid is triangulation::is_valid over g when the scene is not
+    // periodic and has a triangulation, and that runs Tds::is_valid first; otherwise
+    // (periodic, or no triangulation yet) Tds::is_valid is checked here.
+    if ((e.periodic() || !e.has_triangulation()) && tds_invalid()) return false;
     const MotionGeometry g(e, t);
     if (!fuzz::triangulation_is_valid(e, g, t, nullptr)) {
+      if (tds_invalid()) return false;
       std::ostringstream out;
       fuzz::triangulation_is_valid(e, g, t, &out);
       *why = "not regular at check_time: " + out.str();
@@ -307,6 +318,7 @@ bool engine_ok(const kinetic::Engine<T>& e, std::string* why) {
     }
     contact_edges_ok(e, g, t, &bad);
   } else {
+    if (tds_invalid()) return false;
     if (!e.triangulation_is_valid(nullptr, t)) {
       std::ostringstream out;
       e.triangulation_is_valid(&out, t);
@@ -419,20 +431,27 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
   // CGAL's answer (Epeck's, cgal_fast_oracle.hpp) once per disc set: the raw set's also
   // serves the non-overlapping set when nothing was skipped or shrunk (the same values).
   const verify::OracleTriangulation cgal_raw = cgal_oracle(input.raw);
-  check_static(input.raw, cgal_raw, {}, false, "incremental, Hilbert order, raw discs");
-  check_static(input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
+  Tds tds;  // scratch for every static construction (check_static)
+  // When nothing was skipped or shrunk, the non-overlapping set is the raw set value for
+  // value, and build_incremental in Hilbert order is a function of the values alone (its
+  // walk's generator is seeded per call): the non-overlapping Hilbert build would be this
+  // build again, so this one also takes its touching-pair check.
+  const bool same = input.discs.size() >= 3 && same_values(input.discs, input.raw);
+  check_static(tds, input.raw, cgal_raw, {}, false,
+               same ? "incremental, Hilbert order, raw discs (= non-overlapping)" : "incremental, Hilbert order, raw discs",
+               same);
+  check_static(tds, input.raw, cgal_raw, identity, false, "incremental, input order, raw discs");
   if (input.discs.size() >= 3) {
-    const bool same = same_values(input.discs, input.raw);
     std::optional<verify::OracleTriangulation> own;
     if (!same) own.emplace(cgal_oracle(input.discs));
     const verify::OracleTriangulation& cgal = same ? cgal_raw : *own;
-    check_static(input.discs, cgal, {}, false, "incremental, non-overlapping", true);
-    check_static(input.discs, cgal, {}, true, "sweep, non-overlapping", true);
+    if (!same) check_static(tds, input.discs, cgal, {}, false, "incremental, non-overlapping", true);
+    check_static(tds, input.discs, cgal, {}, true, "sweep, non-overlapping", true);
     if (what & 1) {  // a byte-chosen insertion order
       std::vector<VertexId> order(input.discs.size());
       std::iota(order.begin(), order.end(), 0u);
       for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[in.u8() % (i + 1)]);
-      check_static(input.discs, cgal, order, false, "incremental, byte order, non-overlapping", true);
+      check_static(tds, input.discs, cgal, order, false, "incremental, byte order, non-overlapping", true);
     }
     if (what & 2) {  // rebuild of a byte-chosen subset, as after removals and insertions
       std::vector<Disc<double>> subset;
@@ -441,8 +460,8 @@ int kinetri_fuzz_triangulation_updates(const std::uint8_t* data, std::size_t siz
       std::vector<VertexId> ids(subset.size());
       std::iota(ids.begin(), ids.end(), 0u);
       const verify::OracleTriangulation cgal_subset = cgal_oracle(subset);
-      check_static(subset, cgal_subset, ids, false, "incremental, input order, subset");
-      check_static(subset, cgal_subset, {}, false, "incremental, Hilbert order, subset");
+      check_static(tds, subset, cgal_subset, ids, false, "incremental, input order, subset");
+      check_static(tds, subset, cgal_subset, {}, false, "incremental, Hilbert order, subset");
     }
   }
 
