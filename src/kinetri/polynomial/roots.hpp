@@ -7,6 +7,8 @@
 #pragma once
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -58,6 +60,26 @@ T scale_pow2(const T& x, int e) {
   return T(ldexp(x, e));
 }
 
+/// For a normal double x whose 2^-e is normal too (x < 2^1022): e = frexp's exponent of x and
+/// factor = 2^-e, read off and built from the bits (the same values as frexp and ldexp, three
+/// libm calls a solve fewer). False otherwise (every other T, and zero, subnormal, huge,
+/// infinite or NaN x): normalized then asks libm.
+template <class T>
+bool normal_scale(const T& x, int& e, T& factor) {
+  if constexpr (std::is_same_v<T, double>) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+    const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+    // x = 1.f 2^(biased - 1023) = 0.1f 2^(biased - 1022).
+    if (biased == 0 || biased == 0x7ff || biased - 1022 > 1022) return false;
+    e = biased - 1022;
+    factor = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - e) << 52);
+    return true;
+  } else {
+    (void)x, (void)e, (void)factor;
+    return false;
+  }
+}
+
 /// p divided by the power of two that brings its largest coefficient into [0.5, 1): the
 /// roots are unchanged and no intermediate (b^2, 4ac, Horner) overflows for |t| <= 1.
 /// A coefficient more than T's exponent range below the largest may flush to 0.
@@ -69,11 +91,17 @@ Polynomial<T> normalized(const Polynomial<T>& p) {
   T largest(0);
   for (int i = 0; i <= p.degree(); ++i)
     if (largest < Tr::abs(p[i])) largest = Tr::abs(p[i]);
-  const int emax = binary_exponent(largest);
   // One exact power of two when it is representable, else ldexp per coefficient.
-  const T factor = scale_pow2(T(1), -emax);
-  const bool usable = Tr::is_finite(factor) && number::sign_of(factor) == Sign::positive &&
-                      scale_pow2(factor, emax) == T(1);
+  T factor;
+  bool usable;
+  int emax;
+  if (!normal_scale(largest, emax, factor)) {
+    emax = binary_exponent(largest);
+    factor = scale_pow2(T(1), -emax);
+    usable = Tr::is_finite(factor) && number::sign_of(factor) == Sign::positive && scale_pow2(factor, emax) == T(1);
+  } else {
+    usable = true;
+  }
   T c[5] = {T(0), T(0), T(0), T(0), T(0)};
   for (int i = 0; i <= p.degree(); ++i) c[i] = usable ? T(p[i] * factor) : scale_pow2(p[i], -emax);
   return Polynomial<T>{c[0], c[1], c[2], c[3], c[4]};
