@@ -684,6 +684,53 @@ bool Engine<T>::take_exact_failures_after_flip(HalfEdge diagonal) {
 }
 
 template <class T>
+bool Engine<T>::hull_flip_leaves_an_imminent_event(HalfEdge diagonal) {
+  // Finding 16: a hull disc x crosses the line of a permanently collinear chain (discs at
+  // rest and moving along the line under common gravity: 3, 4, 5 there, x = 2), so at one
+  // exact instant F the spoke of x (its turn (4, 2, 3)) and the hull edge 4-2 (apex 5:
+  // orient(4, 2, 5)) vanish together, and so does the flip certificate of 4-2 (four
+  // collinear centres: the power determinant is 0). T applies the spoke event first, right
+  // to the clock's resolution (its exact failure lies before the first T after it), which
+  // turns 4-2 into an interior edge whose flip certificate has failed exactly at F; T cannot
+  // decide it there and queues a recheck two ulps later (double; 1.9e-76 s in mpfr-256,
+  // where F is already past), where the flip comes, and a state query in between
+  // (check_time(), the midpoint) sees the new face (5, 4, 2) clockwise. The filter proves
+  // the new hull turns, so flip_leaves_flat_face sets no flip_exact_ (finding 14's path).
+  // So after a hull or spoke flip whose new faces have an event (or a recheck) queued within
+  // 2^-30 max(1, |now_|) of now_ (a simultaneous event of the same instant; T's root errors
+  // are far inside that window, as in defer_past_impact), their certificates take their
+  // exact failures from the event's exact time as after a flip decided exactly
+  // (take_exact_failures_after_flip: one failing before the first T after now_ rebuilds).
+  // Off the common path: five queue lookups a hull event, the exact work only when one of
+  // them is due at once.
+  const double window = 0x1p-30 * std::max(1.0, std::fabs(Traits::to_double(now_)));
+  const T horizon = now_ + Traits::from_double(window);
+  const HalfEdge g = tds_.twin(diagonal);
+  const HalfEdge edges[5] = {diagonal, triangulation::next(diagonal), triangulation::prev(diagonal),
+                             triangulation::next(g), triangulation::prev(g)};
+  bool imminent = false;
+  for (const HalfEdge k : edges) {
+    const HalfEdge slot = edge_slot(k);
+    if (!queue_.contains(slot)) continue;
+    const Event<T>& ev = queue_.at(slot);
+    // A recheck counts: T could not separate the certificate from zero that close to now_.
+    if ((ev.kind == EventKind::flip || ev.kind == EventKind::hull) && !(horizon < ev.time)) imminent = true;
+  }
+  if (!imminent) return false;
+  std::vector<degenerate::ExactDisc> d = exact_states();
+  // The new edge's certificate (a hull edge or a spoke) is the event's own negated: the
+  // event's exact time is that certificate's near exact failure, as degenerate_event_time
+  // decides it (just after now_ when it failed before now_ or is not near).
+  VertexId v[4];
+  edge_certificate(edge_slot(diagonal), v);
+  const polynomial::RationalPolynomial c = -polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]]);
+  polynomial::ExactTime t = polynomial::ExactTime::point(number::Rational(0));
+  if (const std::optional<polynomial::ExactTime> f = near_exact_failure(c)) t = *f;
+  flip_exact_ = FlipExact{std::move(d), std::move(t)};
+  return true;
+}
+
+template <class T>
 bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
   // An impact changes the motions of i and j. A face at them that is flat at that very
   // instant (e.g. a disc of a collinear chain bounced back onto the chain's line, or the

@@ -311,6 +311,11 @@ class Engine {
   /// exact failure when T's event is later; one failing before the first T after now_
   /// rebuilds (false with error_ if that fails).
   bool take_exact_failures_after_flip(triangulation::HalfEdge diagonal);
+  /// Plain engine, after hull or spoke flip (new edge `diagonal`) without flip_exact_: when
+  /// an event of the new faces' edges is queued within 2^-30 max(1, |now_|) of now_, sets
+  /// flip_exact_ (the exact states and the event's exact time) so that apply_flip takes
+  /// their exact failures (finding 16; true: flip_exact_ was set).
+  bool hull_flip_leaves_an_imminent_event(triangulation::HalfEdge diagonal);
   /// Before interior flip h with flip_exact_ set: when the exact failure comes only after the
   /// first T after now_, re-queues the flip there instead
   /// of flipping (true: nothing was flipped; counted in deferred_events()).

@@ -617,6 +617,7 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   // The new diagonal must not exist yet; it can only when the arithmetic has ordered
   // events inconsistently. Stop with a message rather than corrupt the structure.
   const VertexId pa = tds_.apex(h), pb = tds_.apex(g);
+  const bool hull_flip = pa == kInfinite || pb == kInfinite || tds_.origin(h) == kInfinite || tds_.target(h) == kInfinite;
   bool exists = false;
   if (periodic_) {
     if (periodic_flip_joins_an_image(h)) return false;  // error_ says why
@@ -664,7 +665,9 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     schedule(around[2], false);
   }
   // A flip whose new faces were decided exactly (flip_leaves_flat_face): their certificates
-  // take their exact failures when T's events come later (finding 14, degenerate_event.hpp).
+  // take their exact failures when T's events come later (finding 14, degenerate_event.hpp);
+  // so do those of a hull or spoke flip that leaves one of them due at once (finding 16).
+  if (hull_flip && !flip_exact_ && !certified_ && !periodic_) hull_flip_leaves_an_imminent_event(diagonal);
   if (flip_exact_) return take_exact_failures_after_flip(diagonal);
   return true;
 }
