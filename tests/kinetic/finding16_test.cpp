@@ -36,13 +36,13 @@ EngineConfig finding16() {
 // (two ulps) after it, and the check in between saw face (5, 4, 2) clockwise. mpfr-256: the
 // same, the flip's certificate failed already at the event, T's flip 1.9e-76 s later.
 TEST(Finding16, SpokeEventOnACollinearChainTakesItsNewFacesExactFailures) {
-  testing::expect_strictly_clean<double>(finding16(), 200, "finding 16", 3.31);
-  testing::expect_strictly_clean<long double>(finding16(), 200, "finding 16", 3.31);
+  testing::expect_strictly_clean<double>(finding16(), 200, "finding 16", {.reach = 3.31});
+  testing::expect_strictly_clean<long double>(finding16(), 200, "finding 16", {.reach = 3.31});
   number::set_mpfr_bits(256);
-  testing::expect_strictly_clean<number::Mpfr>(finding16(), 200, "finding 16", 3.31);
+  testing::expect_strictly_clean<number::Mpfr>(finding16(), 200, "finding 16", {.reach = 3.31});
   EngineConfig c = finding16();
   c.certified = true;
-  testing::expect_strictly_clean<double>(c, 200, "finding 16", 3.31);
+  testing::expect_strictly_clean<double>(c, 200, "finding 16", {.reach = 3.31});
 }
 
 }  // namespace
