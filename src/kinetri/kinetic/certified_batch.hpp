@@ -194,21 +194,8 @@ __attribute__((target("avx2"), always_inline)) inline __m256d positive_until_x4(
     }
   }
   bound = _mm256_mul_pd(bound, set1(1 - 0x1p-40));
-  // Double while q(2 bound) > c0 / 4, at most six times, lane by lane.
-  const __m256d two = set1(2.0), quarter_c0 = _mm256_div_pd(c0, set1(4.0));
-  __m256d active = _mm256_andnot_pd(_mm256_or_pd(bad, none), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
-  for (int step = 0; step < 6 && _mm256_movemask_pd(active) != 0; ++step) {
-    const __m256d t = _mm256_mul_pd(two, bound);
-    const __m256d h = _mm256_add_pd(
-        neg[1], _mm256_mul_pd(t, _mm256_add_pd(neg[2], _mm256_mul_pd(t, _mm256_add_pd(neg[3], _mm256_mul_pd(t, neg[4]))))));
-    const __m256d q = _mm256_sub_pd(c0, _mm256_mul_pd(t, h));
-    active = _mm256_and_pd(active, _mm256_cmp_pd(q, quarter_c0, _CMP_GT_OQ));
-    bound = _mm256_blendv_pd(bound, _mm256_mul_pd(bound, two), active);
-  }
-  // isfinite(bound) ? bound : 0 (bound >= 0 or NaN), then 0 when bad, infinity when m == 0.
-  bound = _mm256_and_pd(_mm256_cmp_pd(bound, inf, _CMP_LT_OQ), bound);
-  bound = _mm256_blendv_pd(bound, inf, none);
-  return _mm256_andnot_pd(bad, bound);
+  // Double while q(2 bound) > c0 / 4, then the early returns (flip_batch.hpp's double_bound_x4).
+  return double_bound_x4(c0, neg, bad, none, bound);
 }
 
 /// positive_until_x4 on arrays (c[k][lane], e[k][lane] in, out[lane] out), for the tests.

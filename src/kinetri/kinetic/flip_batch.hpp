@@ -21,6 +21,29 @@
 
 namespace kinetri::kinetic::detail {
 
+/// The end that no_root_before_x4 and certified_batch.hpp's positive_until_x4 share (their
+/// scalar functions end alike): double the tentative bound while q(2 bound) > c0 / 4, at most
+/// six times, lane by lane, in the lanes not returned early (neg[k]: the magnitudes of the
+/// negative terms, 0 where none); then isfinite(bound) ? bound : 0 (bound >= 0 or NaN), and
+/// the early returns: 0 in the `bad` lanes, infinity in the `none` lanes (m == 0).
+__attribute__((target("avx2"), always_inline)) inline __m256d double_bound_x4(__m256d c0, const __m256d neg[5],
+                                                                             __m256d bad, __m256d none, __m256d bound) {
+  const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  const __m256d two = _mm256_set1_pd(2.0), quarter_c0 = _mm256_div_pd(c0, _mm256_set1_pd(4.0));
+  __m256d active = _mm256_andnot_pd(_mm256_or_pd(bad, none), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+  for (int step = 0; step < 6 && _mm256_movemask_pd(active) != 0; ++step) {
+    const __m256d t = _mm256_mul_pd(two, bound);
+    // q(t) = c0 - t * (neg1 + t * (neg2 + t * (neg3 + t * neg4)))
+    const __m256d h = _mm256_add_pd(neg[1], _mm256_mul_pd(t, _mm256_add_pd(neg[2], _mm256_mul_pd(t, _mm256_add_pd(neg[3], _mm256_mul_pd(t, neg[4]))))));
+    const __m256d q = _mm256_sub_pd(c0, _mm256_mul_pd(t, h));
+    active = _mm256_and_pd(active, _mm256_cmp_pd(q, quarter_c0, _CMP_GT_OQ));
+    bound = _mm256_blendv_pd(bound, _mm256_mul_pd(bound, two), active);
+  }
+  bound = _mm256_and_pd(_mm256_cmp_pd(bound, inf, _CMP_LT_OQ), bound);
+  bound = _mm256_blendv_pd(bound, inf, none);
+  return _mm256_andnot_pd(bad, bound);
+}
+
 /// no_root_before(Polynomial::negated(d)) in each lane, from the determinant's coefficients
 /// d[k] (k = 0..4) of four certificates: the certificate's c_k is -d[k] (+0 above its degree,
 /// where d[k] is zero or NaN: negated() trims those, and they are never negative), so c0 =
@@ -77,21 +100,8 @@ __attribute__((target("avx2"), always_inline)) inline __m256d no_root_before_x4(
       bound = _mm256_load_pd(b);
     }
   }
-  // Double while q(2 bound) > c0 / 4, at most six times, lane by lane.
-  const __m256d two = _mm256_set1_pd(2.0), quarter_c0 = _mm256_div_pd(c0, _mm256_set1_pd(4.0));
-  __m256d active = _mm256_andnot_pd(_mm256_or_pd(bad, none), _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
-  for (int step = 0; step < 6 && _mm256_movemask_pd(active) != 0; ++step) {
-    const __m256d t = _mm256_mul_pd(two, bound);
-    // q(t) = c0 - t * (neg1 + t * (neg2 + t * (neg3 + t * neg4)))
-    const __m256d h = _mm256_add_pd(neg[1], _mm256_mul_pd(t, _mm256_add_pd(neg[2], _mm256_mul_pd(t, _mm256_add_pd(neg[3], _mm256_mul_pd(t, neg[4]))))));
-    const __m256d q = _mm256_sub_pd(c0, _mm256_mul_pd(t, h));
-    active = _mm256_and_pd(active, _mm256_cmp_pd(q, quarter_c0, _CMP_GT_OQ));
-    bound = _mm256_blendv_pd(bound, _mm256_mul_pd(bound, two), active);
-  }
-  // isfinite(bound) ? bound : 0, then the early returns: 0 when bad, infinity when m == 0.
-  bound = _mm256_and_pd(_mm256_cmp_pd(bound, inf, _CMP_LT_OQ), bound);
-  bound = _mm256_blendv_pd(bound, inf, none);
-  return _mm256_andnot_pd(bad, bound);
+  // Double while q(2 bound) > c0 / 4, then the early returns.
+  return double_bound_x4(c0, neg, bad, none, bound);
 }
 
 /// no_root_before_x4 on arrays (d[k][lane] in, out[lane] out), for the tests.
