@@ -658,28 +658,41 @@ bool Engine<T>::take_exact_failures_after_flip(HalfEdge diagonal) {
   const HalfEdge g = tds_.twin(diagonal);
   const HalfEdge edges[5] = {diagonal, triangulation::next(diagonal), triangulation::prev(diagonal),
                              triangulation::next(g), triangulation::prev(g)};
-  for (const HalfEdge k : edges) {
-    const HalfEdge slot = edge_slot(k);
-    VertexId v[4];
-    const EventKind kind = edge_certificate(slot, v);
-    const std::vector<degenerate::ExactDisc>& d = x.discs;
-    const polynomial::RationalPolynomial c =
-        kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
-                                : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
-    if (c.is_zero()) continue;
-    polynomial::ExactTime from = x.time;
-    std::optional<polynomial::ExactTime> f = polynomial::exact_failure_after(c, from, false);
-    if (!f) continue;
-    if (polynomial::compare(*f, next) < 0) return rebuild_after_degenerate_event(triangulation::kNoEdge);
-    if (!f->is_point) {
-      const auto [lo, hi] = polynomial::enclose(*f, R(0));
-      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
-    }
-    // f >= next: now_ plus its upper end, rounded, is a T after now_.
-    const T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
-    if (queue_.contains(slot) && !(when < queue_.at(slot).time)) continue;  // T's event (or the contact) first
-    queue_.set({when, kind, slot, 0});
+  for (const HalfEdge k : edges)
+    if (!queue_exact_failure(edge_slot(k), x.discs, &x.time, next))
+      return rebuild_after_degenerate_event(triangulation::kNoEdge);
+  return true;
+}
+
+template <class T>
+bool Engine<T>::queue_exact_failure(HalfEdge slot, const std::vector<degenerate::ExactDisc>& d,
+                                    const polynomial::ExactTime* from, const number::Rational& next) {
+  using R = number::Rational;
+  VertexId v[4];
+  const EventKind kind = edge_certificate(slot, v);
+  const polynomial::RationalPolynomial c =
+      kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
+                              : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
+  if (c.is_zero()) return true;
+  std::optional<polynomial::ExactTime> f;
+  if (from == nullptr) {
+    f = polynomial::exact_failure(c, R(0), false);
+  } else {
+    polynomial::ExactTime origin = *from;  // exact_failure_after refines its origin: each certificate from *from
+    f = polynomial::exact_failure_after(c, origin, false);
   }
+  if (!f) return true;
+  // A failure before the first T after now_ leaves no T time at which the triangulation is
+  // valid: the caller rebuilds (the rebuild moves on to that failure, finding 9).
+  if (polynomial::compare(*f, next) < 0) return false;
+  if (!f->is_point) {
+    const auto [lo, hi] = polynomial::enclose(*f, R(0));
+    if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
+  }
+  // f >= next: now_ plus its upper end, rounded, is a T after now_.
+  const T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
+  if (queue_.contains(slot) && !(when < queue_.at(slot).time)) return true;  // T's event (or the contact) first
+  queue_.set({when, kind, slot, 0});
   return true;
 }
 
@@ -818,26 +831,8 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
   using R = number::Rational;
   const R now_r = Traits::to_rational(now_);
   const R next = Traits::to_rational(physics::detail::neighbour(now_, true)) - now_r;
-  for (const HalfEdge k : unproven) {
-    const HalfEdge slot = edge_slot(k);
-    VertexId v[4];
-    const EventKind kind = edge_certificate(slot, v);
-    const polynomial::RationalPolynomial c =
-        kind == EventKind::hull ? polynomial::orient_polynomial(d[v[0]], d[v[1]], d[v[2]])
-                                : -polynomial::power_polynomial(d[v[0]], d[v[1]], d[v[2]], d[v[3]]);
-    if (c.is_zero()) continue;
-    std::optional<polynomial::ExactTime> f = polynomial::exact_failure(c, R(0), false);
-    if (!f) continue;
-    if (polynomial::compare(*f, next) < 0) return rebuild_after_degenerate_event(triangulation::kNoEdge);
-    if (!f->is_point) {
-      const auto [lo, hi] = polynomial::enclose(*f, R(0));
-      if (hi - lo > 0x1p-40 * hi) polynomial::refine(*f, R(hi) * R(0x1p-44));
-    }
-    // f >= next: now_ plus its upper end, rounded, is a T after now_.
-    const T when = T(now_ + Traits::from_double(polynomial::enclose(*f, R(0)).second));
-    if (queue_.contains(slot) && !(when < queue_.at(slot).time)) continue;  // T's event (or the contact) first
-    queue_.set({when, kind, slot, 0});
-  }
+  for (const HalfEdge k : unproven)
+    if (!queue_exact_failure(edge_slot(k), d, nullptr, next)) return rebuild_after_degenerate_event(triangulation::kNoEdge);
   return true;
 }
 

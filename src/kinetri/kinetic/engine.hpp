@@ -311,6 +311,14 @@ class Engine {
   /// exact failure when T's event is later; one failing before the first T after now_
   /// rebuilds (false with error_ if that fails).
   bool take_exact_failures_after_flip(triangulation::HalfEdge diagonal);
+  /// The step of take_exact_failures_after_flip and of repair_faces_after_impact's finding
+  /// 12 for the edge certificate in `slot` (hull: orient, else the negated power
+  /// determinant, of the exact discs d): its exact failure after the exact time *from
+  /// (relative to now_; nullptr: from 0, i.e. now_), rounded up to T, queued unless T's event
+  /// for the slot comes first. False when that failure comes before `next` (the first T
+  /// after now_, relative to now_): nothing is queued and the caller must rebuild.
+  bool queue_exact_failure(triangulation::HalfEdge slot, const std::vector<polynomial::MovingDisc<number::Rational>>& d,
+                           const polynomial::ExactTime* from, const number::Rational& next);
   /// Plain engine, after hull or spoke flip (new edge `diagonal`) without flip_exact_: when
   /// an event of the new faces' edges is queued within 2^-30 max(1, |now_|) of now_, sets
   /// flip_exact_ (the exact states and the event's exact time) so that apply_flip takes
