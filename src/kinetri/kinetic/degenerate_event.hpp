@@ -959,8 +959,10 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
     const double window = 0x1p-20 * std::max(1.0, std::fabs(Traits::to_double(now_)));
     tds_.for_each_edge([&](HalfEdge k) {
       const HalfEdge slot = edge_slot(k);
-      const std::optional<Event<T>> ev =
-          queue_.contains(slot) ? std::optional<Event<T>>(queue_.at(slot)) : std::nullopt;
+      // T's event for the slot, if any: a pointer into the queue, read only before this
+      // lambda changes the queue (the queue_.set / erase at its end). (A std::optional copy
+      // made GCC warn -Wmaybe-uninitialized on its time, a false positive.)
+      const Event<T>* const ev = queue_.contains(slot) ? &queue_.at(slot) : nullptr;
       const bool fails_now = ev && (ev->kind == EventKind::flip || ev->kind == EventKind::hull) &&
                              ev->data == 0 && !(now_ < ev->time);
       VertexId v[4];
