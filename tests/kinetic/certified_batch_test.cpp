@@ -19,6 +19,7 @@
 
 #include "kinetri/kinetic/certified.hpp"
 #include "kinetri/kinetic/certified_batch.hpp"
+#include "support/adversarial_doubles.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -76,37 +77,20 @@ int positive_until_path(const Ball& p) {
 
 TEST(CertifiedBatch, PositiveUntilIsTheScalarOneBitForBit) {
   if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  std::mt19937_64 rng(51);
-  std::uniform_real_distribution<double> mant(0.5, 1.0);
-  std::uniform_int_distribution<int> expo(-40, 40), kind(0, 15), lane(0, 3);
-  const double specials[] = {0.0,
-                             -0.0,
-                             std::numeric_limits<double>::infinity(),
-                             -std::numeric_limits<double>::infinity(),
-                             std::numeric_limits<double>::quiet_NaN(),
-                             std::numeric_limits<double>::denorm_min(),
-                             std::numeric_limits<double>::max(),
-                             -std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::min()};
-  std::array<int, 10> paths{};
+  test::AdversarialDoubles gen(51);
+  test::PathCounts paths = test::no_root_before_paths();
   for (int trial = 0; trial < 400000; ++trial) {
     // Coefficients and bounds over many orders of magnitude (and at the ends of the range:
     // overflowing v (1 + 2^-51), subnormal cubes, x below 2^-1000), zeros of both signs,
-    // infinities and NaNs; mostly valid balls (c0 - e0 > 0) with bounds below |c| or not.
+    // infinities and NaNs; mostly valid balls (c0 - e0 > 0: in 7 trials of 8, c0 is positive
+    // unless special) with bounds zero, below |c| or not, or special.
     double c[5][4], e[5][4];
     for (int l = 0; l < 4; ++l)
       for (int k = 0; k < 5; ++k) {
-        const int t = kind(rng);
-        const int ex = expo(rng) * (t == 15 ? 25 : 1);
-        double x = t < 3 ? 0.0 : std::ldexp(mant(rng), std::clamp(ex, -1070, 1020));
-        if (t == 1) x = -0.0;
-        if (t == 2) x = specials[lane(rng) + 5 * (trial % 2)];
-        if (t >= 3 && t < 9) x = -x;
-        if (k == 0 && trial % 8 != 0 && t != 2) x = std::fabs(x);
+        const double x = gen.mixed({.sign = k == 0 && trial % 8 != 0 ? 1 : 0});
         c[k][l] = x;
-        const int te = kind(rng);
-        e[k][l] = te < 4 ? 0.0 : te == 15 ? specials[lane(rng) + 5 * (trial % 2)]
-                                          : std::fabs(x) * std::ldexp(mant(rng), -expo(rng) / 2 - 30);
+        const int te = gen.below(16);
+        e[k][l] = te < 4 ? 0.0 : te == 15 ? gen.special() : std::fabs(x) * gen.wide(-50, -10);
       }
     if (trial % 5 == 0)
       for (int k = 0; k < 5; ++k) {
@@ -124,13 +108,11 @@ TEST(CertifiedBatch, PositiveUntilIsTheScalarOneBitForBit) {
       }
       const double want = certified::no_root_before(b);
       ASSERT_TRUE(same(got[l], want)) << "trial " << trial << ", lane " << l << ": " << got[l] << " vs " << want;
-      ++paths[static_cast<std::size_t>(positive_until_path(b))];
+      paths.count(positive_until_path(b));
     }
   }
-  std::printf("paths: invalid %d, none negative %d, cube root %d, doublings 0-6:", paths[0], paths[1], paths[2]);
-  for (int s = 0; s <= 6; ++s) std::printf(" %d", paths[3 + s]);
-  std::printf("\n");
-  for (int p = 0; p < 7; ++p) EXPECT_GT(paths[static_cast<std::size_t>(p)], 100) << "path " << p;
+  paths.print("positive_until paths");
+  paths.expect_taken_more_than(100, 0, 7);
 }
 
 TEST(CertifiedBatch, BallsBoundsAndContactsAreTheScalarOnesBitForBit) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "kinetri/kinetic/flip_batch.hpp"
+#include "support/adversarial_doubles.hpp"
 
 namespace kinetri::kinetic {
 namespace {
@@ -69,36 +70,17 @@ int scalar_path(const double d[5]) {
 
 TEST(FlipBatch, BoundsAreNoRootBeforeBitForBit) {
   if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> mant(0.5, 1.0);
-  std::uniform_int_distribution<int> expo(-40, 40), kind(0, 15), lane(0, 3);
-  const double specials[] = {0.0,
-                             -0.0,
-                             std::numeric_limits<double>::infinity(),
-                             -std::numeric_limits<double>::infinity(),
-                             std::numeric_limits<double>::quiet_NaN(),
-                             std::numeric_limits<double>::denorm_min(),
-                             std::numeric_limits<double>::max(),
-                             -std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::min()};
-  std::array<int, 10> paths{};
+  test::AdversarialDoubles gen(21);
+  test::PathCounts paths = test::no_root_before_paths();
   const int trials = 400000;
   for (int trial = 0; trial < trials; ++trial) {
     // Coefficients over many orders of magnitude (and at the ends of the range, where
     // 4 m |c_k| overflows or x underflows), mixed signs, zeros of both signs, infinities
-    // and NaNs; mostly valid certificates (d0 < 0).
+    // and NaNs; mostly valid certificates (d0 < 0: in 7 trials of 8, d0 is negative unless
+    // special).
     double d[5][4];
     for (int l = 0; l < 4; ++l)
-      for (int k = 0; k < 5; ++k) {
-        const int t = kind(rng);
-        const int e = expo(rng) * (t == 15 ? 25 : 1);
-        double x = t < 3 ? 0.0 : std::ldexp(mant(rng), std::clamp(e, -1070, 1020));
-        if (t == 1) x = -0.0;
-        if (t == 2) x = specials[lane(rng) + 5 * (trial % 2)];
-        if (t >= 3 && t < 9) x = -x;
-        if (k == 0 && trial % 8 != 0 && t != 2) x = -std::fabs(x);
-        d[k][l] = x;
-      }
+      for (int k = 0; k < 5; ++k) d[k][l] = gen.mixed({.sign = k == 0 && trial % 8 != 0 ? -1 : 0});
     // Lane copies and related lanes: the batch must not mix its lanes.
     if (trial % 5 == 0)
       for (int k = 0; k < 5; ++k) d[k][3] = d[k][0];
@@ -110,15 +92,13 @@ TEST(FlipBatch, BoundsAreNoRootBeforeBitForBit) {
       ASSERT_EQ(bits(got[l]), bits(want)) << "trial " << trial << ", lane " << l << ": " << got[l] << " vs "
                                           << want << " (d = " << one[0] << ", " << one[1] << ", " << one[2] << ", "
                                           << one[3] << ", " << one[4] << ")";
-      ++paths[static_cast<std::size_t>(scalar_path(one))];
+      paths.count(scalar_path(one));
     }
   }
   // Every branch was taken often: invalid, no negative term, the cube root, 0 to 3
   // doublings (more are rare: the bound is limited by q, not by the cap).
-  std::printf("paths: invalid %d, none negative %d, cube root %d, doublings 0-6:", paths[0], paths[1], paths[2]);
-  for (int s = 0; s <= 6; ++s) std::printf(" %d", paths[3 + s]);
-  std::printf("\n");
-  for (int p = 0; p < 7; ++p) EXPECT_GT(paths[static_cast<std::size_t>(p)], 100) << "path " << p;
+  paths.print("no_root_before paths");
+  paths.expect_taken_more_than(100, 0, 7);
 }
 
 TEST(FlipBatch, CoefficientsAndBoundsAreTheScalarOnesBitForBit) {
