@@ -10,8 +10,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <random>
+
+#include "support/adversarial_doubles.hpp"
 
 namespace kinetri::polynomial {
 namespace {
@@ -31,28 +31,15 @@ Polynomial<double> libm_normalized(const Polynomial<double>& p) {
 }
 
 TEST(Normalized, DoubleIsTheLibmFormulaBitForBit) {
-  std::mt19937_64 rng(5);
-  std::uniform_int_distribution<int> expo(-1080, 1030), kind(0, 12);
-  std::uniform_real_distribution<double> mant(-1, 1);
-  const double specials[] = {0.0,
-                             -0.0,
-                             std::numeric_limits<double>::infinity(),
-                             -std::numeric_limits<double>::infinity(),
-                             std::numeric_limits<double>::quiet_NaN(),
-                             std::numeric_limits<double>::denorm_min(),
-                             std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::min(),
-                             0x1p1022,
-                             0x1p1023,
-                             0x1.fffffffffffffp1021,
-                             -0x1p-1022};
-  int compared = 0, by_bits = 0, by_libm = 0;
+  // Of 13 coefficients: 1 special, 1 zero, 4 at any scale from subnormal (and 0) to
+  // overflowing, 7 at moderate scales; -0 from the specials and from underflow.
+  test::AdversarialDoubles gen(5);
+  const test::Mix mix{.special = 1, .zero = 1, .negative_zero = 0, .narrow = 7, .wide = 4,
+                      .narrow_lo = -54, .narrow_hi = 51, .wide_lo = -1080, .wide_hi = 1030};
+  test::PathCounts paths({"by the bits", "by libm"});
   for (int trial = 0; trial < 400000; ++trial) {
     double c[5];
-    for (double& x : c) {
-      const int k = kind(rng);
-      x = k == 0 ? specials[rng() % 12] : k == 1 ? 0.0 : std::ldexp(mant(rng), expo(rng) / (k < 6 ? 1 : 20));
-    }
+    for (double& x : c) x = gen.mixed(mix);
     const Polynomial<double> p{c[0], c[1], c[2], c[3], c[4]};
     if (p.is_zero()) continue;
     const Polynomial<double> got = detail::normalized(p), want = libm_normalized(p);
@@ -67,13 +54,13 @@ TEST(Normalized, DoubleIsTheLibmFormulaBitForBit) {
       if (largest < std::fabs(p[i])) largest = std::fabs(p[i]);
     int e = 0;
     double f = 0;
-    ++(detail::normal_scale(largest, e, f) ? by_bits : by_libm);
-    ++compared;
+    paths.count(detail::normal_scale(largest, e, f) ? 0 : 1);
   }
+  paths.print("normal_scale paths");
   // Both paths ran often: the bits for normal largest coefficients below 2^1022, libm for
   // the rest (zero, subnormal or huge largest, infinities).
-  EXPECT_GT(by_bits, compared / 2);
-  EXPECT_GT(by_libm, 1000);
+  EXPECT_GT(paths[0], paths.total() / 2);
+  paths.expect_taken_more_than(1000, 1, 2);
 }
 
 }  // namespace
