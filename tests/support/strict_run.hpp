@@ -2,11 +2,14 @@
 // checked exactly after each one at check_time() (valid, regular by exact predicates on the
 // exact motions, every touching pair an edge, tolerance 0); a check is skipped only when
 // check_time() == now (a cluster of events at one clock is checked after it), as the fuzzer
-// does. And the finding scenes that more than one test reads.
+// does; every check must pass, or, where a run asks for the fuzzer's rounding policy
+// (StrictRunExpects::repair_window), a failure must be repaired within a few checks. And
+// the finding scenes that more than one test reads.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -51,19 +54,27 @@ struct StrictRunExpects {
   /// When > 0, at least this many events must have been deferred (Engine::deferred_events):
   /// the finding's repair must have acted in the run.
   std::uint64_t deferred_events = 0;
+  /// When > 0, at least this many degenerate rebuilds (Engine::degenerate_rebuilds): the
+  /// degenerate path must have been taken in the run.
+  std::uint64_t degenerate_rebuilds = 0;
+  /// When > 0, the fuzzer's rounding policy (docs/fuzzing.md) instead of "every check
+  /// passes": a floating type may order events that are simultaneous exactly a few ulps
+  /// apart, so a check between them can fail; no more than this many checks in a row may
+  /// fail, and the run's last check must pass. 0: strict.
+  std::uint64_t repair_window = 0;
 };
 
 /// Runs `events` events of c in T (up to `expects.until`), checking strictly after each: every
-/// check must pass, the run must end without an error, make all its events (unless
-/// `expects.all_events` is false) and check more than half of them, and what `expects` names
-/// must hold.
+/// check must pass (or, with `expects.repair_window`, the rounding policy must hold), the run
+/// must end without an error, make all its events (unless `expects.all_events` is false) and
+/// check more than half of them, and what `expects` names must hold.
 template <class T>
 void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const std::string& scene,
                            const StrictRunExpects& expects = {}) {
   const std::string name = scene + ", " + number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
   Engine<T> engine(c);
   ASSERT_TRUE(engine.has_triangulation()) << name;
-  std::uint64_t seen = 0, checked = 0, violations = 0;
+  std::uint64_t seen = 0, checked = 0, violations = 0, failing = 0, longest = 0;
   std::string first;
   const auto check = [&](const Engine<T>& e) {
     const T t = e.check_time();
@@ -71,8 +82,17 @@ void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const st
     ++checked;
     std::ostringstream out;
     bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
-    if (ok && !e.contact_edge_violations(0, t).empty()) out << "a touching pair is no edge", ok = false;
-    if (!ok && violations++ == 0)
+    const auto bad = e.contact_edge_violations(0, t);
+    if (ok && !bad.empty()) {
+      out << "touching discs " << bad[0].first << ", " << bad[0].second << " are not an edge";
+      ok = false;
+    }
+    if (ok) {
+      failing = 0;
+      return;
+    }
+    longest = std::max(longest, ++failing);
+    if (violations++ == 0)
       first = "after event " + std::to_string(seen) + " (t = " +
               std::to_string(number::NumberTraits<T>::to_double(e.now())) + "): " + out.str();
   };
@@ -95,13 +115,23 @@ void expect_strictly_clean(const EngineConfig& c, std::uint64_t events, const st
   if (expects.deferred_events > 0) {
     EXPECT_GE(engine.deferred_events(), expects.deferred_events) << name << ": no event was deferred";
   }
+  if (expects.degenerate_rebuilds > 0) {
+    EXPECT_GE(engine.degenerate_rebuilds(), expects.degenerate_rebuilds)
+        << name << ": the degenerate path was not taken";
+  }
   EXPECT_GT(checked, seen / 2) << name;
-  EXPECT_EQ(violations, 0u) << name << ", first " << first;
-  std::printf("[strict run] %s: %llu events, %llu checked, %llu violations, %llu spurious flips, %llu deferred, "
-              "%llu rebuilds\n",
+  if (expects.repair_window > 0) {
+    EXPECT_LE(longest, expects.repair_window) << name << ", first " << first;
+    EXPECT_EQ(failing, 0u) << name << ": the run ends with an invalid triangulation, first " << first;
+  } else {
+    EXPECT_EQ(violations, 0u) << name << ", first " << first;
+  }
+  std::printf("[strict run] %s: %llu events, %llu checked, %llu violations (longest run %llu), %llu spurious flips, "
+              "%llu deferred, %llu rebuilds\n",
               name.c_str(), (unsigned long long)seen, (unsigned long long)checked,
-              (unsigned long long)violations, (unsigned long long)engine.spurious_flips(),
-              (unsigned long long)engine.deferred_events(), (unsigned long long)engine.degenerate_rebuilds());
+              (unsigned long long)violations, (unsigned long long)longest,
+              (unsigned long long)engine.spurious_flips(), (unsigned long long)engine.deferred_events(),
+              (unsigned long long)engine.degenerate_rebuilds());
 }
 
 }  // namespace kinetri::kinetic::testing
