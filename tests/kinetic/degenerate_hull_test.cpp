@@ -6,9 +6,8 @@
 // (tolerance 0), for every number type and in certified mode.
 #include <gtest/gtest.h>
 
-#include <algorithm>
+#include <cstdint>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include "kinetri/kinetic/engine.hpp"
@@ -46,71 +45,23 @@ EngineConfig chain_scene(int chain, double v, std::initializer_list<Crossing> cr
   return c;
 }
 
-template <class T>
-struct Outcome {
-  std::uint64_t events = 0, checked = 0, rebuilds = 0, violations = 0, longest = 0;
-  std::string error, first;
-};
+// A run to the end of its events (no run reaches this clock): it must make all of them.
+constexpr double kAllEvents = 1e9;
 
-// Runs up to `events` events and checks exactly after each one (skipped only when
-// check_time() == now, as the fuzzer does). `strict`: every check must pass. Otherwise the
-// fuzzer's rounding policy (docs/fuzzing.md): a floating type may order events that are
-// simultaneous exactly (two discs crossing the chain's line at the same instant) a few
-// ulps apart, so a check between them can fail; such a violation must be repaired within
-// 16 events (the exact types, mpfr-256 and certified mode, run strict).
+// A strict run (support/strict_run.hpp) of up to `events` events to `until` (kAllEvents, or
+// the chain scenes' t = 20, where the run ends with fewer) in which the degenerate path must
+// be taken (a rebuild). `strict`: every check must pass. Otherwise the fuzzer's rounding
+// policy (docs/fuzzing.md): a floating type may order events that are simultaneous exactly
+// (two discs crossing the chain's line at the same instant) a few ulps apart, so a check
+// between them can fail; such a violation must be repaired within 16 checks, and the run must
+// end valid (the exact types, mpfr-256 and certified mode, run strict).
 template <class T>
-Outcome<T> run_checked(const EngineConfig& config, std::uint64_t events, double until) {
-  Engine<T> engine(config);
-  EXPECT_TRUE(engine.has_triangulation());
-  Outcome<T> o;
-  std::uint64_t run = 0;
-  const auto check = [&](const Engine<T>& e) {
-    const T t = e.check_time();
-    if (!(t > e.now())) return;
-    ++o.checked;
-    std::ostringstream out;
-    bool ok = e.tds().is_valid(&out) && e.triangulation_is_valid(&out, t);
-    const auto bad = e.contact_edge_violations(0, t);
-    if (ok && !bad.empty()) {
-      out << "touching discs " << bad[0].first << ", " << bad[0].second << " are not an edge";
-      ok = false;
-    }
-    if (ok) {
-      run = 0;
-      return;
-    }
-    ++o.violations;
-    o.longest = std::max(o.longest, ++run);
-    if (o.first.empty())
-      o.first = "after event " + std::to_string(o.events) + " (t = " + std::to_string(number::NumberTraits<T>::to_double(e.now())) +
-                "): " + out.str();
-  };
-  check(engine);
-  engine.run(until, events, [&](const Engine<T>& e, const Event<T>&) {
-    ++o.events;
-    check(e);
-  });
-  o.error = engine.error();
-  o.rebuilds = engine.degenerate_rebuilds();
-  EXPECT_EQ(run, 0u) << "the run ends with an invalid triangulation";
-  return o;
-}
-
-template <class T>
-void expect_clean(const EngineConfig& c, std::uint64_t events, double until, bool strict) {
-  const std::string name = number::NumberTraits<T>::name() + (c.certified ? " (certified)" : "");
-  const Outcome<T> o = run_checked<T>(c, events, until);
-  EXPECT_EQ(o.error, "") << name;
-  EXPECT_GE(o.rebuilds, 1u) << name << ": the degenerate path was not taken";
-  EXPECT_GT(o.checked, o.events / 2) << name;
-  if (strict) {
-    EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
-  } else {
-    EXPECT_LE(o.longest, 16u) << name << ", first " << o.first;
-  }
-  std::printf("[degenerate] %s: %llu events, %llu checked, %llu rebuilds, %llu transient violations\n", name.c_str(),
-              (unsigned long long)o.events, (unsigned long long)o.checked, (unsigned long long)o.rebuilds,
-              (unsigned long long)o.violations);
+void expect_clean(const EngineConfig& c, const std::string& scene, std::uint64_t events, double until, bool strict) {
+  testing::expect_strictly_clean<T>(c, events, scene,
+                                    {.until = until,
+                                     .all_events = until == kAllEvents,
+                                     .degenerate_rebuilds = 1,
+                                     .repair_window = strict ? 0u : 16u});
 }
 
 // Which runs a test makes: the floating types (double, long double, float128; strict or
@@ -118,52 +69,52 @@ void expect_clean(const EngineConfig& c, std::uint64_t events, double until, boo
 struct Runs {
   bool floating = true, strict_floating = true, mpfr = true, certified = true;
 };
-void expect_clean_on(const EngineConfig& c, std::uint64_t events, double until, Runs runs) {
+void expect_clean_on(const EngineConfig& c, const std::string& scene, std::uint64_t events, double until, Runs runs) {
   if (runs.floating) {
-    expect_clean<double>(c, events, until, runs.strict_floating);
-    expect_clean<long double>(c, events, until, runs.strict_floating);
-    expect_clean<number::Float128>(c, events, until, runs.strict_floating);
+    expect_clean<double>(c, scene, events, until, runs.strict_floating);
+    expect_clean<long double>(c, scene, events, until, runs.strict_floating);
+    expect_clean<number::Float128>(c, scene, events, until, runs.strict_floating);
   }
   if (runs.mpfr) {
     number::set_mpfr_bits(256);
-    expect_clean<number::Mpfr>(c, events, until, true);
+    expect_clean<number::Mpfr>(c, scene, events, until, true);
   }
   if (runs.certified) {
     EngineConfig certified = c;
     certified.certified = true;
-    expect_clean<double>(certified, events, until, true);
+    expect_clean<double>(certified, scene, events, until, true);
   }
 }
 
 TEST(DegenerateHull, Finding4FourthDiscCrossesACollinearTriple) {
   // Before the fix: double stopped with "inconsistent flip of edge 0-inf", long double,
   // float128 and mpfr-256 left the flat face (2, 0, 1).
-  expect_clean_on(finding4(), 300, 1e9, {true, true, true, false});
+  expect_clean_on(finding4(), "finding 4", 300, kAllEvents, {true, true, true, false});
 }
 
 // Finding 5 (a): certified mode passes the crossing but, at t = 11.8, a collision that
 // moves disc 0 off the chain's line left the flat hull vertex 1 reflex until a later event
 // (fixed with 5 (d): the hull turns at the impacted discs are tested after an impact).
 TEST(DegenerateHull, Finding4InCertifiedMode) {
-  expect_clean_on(finding4(), 300, 1e9, {false, true, false, true});
+  expect_clean_on(finding4(), "finding 4", 300, kAllEvents, {false, true, false, true});
 }
 
 TEST(DegenerateHull, DiscCrossesFourCollinearDiscsBetweenTwo) {
   // Disc 4 crosses y = x at t = 1.5, at (0.45, 0.45), between chain discs 1 and 2 (then
   // at 0.39 and 0.515).
-  expect_clean_on(chain_scene(4, 0.01, {{0.3, 0.6, 0.1, -0.1}}), 300, 20, {});
+  expect_clean_on(chain_scene(4, 0.01, {{0.3, 0.6, 0.1, -0.1}}), "crossing between", 300, 20, {});
 }
 
 TEST(DegenerateHull, DiscCrossesTheLineBeyondTheChainsEnd) {
   // Disc 3 crosses y = x at t = 2, at (0.8, 0.8), beyond chain disc 2 (then at 0.45).
-  expect_clean_on(chain_scene(3, -0.025, {{0.7, 0.9, 0.05, -0.05}}), 300, 20, {});
+  expect_clean_on(chain_scene(3, -0.025, {{0.7, 0.9, 0.05, -0.05}}), "crossing beyond", 300, 20, {});
 }
 
 TEST(DegenerateHull, DiscCrossesTheLineBeforeTheChainsStart) {
   // Disc 3 crosses y = x at t = 1, at (0.15, 0.15), before chain disc 0 (then at 0.3); later
   // disc 2 bounces out of the top-right corner back along the line (two wall events at one
   // instant, the first giving a transient velocity off the line).
-  expect_clean_on(chain_scene(3, 0.05, {{0.25, 0.05, -0.1, 0.1}}), 300, 20, {});
+  expect_clean_on(chain_scene(3, 0.05, {{0.25, 0.05, -0.1, 0.1}}), "crossing before", 300, 20, {});
 }
 
 // Mirror images in y = x, shifted along it: y - x of one is minus the other's, so both
@@ -174,7 +125,7 @@ EngineConfig opposite_sides() {
   return chain_scene(3, 0.02, {{0.19, 0.49, 0.1, -0.1}, {0.85, 0.55, -0.1, 0.1}});
 }
 TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesAtTheSameInstant) {
-  expect_clean_on(opposite_sides(), 300, 20, {true, false, true, false});
+  expect_clean_on(opposite_sides(), "opposite sides", 300, 20, {true, false, true, false});
 }
 // Finding 5 (b): certified mode showed face (3, 2, 4) clockwise right after t = 1.5. The
 // rebuild's triangulation is that of just after the exact time F, the clock the event's
@@ -182,7 +133,7 @@ TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesAtTheSameInstant) {
 // F: check_time() fell between the clock and F. A rebuild now moves the clock to F rounded
 // down (degenerate_event.hpp).
 TEST(DegenerateHull, TwoDiscsCrossFromOppositeSidesInCertifiedMode) {
-  expect_clean_on(opposite_sides(), 300, 20, {false, true, false, true});
+  expect_clean_on(opposite_sides(), "opposite sides", 300, 20, {false, true, false, true});
 }
 
 // Both start above y = x with the same y - x and the same closing speed, and cross at
@@ -192,13 +143,13 @@ EngineConfig same_side() {
   return chain_scene(3, -0.02, {{0.1325, 0.4325, 0.1, -0.1}, {0.45, 0.75, 0.1, -0.1}});
 }
 TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideAtTheSameInstant) {
-  expect_clean_on(same_side(), 300, 20, {false, true, true, false});
+  expect_clean_on(same_side(), "same side", 300, 20, {false, true, true, false});
 }
 // Finding 5 (e) (docs/fuzzing.md): certified mode showed face (0, 1, 3) clockwise after
 // event 12, at t = 11.1, when every disc is on the chain's line again: the cause of 5 (b)
 // (a rebuild 2.7e-9 before its exact time, the instant's next event just below it).
 TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInCertifiedMode) {
-  expect_clean_on(same_side(), 300, 20, {false, true, false, true});
+  expect_clean_on(same_side(), "same side", 300, 20, {false, true, false, true});
 }
 // Finding 5 (c): double and float128 rebuilt over and over at t = 11.1 (every disc on the
 // line again, the instant's exact events less than an ulp apart) until the run's 300 events
@@ -208,7 +159,7 @@ TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInCertifiedMode) {
 // was rebuilt, undoing the first. Such a failure now goes to the first T after now. The
 // rounding policy applies (double: one transient violation at the instant).
 TEST(DegenerateHull, TwoDiscsCrossFromTheSameSideInFloatingTypes) {
-  expect_clean_on(same_side(), 300, 20, {true, false, false, false});
+  expect_clean_on(same_side(), "same side", 300, 20, {true, false, false, false});
 }
 
 // The loop of finding 5 (c) on a shipped extreme case: before the fix plain double stopped
@@ -236,21 +187,14 @@ TEST(DegenerateHull, RoundLimitOnTheGridSceneIsCountedAndTheRunGoesOn) {
   auto scene = scene::read_scene(std::string(KINETRI_SOURCE_DIR) + "/data/scenes/grid.json");
   ASSERT_TRUE(scene) << scene.error().format();
   const EngineConfig config = engine_config(scene.value());
-  const Outcome<double> o = run_checked<double>(config, 1000, 1e9);
-  EXPECT_EQ(o.error, "");
-  EXPECT_EQ(o.events, 1000u);
   // Double's transients on this exactly cocircular start (15 events from event 3, long before
   // the round limit: data/extremes' cocircular-grid reports the same class) stay within
   // the 16-event repair window fuzz_triangulation_updates allows.
-  EXPECT_LE(o.longest, 16u) << o.first;
+  testing::expect_strictly_clean<double>(config, 1000, "grid", {.repair_window = 16});
   Engine<double> engine(config);
-  engine.run(1e9, 1000, {});
+  engine.run(kAllEvents, 1000, {});
   EXPECT_GE(engine.degenerate_round_limits(), 1u);
-  std::printf("[degenerate] grid, double: %llu events, %llu checks, %llu violations (longest run %llu), %llu rebuilds, "
-              "%llu round limits\n",
-              (unsigned long long)o.events, (unsigned long long)o.checked, (unsigned long long)o.violations,
-              (unsigned long long)o.longest, (unsigned long long)o.rebuilds,
-              (unsigned long long)engine.degenerate_round_limits());
+  std::printf("[degenerate] grid, double: %llu round limits\n", (unsigned long long)engine.degenerate_round_limits());
 }
 
 // Finding 5 (d) (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1, 2 on one
@@ -274,13 +218,10 @@ TEST(DegenerateHull, Finding5dImpactMovesAChainDiscOffItsLine) {
   // much closer, still after the exact failure), the hull reflex at 1 in between.
   // long double takes no rebuild here (its rounding avoids the degenerate path); it must
   // stay clean all the same.
-  const Outcome<long double> ld = run_checked<long double>(finding5d(), 300, 1e9);
-  EXPECT_EQ(ld.error, "");
-  EXPECT_EQ(ld.violations, 0u) << "long double, first " << ld.first;
-  EXPECT_GT(ld.checked, ld.events / 2);
-  expect_clean<double>(finding5d(), 300, 1e9, true);
-  expect_clean<number::Float128>(finding5d(), 300, 1e9, true);
-  expect_clean_on(finding5d(), 300, 1e9, {false, true, true, true});
+  testing::expect_strictly_clean<long double>(finding5d(), 300, "finding 5d");
+  expect_clean<double>(finding5d(), "finding 5d", 300, kAllEvents, true);
+  expect_clean<number::Float128>(finding5d(), "finding 5d", 300, kAllEvents, true);
+  expect_clean_on(finding5d(), "finding 5d", 300, kAllEvents, {false, true, true, true});
 }
 
 // Finding 7 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 3, 4 and 7 on
@@ -309,19 +250,14 @@ TEST(DegenerateHull, Finding7ImpactLeavesAChainDiscJustOffItsLine) {
   // rebuilt edges' "just flipped" search skipped: face (7, 4, 3) clockwise until t = 0.97.
   // long double, float128 and certified mode round the impact differently and take no
   // rebuild here; they must stay clean all the same.
-  const auto clean_without_rebuild = [](auto o, const std::string& name) {
-    EXPECT_EQ(o.error, "") << name;
-    EXPECT_EQ(o.violations, 0u) << name << ", first " << o.first;
-    EXPECT_GT(o.checked, o.events / 2) << name;
-  };
-  clean_without_rebuild(run_checked<long double>(finding7(), 300, 1e9), "long double");
-  clean_without_rebuild(run_checked<number::Float128>(finding7(), 300, 1e9), "float128");
+  testing::expect_strictly_clean<long double>(finding7(), 300, "finding 7");
+  testing::expect_strictly_clean<number::Float128>(finding7(), 300, "finding 7");
   EngineConfig certified = finding7();
   certified.certified = true;
-  clean_without_rebuild(run_checked<double>(certified, 300, 1e9), "double (certified)");
-  expect_clean<double>(finding7(), 300, 1e9, true);
+  testing::expect_strictly_clean<double>(certified, 300, "finding 7");
+  expect_clean<double>(finding7(), "finding 7", 300, kAllEvents, true);
   number::set_mpfr_bits(256);
-  expect_clean<number::Mpfr>(finding7(), 300, 1e9, true);
+  expect_clean<number::Mpfr>(finding7(), "finding 7", 300, kAllEvents, true);
 }
 
 // Finding 8 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 0, 1 and 2 on y = x
@@ -346,9 +282,9 @@ TEST(DegenerateHull, Finding8HullVertexCrossesTheLineOfTheChainNextToIt) {
   // scheduled the spoke flip at 1 a rounding later (double: 1.3e-12), a check in between
   // saw "face (1, 0, 6) is not counterclockwise" or "the hull is not convex" at 1. Now the
   // first hull event rebuilds: 0 and 1 leave the hull together.
-  expect_clean<double>(finding8(), 300, 1e9, true);
+  expect_clean<double>(finding8(), "finding 8", 300, kAllEvents, true);
   number::set_mpfr_bits(256);
-  expect_clean<number::Mpfr>(finding8(), 300, 1e9, true);
+  expect_clean<number::Mpfr>(finding8(), "finding 8", 300, kAllEvents, true);
 }
 
 
@@ -375,7 +311,7 @@ TEST(DegenerateHull, Finding9ChainEndBouncesOffTheFloorAndBackAcrossTheLine) {
   // after the impact (2 and 0 off the hull, under the hull edge 1-4), which no time of T
   // sees valid: the next event was the crossing at the next double, and check_time() there
   // saw "face (1, 0, 2) is not counterclockwise". Now the rebuild moves on to the crossing.
-  expect_clean_on(finding9(), 300, 1e9, {true, true, true, false});
+  expect_clean_on(finding9(), "finding 9", 300, kAllEvents, {true, true, true, false});
 }
 // Certified mode on the same scene (not what the fuzzer runs; docs/fuzzing.md, finding 9
 // (b)). Before the fix: face (2, 1, 4) clockwise after event 8, t = 106.44, 52 violations in
@@ -386,7 +322,7 @@ TEST(DegenerateHull, Finding9ChainEndBouncesOffTheFloorAndBackAcrossTheLine) {
 // so check_time(), halfway between the two lower ends, lay before F. Now such an event moves
 // the clock on to F rounded down.
 TEST(DegenerateHull, Finding9InCertifiedMode) {
-  expect_clean_on(finding9(), 300, 1e9, {false, true, false, true});
+  expect_clean_on(finding9(), "finding 9", 300, kAllEvents, {false, true, false, true});
 }
 
 // The same cause on a shipped scene: data/scenes/grid.json in certified mode (400 equal discs
@@ -399,13 +335,7 @@ TEST(DegenerateHull, GridSceneInCertifiedModeIsCheckedAfterEachFlipsExactTime) {
   ASSERT_TRUE(scene) << scene.error().format();
   EngineConfig config = engine_config(scene.value());
   config.certified = true;
-  const Outcome<double> o = run_checked<double>(config, 300, 1e9);
-  EXPECT_EQ(o.error, "");
-  EXPECT_EQ(o.events, 300u);
-  EXPECT_GT(o.checked, o.events / 2);
-  EXPECT_EQ(o.violations, 0u) << o.first;
-  std::printf("[degenerate] grid, certified: %llu events, %llu checks, %llu violations\n", (unsigned long long)o.events,
-              (unsigned long long)o.checked, (unsigned long long)o.violations);
+  testing::expect_strictly_clean<double>(config, 300, "grid");
 }
 
 // Finding 10 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 5, 0, 1, 2 (nearly)
@@ -432,9 +362,9 @@ TEST(DegenerateHull, Finding10ImpactsAlongAChainLeaveItCollinearUpToRounding) {
   // hull vertex whose turn crosses zero 2e-5 s later, a failure T's certificate (noise at
   // 1e-72) did not see, beyond the 2^-20 window in which a rebuild took exact failures.
   // Now every rebuilt edge is scheduled from its exact certificate.
-  expect_clean<double>(finding10(), 300, 1e9, true);
+  expect_clean<double>(finding10(), "finding 10", 300, kAllEvents, true);
   number::set_mpfr_bits(256);
-  expect_clean<number::Mpfr>(finding10(), 300, 1e9, true);
+  expect_clean<number::Mpfr>(finding10(), "finding 10", 300, kAllEvents, true);
 }
 
 // Finding 11 (docs/fuzzing.md), decoded from its fuzz reproducer: discs 8 and 9 at rest, 9
