@@ -66,13 +66,7 @@ int positive_until_path(const Ball& p) {
     }
   }
   bound *= 1 - 0x1p-40;
-  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
-  int steps = 0;
-  while (steps < 6 && q(2 * bound) > c0 / 4) {
-    bound *= 2;
-    ++steps;
-  }
-  return cube ? 2 : 3 + steps;
+  return test::bound_path(c0, neg, bound, cube);
 }
 
 TEST(CertifiedBatch, PositiveUntilIsTheScalarOneBitForBit) {

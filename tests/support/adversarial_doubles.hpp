@@ -144,4 +144,19 @@ inline PathCounts no_root_before_paths() {
                      "3 doublings", "4 doublings", "5 doublings", "6 doublings"});
 }
 
+/// The path (as no_root_before_paths() numbers them) of a valid bound with negative terms
+/// neg[1..4] of c0 (both bounds end alike): 2 when the cube root was computed (`cube`), else
+/// 3 + the number of doublings of `bound` while q(2 bound) > c0 / 4, at most six, where
+/// q(t) = c0 - t (neg1 + t (neg2 + t (neg3 + t neg4))).
+inline int bound_path(double c0, const double neg[5], double bound, bool cube) {
+  if (cube) return 2;
+  const auto q = [&](double t) { return c0 - t * (neg[1] + t * (neg[2] + t * (neg[3] + t * neg[4]))); };
+  int steps = 0;
+  while (steps < 6 && q(2 * bound) > c0 / 4) {
+    bound *= 2;
+    ++steps;
+  }
+  return 3 + steps;
+}
+
 }  // namespace kinetri::test
