@@ -489,8 +489,11 @@ std::optional<T> first_failure(const Polynomial<T>& p, const T& t_now,
 
 /// The first failure of c after c turns positive, for a certificate that T's arithmetic
 /// sees as <= 0 just after now although it is mathematically valid from now on (an edge
-/// created by a flip at now; a disc touching a wall and leaving it). Read off one list
-/// of sign changes: re-solving from an approximate root could see that root again.
+/// created by a flip at now; a disc touching a wall and leaving it). Read off one
+/// enumeration of sign changes (re-solving from an approximate root could see that root
+/// again), stopped at the failure: for_each_sign_change is lazy, so the changes up to the
+/// stop are the ones (cut points, values, refinements) of the full list, and the later
+/// roots of q and its derivatives are never refined.
 template <class T>
 std::optional<T> failure_after_turning_valid(const Polynomial<T>& c) {
   const Polynomial<T> q = detail::normalized(c);
@@ -498,16 +501,21 @@ std::optional<T> failure_after_turning_valid(const Polynomial<T>& c) {
   const T zero(0);
   const T hi = detail::root_bound(q);
   if (!(zero < hi)) return std::nullopt;
-  const SignChanges<T> changes = detail::sign_changes(q, zero, hi);
   // Valid from the start when c is zero at now and positive just after (a disc leaving a
   // wall it touches): then the first change to negative is the failure.
   bool valid = sign_after(q, zero) == Sign::positive;
-  for (int k = 0; k < changes.size; ++k) {
-    const SignChange<T>& change = changes.items[static_cast<std::size_t>(k)];
-    if (!valid) valid = change.after == Sign::positive;
-    else if (change.after == Sign::negative) return change.at;
-  }
-  return std::nullopt;
+  std::optional<T> failure;
+  auto on_change = [&](const T& at, Sign after) {
+    if (!valid) {
+      valid = after == Sign::positive;
+      return false;
+    }
+    if (after != Sign::negative) return false;
+    failure = at;
+    return true;
+  };
+  detail::for_each_sign_change(q, zero, hi, detail::EmitRef<T>(on_change));
+  return failure;
 }
 
 /// first_failure from t = 0 with no horizon.
