@@ -205,6 +205,121 @@ T refine_value(const Polynomial<T>& q, const T& x, bool scaled) {
   return reversed_value(q, x);
 }
 
+template <class T>
+T refine_root_brent(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled);
+
+/// The root of q in (a, b), where q(a) and q(b) are nonzero with opposite signs and q is
+/// monotone on [a, b], for an unscaled q. Returns a point where q is exactly 0, or else
+/// the bracket's right end once no T lies strictly inside it: the first T value seen with
+/// the sign after the root (refine_root's contract).
+/// - Start: the root of q's quadratic Taylor model at the end with the smaller |q| (that
+///   end is often a critical point of q, a cut point, where q' vanishes and Newton cannot
+///   start), else the secant point, else the midpoint.
+/// - Newton steps (q and q' in one Horner pass, the same operations as Polynomial's, so
+///   the same signs at the ends as the caller's fa, fb) while each stays inside the bracket
+///   and at most halves the step before (rtsafe's test); a converged step probes one
+///   tolerance further, which closes the bracket's far side.
+/// - The first step that fails the test hands the bracket to Brent (refine_root_brent):
+///   a near double root, where Newton is slow.
+/// - Bisection until no T lies strictly inside the bracket, as after Brent.
+/// On the engine's certificates (gas-1024) this takes 6.7 evaluations a root where Brent
+/// took 12.3, with cheaper steps (docs/benchmarks.md, ninth round); the root is Brent's
+/// in 94% of cases and a few ulps away (another sign change T sees in the root's rounding
+/// noise) in the rest.
+template <class T>
+T refine_root_newton(const Polynomial<T>& q, T a, T b, T fa, T fb) {
+  using Tr = number::NumberTraits<T>;
+  const int n = q.degree();
+  const auto eval = [&](const T& x, T& d) {
+    KINETRI_ROOTS_COUNT();
+    T p = q[n];
+    d = T(0);
+    for (int i = n - 1; i >= 0; --i) {
+      d = d * x + p;
+      p = p * x + q[i];
+    }
+    return p;
+  };
+  const Sign s_lo = number::sign_of(fa);
+  const T u = unit_roundoff<T>();
+  const T tiny = std::numeric_limits<T>::min();
+  T lo = a, hi = b, flo = fa, fhi = fb;
+  T x = midpoint(a, b);
+  {
+    const bool at_a = Tr::abs(fa) < Tr::abs(fb);
+    const T e = at_a ? a : b;
+    KINETRI_ROOTS_COUNT();
+    T p = q[n], d1(0), d2(0);  // q(e), q'(e), q''(e) / 2
+    for (int i = n - 1; i >= 0; --i) {
+      d2 = d2 * e + d1;
+      d1 = d1 * e + p;
+      p = p * e + q[i];
+    }
+    // The roots h of d2 h^2 + d1 h + p, as -2p / (d1 +- sqrt(disc)); the nearest one into
+    // the bracket.
+    const T disc = d1 * d1 - T(4) * p * d2;
+    bool found = false;
+    if (!(disc < T(0)) && Tr::is_finite(disc)) {
+      const T sq = Tr::sqrt(disc);
+      const T dens[2] = {T(d1 + sq), T(d1 - sq)};
+      T best(0);
+      for (const T& den : dens) {
+        if (number::sign_of(den) == Sign::zero) continue;
+        const T h = T(T(-2) * p) / den;
+        const T c = T(e + h);
+        if (a < c && c < b && (!found || Tr::abs(h) < Tr::abs(best))) {
+          best = h;
+          found = true;
+        }
+      }
+      if (found) x = T(e + best);
+    }
+    if (!found) {
+      const T c = T(a - fa * T(T(b - a) / T(fb - fa)));
+      if (a < c && c < b) x = c;
+    }
+  }
+  T step_before = b - a;  // the last step's length (rtsafe's dxold)
+  for (int iter = 0; iter < 200; ++iter) {
+    T d;
+    const T f = eval(x, d);
+    const Sign sf = number::sign_of(f);
+    if (sf == Sign::zero) return x;
+    if (sf == s_lo) {
+      lo = x;
+      flo = f;
+    } else {
+      hi = x;
+      fhi = f;
+    }
+    const T tol = T(2) * u * Tr::abs(x) + tiny;
+    // A few ulps wide: bisection closes it.
+    if (!(hi - lo > T(8) * tol)) break;
+    const T dx = f / d;
+    const T next = x - dx;
+    const T adx = Tr::abs(dx);
+    if (!Tr::is_finite(dx) || !(lo < next && next < hi) || T(2) * adx > step_before)
+      return refine_root_brent(q, lo, hi, flo, fhi, false);
+    step_before = adx;
+    x = next;
+    // Converged to within a few ulps from one side: probe one tolerance further, which
+    // (the root being that close) lands on the far side and closes the bracket.
+    if (adx < T(4) * tol) {
+      const T probe = number::sign_of(dx) == Sign::negative ? T(next + tol) : T(next - tol);
+      if (lo < probe && probe < hi) x = probe;
+    }
+  }
+  for (;;) {
+    const T mid = midpoint(lo, hi);
+    if (!(lo < mid && mid < hi)) break;
+    KINETRI_ROOTS_COUNT();
+    const Sign sm = number::sign_of(q(mid));
+    if (sm == Sign::zero) return mid;
+    if (sm == s_lo) lo = mid; else hi = mid;
+  }
+  return hi;
+}
+
 /// The root of q in (a, b), where q(a) and q(b) are nonzero with opposite signs and q is
 /// monotone on [a, b]. Brent's method (inverse quadratic interpolation, secant, and
 /// bisection whenever those do not shrink the bracket fast enough; Brent, "Algorithms
@@ -215,7 +330,7 @@ T refine_value(const Polynomial<T>& q, const T& x, bool scaled) {
 /// |t| > 1 (refine_value): same signs, same root, finite values; fa and fb must be
 /// values of that function.
 template <class T>
-T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled = false) {
+T refine_root_brent(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled) {
   using Tr = number::NumberTraits<T>;
   const auto f = [&](const T& x) {
     KINETRI_ROOTS_COUNT();
@@ -284,6 +399,13 @@ T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled = false)
     if (sm == s_lo) lo = mid; else hi = mid;
   }
   return hi;
+}
+
+/// The root of q in (a, b) (refine_root_newton's contract): Newton for q itself, Brent on
+/// the scaled function when Horner overflows at an end.
+template <class T>
+T refine_root(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled = false) {
+  return scaled ? refine_root_brent(q, a, b, fa, fb, true) : refine_root_newton(q, a, b, fa, fb);
 }
 
 /// Real roots r1 < r2 of a quadratic q (degree 2) by the cancellation-free pair q/a,
