@@ -775,8 +775,10 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
     const FaceFilterDisc dv = face_filter_disc(v);
     VertexId first = kInfinite, last = kInfinite;  // the first face's q, the previous face's r
     FaceFilterDisc dfirst{}, dlast{};
+    bool on_hull = false;  // v has a spoke: only then has it (and its hull neighbours) turns to check
     tds_.for_each_outgoing(v, [&](HalfEdge h) {
       const VertexId q = tds_.target(h), r = tds_.apex(h);
+      if (q == kInfinite) on_hull = true;
       if (suspect || q == kInfinite || r == kInfinite) return;
       const FaceFilterDisc dq = q == last ? dlast : face_filter_disc(q);
       if (first == kInfinite) first = q, dfirst = dq;
@@ -784,7 +786,7 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
       last = r, dlast = dr;
       if (!face_filter_ccw(dv, dq, dr)) suspect = true;
     });
-    if (!suspect)
+    if (!suspect && on_hull)
       for_each_turn(v, [&](VertexId p, VertexId x, VertexId q, HalfEdge) {
         if (!suspect && !face_proven_ccw(p, x, q)) suspect = true;
       });
