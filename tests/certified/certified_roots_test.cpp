@@ -89,7 +89,7 @@ TEST(CertifiedFilter, AnswersHoldForTheExactPolynomial) {
     // Signs at points.
     for (double x : {0.0, 1e-12, 0.3, 1.0, 7.0}) {
       const Sign s = pc::sign_at(b, x);
-      if (s != Sign::zero) ASSERT_EQ(s, number::sign_of(p(Rational(x)))) << trial << " x " << x;
+      if (s != Sign::zero) { ASSERT_EQ(s, number::sign_of(p(Rational(x)))) << trial << " x " << x; }
     }
     // first_failure (answers only for p(0) > 0 certain).
     const pc::Failure f = pc::first_failure(b);
@@ -269,7 +269,7 @@ TEST(CertifiedBalls, EngineCertificatesContainTheExactOnes) {
       const std::optional<polynomial::ExactTime> t =
           kinetic::certified::exact_static_wall(x[0], k, side, side, Rational(s.g.x), Rational(s.g.y), Rational(0));
       ASSERT_EQ(t.has_value(), w.outcome == Outcome::root) << trial << " wall " << k;
-      if (t && w.lo == w.hi) ASSERT_EQ(polynomial::compare(*t, Rational(w.lo)), 0) << trial;
+      if (t && w.lo == w.hi) { ASSERT_EQ(polynomial::compare(*t, Rational(w.lo)), 0) << trial; }
       if (t && w.lo != w.hi) {
         ASSERT_GT(polynomial::compare(*t, Rational(w.lo)), 0) << trial;
         ASSERT_LT(polynomial::compare(*t, Rational(w.hi)), 0) << trial;

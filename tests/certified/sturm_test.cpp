@@ -95,7 +95,7 @@ TEST(Sturm, DoublePolynomialsLikeTheEngines) {
       const std::optional<ExactTime> mine = polynomial::exact_failure(p, Rational(0), flipped);
       const std::optional<Algebraic> cgal = failure(p, Rational(0), flipped);
       ASSERT_EQ(mine.has_value(), cgal.has_value()) << trial;
-      if (mine) ASSERT_TRUE(inside(*mine, *cgal)) << trial;
+      if (mine) { ASSERT_TRUE(inside(*mine, *cgal)) << trial; }
     }
   }
 }
@@ -141,7 +141,7 @@ TEST(Sturm, DirectedRounding) {
     ASSERT_GE(Rational(hi), q);
     ASSERT_GT(Rational(std::nextafter(lo, INFINITY)), q);
     ASSERT_LT(Rational(std::nextafter(hi, -INFINITY)), q);
-    if (Rational(lo) == q) ASSERT_EQ(lo, hi);
+    if (Rational(lo) == q) { ASSERT_EQ(lo, hi); }
   }
 }
 

@@ -39,7 +39,7 @@ TEST(Engine, DiscsBouncingOnTheFloorNeverSinkIntoIt) {
   engine.run(1e9, 20000, [&](const Engine<double>& e, const Event<double>&) {
     ++seen;
     const double t = e.check_time();
-    if (t > e.now()) ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen;
+    if (t > e.now()) { ASSERT_LE(e.current_max_overlap(t), 1e-12) << "after event " << seen; }
   });
   EXPECT_GT(engine.counts().disc_wall, 1000u);
   EXPECT_LE(engine.max_overlap(), 1e-12);

@@ -100,7 +100,7 @@ void expect_seams_exercised(const SeamCounts& s, bool both_walls = true) {
   EXPECT_GT(s.flips_straddling, 0u);
   EXPECT_GT(s.collisions_across, 0u);
   EXPECT_GT(s.wall_lo, 0u);
-  if (both_walls) EXPECT_GT(s.wall_hi, 0u);
+  if (both_walls) { EXPECT_GT(s.wall_hi, 0u); }
 }
 
 TEST(Cylinder, InvariantsAfterEveryEventPeriodicInX) {

@@ -84,14 +84,14 @@ TEST(MovingWallVerify, SeedScenesAreCleanAndEveryMovingWallTimeIsChecked) {
                 << m.seconds << " s), plain " << plain_s << " s\n";
       // Plain double breaks grid invariants on seed-grid (an exactly cocircular start, not
       // a wall matter); certified mode holds them all, and so does double on the others.
-      if (certified || std::string(name) != "seed-grid.json") EXPECT_TRUE(r.broken().empty()) << name << broken;
+      if (certified || std::string(name) != "seed-grid.json") { EXPECT_TRUE(r.broken().empty()) << name << broken; }
       // Overlaps with the moving walls and their order were checked, and hold.
       EXPECT_GT(m.overlap_checks, 0u) << name;
       EXPECT_EQ(m.overlaps, 0u) << name;
       EXPECT_GT(m.claims_checked, 0u) << name;
       EXPECT_EQ(r.wall_times.missed, 0u) << name;
       for (const Finding& f : r.worst)
-        if (f.violation) EXPECT_EQ(f.kind.find("disc_wall"), std::string::npos) << name << ": " << f.what;
+        if (f.violation) { EXPECT_EQ(f.kind.find("disc_wall"), std::string::npos) << name << ": " << f.what; }
       EXPECT_GT(r.wall_times.computed, 0u) << name;
       EXPECT_GT(r.wall_times.computed, r.wall_moving_unchecked) << name;
       // Every moving-wall time is within the double search's tolerance of the certified
