@@ -205,6 +205,21 @@ T refine_value(const Polynomial<T>& q, const T& x, bool scaled) {
   return reversed_value(q, x);
 }
 
+/// Bisection of a bracket [lo, hi] (f of sign s_lo at lo, of the other sign or 0 at hi)
+/// until no T lies strictly inside it: a midpoint where f is exactly 0, else hi, the
+/// first T seen with the sign after the root. Both refinements end with it.
+template <class T, class F>
+T close_bracket(const F& f, T lo, T hi, Sign s_lo) {
+  for (;;) {
+    const T mid = midpoint(lo, hi);
+    if (!(lo < mid && mid < hi)) break;
+    const Sign sm = number::sign_of(f(mid));
+    if (sm == Sign::zero) return mid;
+    if (sm == s_lo) lo = mid; else hi = mid;
+  }
+  return hi;
+}
+
 template <class T>
 T refine_root_brent(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled);
 
@@ -309,15 +324,12 @@ T refine_root_newton(const Polynomial<T>& q, T a, T b, T fa, T fb) {
       if (lo < probe && probe < hi) x = probe;
     }
   }
-  for (;;) {
-    const T mid = midpoint(lo, hi);
-    if (!(lo < mid && mid < hi)) break;
-    KINETRI_ROOTS_COUNT();
-    const Sign sm = number::sign_of(q(mid));
-    if (sm == Sign::zero) return mid;
-    if (sm == s_lo) lo = mid; else hi = mid;
-  }
-  return hi;
+  return close_bracket(
+      [&](const T& m) {
+        KINETRI_ROOTS_COUNT();
+        return q(m);
+      },
+      lo, hi, s_lo);
 }
 
 /// The root of q in (a, b), where q(a) and q(b) are nonzero with opposite signs and q is
@@ -391,14 +403,7 @@ T refine_root_brent(const Polynomial<T>& q, T a, T b, T fa, T fb, bool scaled) {
   if (hi0 < hi) hi = hi0;
   if (number::sign_of(f(lo)) != s_lo) lo = lo0;  // keep the invariant robustly
   if (number::sign_of(f(hi)) == s_lo) hi = hi0;
-  for (;;) {
-    const T mid = midpoint(lo, hi);
-    if (!(lo < mid && mid < hi)) break;
-    const Sign sm = number::sign_of(f(mid));
-    if (sm == Sign::zero) return mid;
-    if (sm == s_lo) lo = mid; else hi = mid;
-  }
-  return hi;
+  return close_bracket(f, lo, hi, s_lo);
 }
 
 /// The root of q in (a, b) (refine_root_newton's contract): Newton for q itself, Brent on
