@@ -185,6 +185,38 @@ TEST(RootsRegression, Finding3HugeMiddleCoefficientMpfr256) {
   check_finding3<Mpfr>();
 }
 
+// docs/fuzzing.md finding 17: q = 2^-1019 t - 1.12 * 2^-399 t^2 + (subnormal) t^3 +
+// (subnormal) t^4, zero at t = 0 and positive just after, fails at 1.8 * 2^-621 (c1 /
+// |c2|). Normalized (times 2^398) it is 2^-621 t - 0.56 t^2 + ..., whose values near that
+// root are about 1e-374: below double's range, so every cut point read 0, no crossing was
+// seen, and first_failure answered "fails now". Dividing the exact root at 0 out keeps the
+// values representable. A simple, well-conditioned root: within 64 u relative.
+template <class T>
+void check_finding17() {
+  Polynomial<T> p;
+  const double c[] = {0x0p+0, 0x1.0100005p-1019, -0x1.1f400fc06ffffp-399, 0x0.000000609b2p-1022,
+                      0x0.000000005p-1022};
+  for (int i = 0; i < 5; ++i) p.set(i, T(c[i]));
+  const auto want = verify::exact_first_failure(verify::to_rational(p), Rational(0), std::nullopt);
+  ASSERT_TRUE(want.has_value());
+  EXPECT_GT(want->approx(), 0x1.8p-621);
+  EXPECT_LT(want->approx(), 0x1p-620);
+  const auto got = first_failure(p);
+  ASSERT_TRUE(got.has_value()) << number::NumberTraits<T>::name();
+  EXPECT_GT(*got, T(0)) << number::NumberTraits<T>::name() << ": fails now, the exact failure is later";
+  const double u = number::to_double(detail::unit_roundoff<T>());
+  const Rational scale = Rational(want->approximate(80).first);
+  EXPECT_LE(test::relative_error(*got, *want, scale), 64 * u) << number::NumberTraits<T>::name();
+}
+
+TEST(RootsRegression, Finding17UnderflowNearARootAtZeroDouble) { check_finding17<double>(); }
+TEST(RootsRegression, Finding17UnderflowNearARootAtZeroLongDouble) { check_finding17<long double>(); }
+TEST(RootsRegression, Finding17UnderflowNearARootAtZeroFloat128) { check_finding17<number::Float128>(); }
+TEST(RootsRegression, Finding17UnderflowNearARootAtZeroMpfr256) {
+  number::set_mpfr_bits(256);
+  check_finding17<Mpfr>();
+}
+
 // The search end: at Cauchy's bound 1 + M itself the last root of 1 + M t^3 - t^4
 // (t* = M + M^-3) is within 1 of the end, so p there is below its rounding bound in
 // every T with fewer than 300 bits for M = 2^300, and the failure was missed (nullopt in

@@ -434,6 +434,18 @@ bool quadratic_roots(const Polynomial<T>& q, T& r1, T& r2) {
   return r1 < r2;  // two roots rounded together show no sign change
 }
 
+/// q(t) / t^m, where q's m lowest coefficients are exactly 0 (m below the degree): an exact
+/// shift of the coefficients, the same sign and roots as q for t > 0.
+template <class T>
+Polynomial<T> without_roots_at_zero(const Polynomial<T>& q) {
+  int m = 0;
+  while (m < q.degree() && number::sign_of(q[m]) == Sign::zero) ++m;
+  if (m == 0) return q;
+  Polynomial<T> r;
+  for (int i = m; i <= q.degree(); ++i) r.set(i - m, q[i]);
+  return r;
+}
+
 /// Closed forms for degree <= 2.
 template <class T>
 SignChanges<T> sign_changes_closed(const Polynomial<T>& q, const T& lo, const T& hi) {
@@ -595,9 +607,14 @@ std::optional<T> first_failure(const Polynomial<T>& p, const T& t_now,
   detail::require_floating<T>();
   if (horizon && !(t_now < *horizon)) return std::nullopt;
   if (p.is_zero()) return std::nullopt;
-  const Polynomial<T> q = detail::normalized(p);
+  Polynomial<T> q = detail::normalized(p);
   if (q.is_zero()) return std::nullopt;
   if (sign_after(q, t_now) == Sign::negative) return t_now;
+  // A root exactly at t_now = 0 (the lowest coefficients exactly 0): divide it out. q(t) /
+  // t^m has q's sign and roots for t > 0, and its values near 0 do not underflow where
+  // q's do (fuzz finding 17: q = 2^-621 t - 0.56 t^2 + ..., failing at 2^-620, where q is
+  // 1e-374 and double reads 0 at every cut point, so it saw no crossing and failed now).
+  if (number::sign_of(t_now) == Sign::zero) q = detail::without_roots_at_zero(q);
   if (q.degree() == 2) {
     const std::optional<T> t = detail::first_failure_quadratic(q, t_now);
     if (t && horizon && !(*t < *horizon)) return std::nullopt;
