@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -340,7 +341,7 @@ double balance_error(const kinetic::Ledger<T>& l0, const kinetic::Ledger<T>& l1)
 }
 
 /// DIR/energy.csv: the ledger over time, one row per `dt` of simulated time (or per
-/// 10,000 events when the run has no end time), plus the first and the last state. Rows
+/// max(10,000, 4 N) events when the run has no end time), plus the first and the last state. Rows
 /// go to energy.csv.partial as they come; the file is renamed when the run ends, so a
 /// killed run leaves a file that says it is partial, every complete line valid.
 class EnergyLog {
@@ -407,7 +408,10 @@ class EnergyLog {
          << Traits::to_double(l.total()) << ',' << Traits::to_double(l.dissipated) << ','
          << Traits::to_double(l.wall_work) << ',' << balance_error(l0, l) << '\n';
     while (dt_ > 0 && next_t_ <= t) next_t_ += dt_;
-    next_events_ = e.counts().total + 10000;
+    // Without an end time, a row every 10,000 events or every 4 events a disc, whichever is
+    // more: a row reads every disc (at N = 1e5, a row per 10,000 events cost a fifth of the
+    // run's memory traffic, 250 instructions an event).
+    next_events_ = e.counts().total + std::max<std::uint64_t>(10000, 4 * static_cast<std::uint64_t>(e.size()));
   }
   void close() {
     out_.close();
