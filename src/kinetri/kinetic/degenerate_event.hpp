@@ -477,33 +477,14 @@ bool Engine<T>::defer_hull_event_to_exact_failure(const Event<T>& top) {
 template <class T>
 [[gnu::always_inline]] inline typename Engine<T>::FaceFilterDisc Engine<T>::face_filter_disc(
     VertexId v) const {
-  const Moving s = moving(v);
-  const Motion<T>& mo = disc_[v].motion;
-  const double dt = std::fabs(Traits::to_double(T(now_ - mo.t_ref)));
-  return {Traits::to_double(s.p.x), Traits::to_double(s.p.y),
-          std::fabs(Traits::to_double(mo.x)) + std::fabs(Traits::to_double(mo.y)) +
-              (std::fabs(Traits::to_double(mo.vx)) + std::fabs(Traits::to_double(mo.vy))) * dt +
-              (std::fabs(Traits::to_double(g_.x)) + std::fabs(Traits::to_double(g_.y))) * dt * dt};
+  return face_filter_disc_of(moving(v).p, disc_[v].motion, now_, g_);
 }
 
 template <class T>
 [[gnu::always_inline]] inline bool Engine<T>::face_filter_ccw(const FaceFilterDisc& p,
                                                               const FaceFilterDisc& q,
                                                               const FaceFilterDisc& r) {
-  // Face (p, q, r) in double from the engine's positions at now_. Each coordinate is within
-  // eps of the exact trajectory's (eps covers the few roundings of position_at in T and the
-  // conversion to double, 2^-46 relative to the magnitudes it adds), so
-  // |det - exact| <= 8 eps (D + eps) + 4u (|l| + |r|), D the largest coordinate difference;
-  // twice that margin proves the face counterclockwise at now_ (and so just after it).
-  const double x[3] = {p.x, q.x, r.x}, y[3] = {p.y, q.y, r.y};
-  const double m = std::max(std::max(std::max(0.0, p.m), q.m), r.m);
-  const double eps = 0x1p-46 * m;
-  const double l = (x[1] - x[0]) * (y[2] - y[0]), r2 = (y[1] - y[0]) * (x[2] - x[0]);
-  double dmax = 0;
-  for (int k = 1; k < 3; ++k) dmax = std::max({dmax, std::fabs(x[k] - x[0]), std::fabs(y[k] - y[0])});
-  const double bound = 2 * (8 * eps * (dmax * (1 + 0x1p-50) + eps) + 4 * 0x1p-53 * (std::fabs(l) + std::fabs(r2)));
-  const double det = l - r2;
-  return std::isfinite(det) && std::isfinite(bound) && det > bound;
+  return kinetic::face_filter_ccw(p, q, r);
 }
 
 template <class T>
@@ -773,19 +754,70 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
     // filter values are computed once a scan, not once a face it is in (the same values,
     // the same decisions).
     const FaceFilterDisc dv = face_filter_disc(v);
-    VertexId first = kInfinite, last = kInfinite;  // the first face's q, the previous face's r
-    FaceFilterDisc dfirst{}, dlast{};
     bool on_hull = false;  // v has a spoke: only then has it (and its hull neighbours) turns to check
-    tds_.for_each_outgoing(v, [&](HalfEdge h) {
-      const VertexId q = tds_.target(h), r = tds_.apex(h);
-      if (q == kInfinite) on_hull = true;
-      if (suspect || q == kInfinite || r == kInfinite) return;
-      const FaceFilterDisc dq = q == last ? dlast : face_filter_disc(q);
-      if (first == kInfinite) first = q, dfirst = dq;
-      const FaceFilterDisc dr = r == first ? dfirst : face_filter_disc(r);
-      last = r, dlast = dr;
-      if (!face_filter_ccw(dv, dq, dr)) suspect = true;
-    });
+    bool batched = false;
+#ifdef KINETRI_POWER_AVX2
+    if constexpr (std::is_same_v<T, double>) {
+      if (detail::have_avx2() && !suspect) {
+        // The same faces four at a time (face_batch.hpp, the same decision for every
+        // input). v's neighbours in counterclockwise order are the ring: entry 0 the target
+        // of v's first outgoing half-edge h_0, entry k + 1 the apex of h_k (the target of
+        // h_k+1), so that face k is (v, entry k, entry k + 1) and entry d = entry 0 closes
+        // it (d: v's degree). A face at the infinite vertex is not counted (its entry reads
+        // v's own disc). Degree above kFaceBatchMax: the scalar scan.
+        const HalfEdge start = tds_.edge_of(v);
+        constexpr std::size_t kMax = detail::kFaceBatchMax;
+        const Vec2<double>* ring_p[kMax + 4];
+        const Motion<double>* ring_mo[kMax + 4];
+        std::uint64_t finite = 0;
+        const auto put = [&](std::size_t k, VertexId q) __attribute__((always_inline)) {
+          const VertexId e = q == kInfinite ? v : q;
+          finite |= std::uint64_t{q != kInfinite} << k;
+          const DiscState& s = disc_[e];  // moving(e)'s cache, refreshed as moving() does
+          if (s.stamp != stamp_) {
+            s.at.p = s.motion.position_at(now_, g_);
+            s.at.v = s.motion.velocity_at(now_, g_);
+            s.stamp = stamp_;
+          }
+          ring_p[k] = &s.at.p;
+          ring_mo[k] = &s.motion;
+        };
+        std::size_t d = 0;
+        if (start != triangulation::kNoEdge) {
+          put(0, tds_.target(start));
+          HalfEdge h = start;
+          do {
+            const HalfEdge ph = triangulation::prev(h);
+            if (++d > kMax) break;
+            put(d, tds_.origin(ph));
+            h = tds_.twin(ph);
+          } while (h != start);
+        }
+        if (d > 0 && d <= kMax) {
+          batched = true;
+          on_hull = (finite & ((std::uint64_t{1} << d) - 1)) != (std::uint64_t{1} << d) - 1;
+          for (std::size_t k = d + 1; k < d + 4; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
+          const std::uint64_t faces = finite & (finite >> 1) & ((std::uint64_t{1} << d) - 1);
+          if (!detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_)) suspect = true;
+        }
+      }
+    }
+#endif
+    if (!batched) {
+      on_hull = false;
+      VertexId first = kInfinite, last = kInfinite;  // the first face's q, the previous face's r
+      FaceFilterDisc dfirst{}, dlast{};
+      tds_.for_each_outgoing(v, [&](HalfEdge h) {
+        const VertexId q = tds_.target(h), r = tds_.apex(h);
+        if (q == kInfinite) on_hull = true;
+        if (suspect || q == kInfinite || r == kInfinite) return;
+        const FaceFilterDisc dq = q == last ? dlast : face_filter_disc(q);
+        if (first == kInfinite) first = q, dfirst = dq;
+        const FaceFilterDisc dr = r == first ? dfirst : face_filter_disc(r);
+        last = r, dlast = dr;
+        if (!face_filter_ccw(dv, dq, dr)) suspect = true;
+      });
+    }
     if (!suspect && on_hull)
       for_each_turn(v, [&](VertexId p, VertexId x, VertexId q, HalfEdge) {
         if (!suspect && !face_proven_ccw(p, x, q)) suspect = true;

@@ -20,6 +20,7 @@
 #include "kinetri/kinetic/certified.hpp"
 #include "kinetri/kinetic/engine_config.hpp"
 #include "kinetri/kinetic/event_queue.hpp"
+#include "kinetri/kinetic/face_batch.hpp"
 #include "kinetri/kinetic/motion.hpp"
 #include "kinetri/triangulation/periodic.hpp"
 #include "kinetri/triangulation/tds.hpp"
@@ -341,13 +342,10 @@ class Engine {
   bool flip_leaves_flat_face(triangulation::HalfEdge h);
   /// The double filter: face (p, q, r) is certainly counterclockwise at now_.
   bool face_proven_ccw(triangulation::VertexId p, triangulation::VertexId q, triangulation::VertexId r) const;
-  /// What the filter reads of one disc at now_: its position in double and the magnitude its
-  /// rounding scales with (|x| + |y| + (|vx| + |vy|) dt + (|gx| + |gy|) dt^2 of its motion).
-  struct FaceFilterDisc {
-    double x, y, m;
-  };
+  /// What the filter reads of one disc at now_ (face_batch.hpp's face_filter_disc_of).
+  using FaceFilterDisc = kinetic::FaceFilterDisc;
   FaceFilterDisc face_filter_disc(triangulation::VertexId v) const;
-  /// face_proven_ccw from the three discs' filter values (the same operations, in the same order).
+  /// face_proven_ccw from the three discs' filter values (face_batch.hpp's face_filter_ccw).
   static bool face_filter_ccw(const FaceFilterDisc& p, const FaceFilterDisc& q, const FaceFilterDisc& r);
   /// After an impact of i and j: rebuilds if a face at them is flat or clockwise just after
   /// now_ (false with error_ if that fails).
