@@ -769,11 +769,13 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
         constexpr std::size_t kMax = detail::kFaceBatchMax;
         const Vec2<double>* ring_p[kMax + 4];
         const Motion<double>* ring_mo[kMax + 4];
-        std::uint64_t finite = 0;
+        std::uint64_t infinite = 0;  // bit k: entry k is the infinite vertex (a hull disc's spoke)
         const auto put = [&](std::size_t k, VertexId q) __attribute__((always_inline)) {
-          const VertexId e = q == kInfinite ? v : q;
-          finite |= std::uint64_t{q != kInfinite} << k;
-          const DiscState& s = disc_[e];  // moving(e)'s cache, refreshed as moving() does
+          if (q == kInfinite) [[unlikely]] {
+            infinite |= std::uint64_t{1} << k;
+            q = v;
+          }
+          const DiscState& s = disc_[q];  // moving(q)'s cache, refreshed as moving() does
           if (s.stamp != stamp_) {
             s.at.p = s.motion.position_at(now_, g_);
             s.at.v = s.motion.velocity_at(now_, g_);
@@ -795,9 +797,10 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
         }
         if (d > 0 && d <= kMax) {
           batched = true;
-          on_hull = (finite & ((std::uint64_t{1} << d) - 1)) != (std::uint64_t{1} << d) - 1;
+          const std::uint64_t all = (std::uint64_t{1} << d) - 1, finite = ~infinite;
+          on_hull = (infinite & all) != 0;
           for (std::size_t k = d + 1; k < d + 4; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
-          const std::uint64_t faces = finite & (finite >> 1) & ((std::uint64_t{1} << d) - 1);
+          const std::uint64_t faces = finite & (finite >> 1) & all;  // entry d is entry 0
           if (!detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_)) suspect = true;
         }
       }
