@@ -333,12 +333,43 @@ void Engine<T>::schedule_touched_certified() {
       }
       cbatch_out_.resize(detail::certified_batch_size(m));
       if (m > 0) detail::certified_bounds_avx2(cbatch_discs_.data(), m, cbatch_out_.data());
+      const double inf = std::numeric_limits<double>::infinity();
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];
-        if (k == kNotBatched) schedule_edge_certified(touched_[e], false, kRechecks);
-        else
-          schedule_edge_certified_impl<true>(touched_[e], false, kRechecks,
-                                             &cbatch_out_[detail::certified_batch_index(k, 0)], &cbatch_ids_[4 * k]);
+        if (k == kNotBatched) {
+          schedule_edge_certified(touched_[e], false, kRechecks);
+          continue;
+        }
+        const double* r = &cbatch_out_[detail::certified_batch_index(k, 0)];
+        // The two outcomes of most edges, taken here as schedule_edge_certified_impl<true>
+        // takes them (its statements in its order, for its just_flipped = false and
+        // rechecks_left = kRechecks > 0): a tentative bound (pre[40] > 0) with no contact
+        // before it (a recheck), or a contact enclosed by the bound (a disc_disc event).
+        // Everything else (a solve, an uncertain or scalar contact, an exact fallback)
+        // goes to the function.
+        const double bound = r[4 * 10], code = r[4 * 11], c_lo = r[4 * 12], c_hi = r[4 * 13];
+        if (bound > 0) {
+          if (code == detail::kContactRoot && c_hi <= bound) {
+            if (beyond_event(c_lo)) {  // set_relative then succeeds
+              const HalfEdge slot = edge_slot(touched_[e]);
+              queue_.erase(tds_.twin(slot));
+              begin_slot(slot, false);
+              set_relative(slot, EventKind::disc_disc, 0, c_lo, c_hi);
+              ++cstats_.filtered;
+              continue;
+            }
+          } else if ((code == detail::kContactNone || (code == detail::kContactRoot && !(c_lo < bound))) &&
+                     beyond_event(bound) && bound != inf) {
+            const HalfEdge slot = edge_slot(touched_[e]);
+            queue_.erase(tds_.twin(slot));
+            begin_slot(slot, false);
+            ++cstats_.filtered;
+            queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kRechecks});
+            upper_[slot] = inf;
+            continue;
+          }
+        }
+        schedule_edge_certified_impl<true>(touched_[e], false, kRechecks, r, &cbatch_ids_[4 * k]);
       }
       return;
     }
