@@ -260,6 +260,9 @@ class Engine {
   void schedule_wall(std::uint32_t i);
   /// Reschedules every certificate that reads disc i or j (each edge once).
   void reschedule_discs(std::uint32_t i, std::uint32_t j);
+  /// Certified mode on the plane: touched_ = the edges whose certificates read i or j,
+  /// sorted, each once; false when j != i is not adjacent to i (touched_ then undefined).
+  bool collect_edges_sorted(std::uint32_t i, std::uint32_t j);
   /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs
   /// and apply_flip). For double on an AVX2 CPU the interior edges' flip certificates, bounds
   /// and contact times are computed first, four edges at a time (flip_batch.hpp, the same
@@ -527,11 +530,14 @@ class Engine {
   std::vector<std::uint8_t> flags_;
   static constexpr std::uint8_t kJustFlipped = 1, kProven = 2, kExact = 4;
   /// Starts a slot's scheduling at now_: origin, semantics, no proof, no exact event kept.
-  void begin_slot(std::uint32_t slot, bool just_flipped) {
+  /// Always inlined (about 12 calls an event's batch; GCC kept it a call), its rare
+  /// release of a kept exact event out of line.
+  [[gnu::always_inline]] void begin_slot(std::uint32_t slot, bool just_flipped) {
     origin_[slot] = Traits::to_double(now_);  // certified mode: T is double
-    if (flags_[slot] & kExact) slot_exact_[slot].reset();
+    if (flags_[slot] & kExact) [[unlikely]] release_slot_exact(slot);
     flags_[slot] = just_flipped ? kJustFlipped : 0;
   }
+  [[gnu::noinline]] void release_slot_exact(std::uint32_t slot) { slot_exact_[slot].reset(); }
   bool diagonal_negative_ = false;  // set while such a flip is applied
   triangulation::VertexId popped_[4] = {0, 0, 0, 0};  // that flip's certificate discs
   int popped_size_ = 0;

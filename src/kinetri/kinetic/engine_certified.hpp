@@ -313,10 +313,12 @@ void Engine<T>::schedule_touched_certified() {
       // clock and the triangulation stay), so each edge gets the doubles its scalar call
       // would compute and the queue sees the same calls in the same order. Hull edges and
       // spokes keep the scalar call.
+      // The scratch vectors only grow (a resize to a varying size value-initialises, a
+      // memset, whatever it grew by on every call; every entry read below is written first).
       const std::size_t n = touched_.size();
-      batch_index_.resize(n);
-      cbatch_discs_.resize(4 * n);
-      cbatch_ids_.resize(4 * n);
+      if (batch_index_.size() < n) batch_index_.resize(n);
+      if (cbatch_discs_.size() < 4 * n) cbatch_discs_.resize(4 * n);
+      if (cbatch_ids_.size() < 4 * n) cbatch_ids_.resize(4 * n);
       std::uint32_t m = 0;
       for (std::size_t e = 0; e < n; ++e) {
         VertexId d[4];
@@ -331,7 +333,7 @@ void Engine<T>::schedule_touched_certified() {
         }
         batch_index_[e] = m++;
       }
-      cbatch_out_.resize(detail::certified_batch_size(m));
+      if (cbatch_out_.size() < detail::certified_batch_size(m)) cbatch_out_.resize(detail::certified_batch_size(m));
       if (m > 0) detail::certified_bounds_avx2(cbatch_discs_.data(), m, cbatch_out_.data());
       const double inf = std::numeric_limits<double>::infinity();
       for (std::size_t e = 0; e < n; ++e) {

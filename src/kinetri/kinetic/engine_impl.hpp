@@ -532,6 +532,49 @@ void Engine<T>::collect_edges(std::uint32_t i) {
 }
 
 template <class T>
+bool Engine<T>::collect_edges_sorted(std::uint32_t i, std::uint32_t j) {
+  // collect_edges(i), collect_edges(j), sorted and unique, as the plane's branch of
+  // reschedule_discs collects them: its sets are the same (its comment says why) and
+  // about a quarter smaller (no edge twice but in rare separating triangles, which
+  // std::unique still removes), so sorting them is cheaper: an insertion sort, ~18 ids.
+  // Needs edge ij when j != i (a collision's discs always have it); false (nothing
+  // collected for sure) without it.
+  touched_.clear();
+  VertexId x1 = kInfinite, x2 = kInfinite;  // the apexes of edge ij, when j != i
+  bool adjacent = j == i;
+  tds_.for_each_outgoing(i, [&](HalfEdge h) {
+    const HalfEdge k = triangulation::next(h);
+    touched_.push_back(edge_slot(h));
+    touched_.push_back(edge_slot(k));
+    if (tds_.origin(k) == j) {
+      x1 = tds_.target(k);
+      adjacent = true;
+    } else if (tds_.target(k) == j) {
+      x2 = tds_.origin(k);
+    }
+  });
+  if (!adjacent) return false;
+  if (j != i) {
+    tds_.for_each_outgoing(j, [&](HalfEdge h) {
+      const HalfEdge k = triangulation::next(h);
+      const VertexId x = tds_.origin(k), y = tds_.target(k);
+      if (x != i && x != x1 && x != x2) touched_.push_back(edge_slot(h));
+      if (x != i && y != i) touched_.push_back(edge_slot(k));
+    });
+  }
+  HalfEdge* t = touched_.data();
+  const std::size_t n = touched_.size();
+  for (std::size_t a = 1; a < n; ++a) {
+    const HalfEdge v = t[a];
+    std::size_t b = a;
+    for (; b > 0 && v < t[b - 1]; --b) t[b] = t[b - 1];
+    t[b] = v;
+  }
+  touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+  return true;
+}
+
+template <class T>
 void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
   if (triangulated_ && !certified_ && !periodic_) {
     // Each edge once, without sorting: the edges at i and those opposite i in its faces
@@ -568,6 +611,8 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
       queue_.prefetch_position(tds_.twin(h));  // schedule_edge erases the twin slot
     }
     schedule_touched();
+  } else if (triangulated_ && !periodic_ && collect_edges_sorted(i, j)) {
+    schedule_touched_certified();
   } else if (triangulated_) {
     touched_.clear();
     collect_edges(i);
