@@ -536,7 +536,8 @@ bool Engine<T>::collect_edges_sorted(std::uint32_t i, std::uint32_t j) {
   // collect_edges(i), collect_edges(j), sorted and unique, as the plane's branch of
   // reschedule_discs collects them: its sets are the same (its comment says why) and
   // about a quarter smaller (no edge twice but in rare separating triangles, which
-  // std::unique still removes), so sorting them is cheaper: an insertion sort, ~18 ids.
+  // std::unique still removes), so sorting them is cheaper (~18 ids instead of ~24;
+  // std::sort: an insertion sort measured dearer, the ids come far from sorted).
   // Needs edge ij when j != i (a collision's discs always have it); false (nothing
   // collected for sure) without it.
   touched_.clear();
@@ -562,14 +563,7 @@ bool Engine<T>::collect_edges_sorted(std::uint32_t i, std::uint32_t j) {
       if (x != i && y != i) touched_.push_back(edge_slot(k));
     });
   }
-  HalfEdge* t = touched_.data();
-  const std::size_t n = touched_.size();
-  for (std::size_t a = 1; a < n; ++a) {
-    const HalfEdge v = t[a];
-    std::size_t b = a;
-    for (; b > 0 && v < t[b - 1]; --b) t[b] = t[b - 1];
-    t[b] = v;
-  }
+  std::sort(touched_.begin(), touched_.end());
   touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
   return true;
 }
