@@ -395,10 +395,11 @@ class Engine {
   /// look again), 2 `chosen` holds the slot whose event step_certified applies next.
   int choose_certified(const T& until, std::uint32_t& chosen);
   /// moving(v) and its error bound, from one cache (certified mode).
-  const certified::CertDisc& cmoving(triangulation::VertexId v) const;
+  [[gnu::always_inline]] inline const certified::CertDisc& cmoving(triangulation::VertexId v) const;
   /// Schedules slot's event at the relative enclosure (lo, hi) of now_ (lo == hi == 0: now);
   /// false (nothing set) when it is not beyond the event being applied (beyond_event).
-  bool set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi);
+  [[gnu::always_inline]] inline bool set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo,
+                                                 double hi);
   /// While an event with a non-point enclosure is applied, the holders it reschedules are
   /// decided from its exact time F in [now_, event_upper_]: a filter answer at relative
   /// time rel stands iff rel >= event_upper_ - now_ (it is then the same from F).

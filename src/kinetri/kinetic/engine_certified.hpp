@@ -62,8 +62,9 @@ inline double exact_time_rounded_down(polynomial::ExactTime f, double at) {
 }
 }  // namespace detail
 
+// Always inlined (about 8 calls an event, from the batch and the walls).
 template <class T>
-bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
+inline bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
   if constexpr (std::is_same_v<T, double>) {
     if (!beyond_event(lo)) return false;
     // now + lo rounded, then one double down (below the exact sum) and not before now.
