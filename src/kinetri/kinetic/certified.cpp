@@ -393,45 +393,6 @@ Failure contact(const CertDisc& ca, const CertDisc& cb) {
   return {};
 }
 
-Failure static_wall(const CertDisc& cd, std::uint32_t wall, double width, double height, const Vec2<double>& g) {
-  const MovingDisc<double>& d = cd.m;
-  const DiscError& e = cd.e;
-  // The plain engine's gap c0 + c1 t + c2 t^2 (schedule_wall), same operations.
-  const bool x_axis = wall < 2;
-  const double p = x_axis ? d.p.x : d.p.y, v = x_axis ? d.v.x : d.v.y, ga = x_axis ? g.x : g.y;
-  const double dvel = x_axis ? e.dvx : e.dvy;
-  double c0, c1, c2, e0;
-  if (wall % 2 == 0) {
-    c0 = p - d.r;
-    c1 = v;
-    c2 = ga * 0.5;
-    e0 = kUp * (e.dp + u * std::fabs(c0));
-  } else {
-    const double far = (x_axis ? width : height) - d.r;
-    c0 = far - p;
-    c1 = -v;
-    c2 = -ga * 0.5;
-    e0 = kUp * (e.dp + u * (std::fabs(far) + std::fabs(c0)));
-  }
-  if (!(c0 > e0 + kTiny)) return {};  // touching or overlapping: the exact path decides
-  if (c2 == 0) {
-    // No gravity along this axis: the velocity is exact (dvel = 0) and the gap linear.
-    if (dvel != 0) return {};
-    if (c1 >= 0) return {Outcome::none};
-    const double lo = (c0 - e0) / -c1 * (1 - 0x1p-50), hi = (c0 + e0) / -c1 * (1 + 0x1p-50);
-    if (!(lo > 0) || !std::isfinite(hi)) return {};
-    return {Outcome::root, lo, hi};
-  }
-  Ball gap;
-  gap.n = 2;
-  gap.c[0] = c0;
-  gap.c[1] = c1;
-  gap.c[2] = c2;
-  gap.e[0] = e0;
-  gap.e[1] = dvel;
-  return polynomial::certified::first_failure(gap);
-}
-
 double no_root_before(const Ball& p) { return polynomial::certified::positive_until(p); }
 
 polynomial::MovingDisc<Rational> exact_moving(const Motion<double>& m, double r, const Rational& t, const Rational& gx,

@@ -127,8 +127,47 @@ std::optional<Ball> orient_ball_still(const CertDisc& a, const CertDisc& b, cons
 Failure contact(const CertDisc& a, const CertDisc& b);
 
 /// kinetic::wall_contact_time of a disc and a static wall (0 left, 1 right, 2 bottom,
-/// 3 top) at rest on its line, decided for the exact state.
-Failure static_wall(const CertDisc& d, std::uint32_t wall, double width, double height, const Vec2<double>& g);
+/// 3 top) at rest on its line, decided for the exact state. (Inline: four calls a
+/// rescheduled disc, cheap ones on a scene without gravity.)
+inline Failure static_wall(const CertDisc& cd, std::uint32_t wall, double width, double height, const Vec2<double>& g) {
+  constexpr double u = polynomial::certified::kUnit;
+  const MovingDisc<double>& d = cd.m;
+  const DiscError& e = cd.e;
+  // The plain engine's gap c0 + c1 t + c2 t^2 (schedule_wall), same operations.
+  const bool x_axis = wall < 2;
+  const double p = x_axis ? d.p.x : d.p.y, v = x_axis ? d.v.x : d.v.y, ga = x_axis ? g.x : g.y;
+  const double dvel = x_axis ? e.dvx : e.dvy;
+  double c0, c1, c2, e0;
+  if (wall % 2 == 0) {
+    c0 = p - d.r;
+    c1 = v;
+    c2 = ga * 0.5;
+    e0 = polynomial::certified::kUp * (e.dp + u * std::fabs(c0));
+  } else {
+    const double far = (x_axis ? width : height) - d.r;
+    c0 = far - p;
+    c1 = -v;
+    c2 = -ga * 0.5;
+    e0 = polynomial::certified::kUp * (e.dp + u * (std::fabs(far) + std::fabs(c0)));
+  }
+  if (!(c0 > e0 + polynomial::certified::kTiny)) return {};  // touching or overlapping: the exact path decides
+  if (c2 == 0) {
+    // No gravity along this axis: the velocity is exact (dvel = 0) and the gap linear.
+    if (dvel != 0) return {};
+    if (c1 >= 0) return {Outcome::none};
+    const double lo = (c0 - e0) / -c1 * (1 - 0x1p-50), hi = (c0 + e0) / -c1 * (1 + 0x1p-50);
+    if (!(lo > 0) || !std::isfinite(hi)) return {};
+    return {Outcome::root, lo, hi};
+  }
+  Ball gap;
+  gap.n = 2;
+  gap.c[0] = c0;
+  gap.c[1] = c1;
+  gap.c[2] = c2;
+  gap.e[0] = e0;
+  gap.e[1] = dvel;
+  return polynomial::certified::first_failure(gap);
+}
 
 /// A time tau >= 0 with the exact certificate > 0 on [0, tau] (kinetic::no_root_before
 /// applied to a lower bound of the exact polynomial); 0 when p(0) > 0 is not certain.

@@ -420,10 +420,6 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
     double moving_t = inf, recheck = inf;
     std::uint32_t moving_k = 0;
     const double half = 0.5;
-    const double gaps[4][3] = {{d.p.x - d.r, d.v.x, g_.x * half},
-                               {width_ - d.r - d.p.x, -d.v.x, -g_.x * half},
-                               {d.p.y - d.r, d.v.y, g_.y * half},
-                               {height_ - d.r - d.p.y, -d.v.y, -g_.y * half}};
     for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {  // the walls that exist (a cylinder has two)
       if (amp_[k] == 0 || omega_[k] == 0) {  // A = 0 or f = 0: a static wall (the scene format's rule)
         const Failure f = certified::static_wall(cd, k, config_.width, config_.height, g_);
@@ -439,9 +435,16 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
         continue;
       }
       const double toward = k % 2 == 0 ? 1.0 : -1.0;
+      // The gap to wall k (only a moving wall needs it; the static ones are done above).
+      const double gap[3] = {k == 0   ? d.p.x - d.r
+                             : k == 1 ? width_ - d.r - d.p.x
+                             : k == 2 ? d.p.y - d.r
+                                      : height_ - d.r - d.p.y,
+                             k == 0 ? d.v.x : k == 1 ? -d.v.x : k == 2 ? d.v.y : -d.v.y,
+                             k == 0 ? g_.x * half : k == 1 ? -g_.x * half : k == 2 ? g_.y * half : -g_.y * half};
       std::optional<double> t;
       const double theta = omega_[k] * now_ + phase_[k];
-      const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
+      const physics::WallGap<double> g{gap[0], gap[1],       gap[2],       amp_[k],
                                        omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
       // As the plain engine: while the free flight stays beyond the wall's reach no contact
       // can happen (a closed form); recheck then instead of searching now.

@@ -321,11 +321,15 @@ namespace {
 /// far: what follows proves positivity from there on, which the noise would defeat.
 double out_of_noise(const Ball& p, double a1, double b1) {
   double far = b1;
+  // Each step's value at far is the previous step's at far * 16 (the same double): kept,
+  // not evaluated again. next is positive exactly when sign_at(p, far * 16) says so.
+  Value v = evaluate(p, far);
   for (int grow = 0; grow < 12; ++grow) {
-    const Value v = evaluate(p, far);
     if (v.v > 4096 * v.err) break;
-    if (sign_at(p, far * 16) != Sign::positive) break;
+    const Value next = evaluate(p, far * 16);
+    if (!(std::fabs(next.v) > next.err && next.v > 0)) break;
     far *= 16;
+    v = next;
   }
   if (far > b1 && (p.n <= 2 || positive_on(derivative(p), a1, far))) return far;
   return b1;
