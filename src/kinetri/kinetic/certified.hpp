@@ -52,7 +52,8 @@ inline bool comoving(const CertDisc& a, const CertDisc& b) {
 /// doubles are the same bit for bit (CertifiedBitIdentity.CertDiscIsTheScalarOne compares
 /// them with disc_error and Motion's own functions). About 250,000 of these a 10,000-event
 /// run on the seed scenes (a cache miss of Engine::cmoving each).
-inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec2<double>& g) {
+/// Written into `c` (the engine's cache entry: no temporary copied in; the same doubles).
+inline void cert_disc_into(CertDisc& c, const Motion<double>& m, double r, double t, const Vec2<double>& g) {
   typedef double Lanes2 __attribute__((vector_size(16)));
   typedef long long Mask2 __attribute__((vector_size(16)));
   constexpr double u = polynomial::certified::kUnit, up = polynomial::certified::kUp;
@@ -71,7 +72,11 @@ inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec
   // (x + vx dt) + gx half and vx + gx dt, per lane.
   const Lanes2 a = v * dt, gh = gv * half, gdt = gv * dt;
   const Lanes2 pos = (p + a) + gh, vel = v + gdt;
-  CertDisc c{{{pos[0], pos[1]}, {vel[0], vel[1]}, r}, {}, &m};
+  c.m.p = {pos[0], pos[1]};
+  c.m.v = {vel[0], vel[1]};
+  c.m.r = r;
+  c.e = {};
+  c.motion = &m;
   if (dt != 0) {
     // As disc_error: dp from the larger of the lanes' (|x| + |vx dt|) + |gx half|; the
     // velocity bound 0 along an axis without gravity.
@@ -82,6 +87,10 @@ inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec
     c.e.dvx = dv[0];
     c.e.dvy = dv[1];
   }
+}
+inline CertDisc cert_disc(const Motion<double>& m, double r, double t, const Vec2<double>& g) {
+  CertDisc c;
+  cert_disc_into(c, m, r, t, g);
   return c;
 }
 

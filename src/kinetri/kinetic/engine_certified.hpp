@@ -23,7 +23,7 @@ template <class T>
 [[gnu::always_inline]] inline const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
   if constexpr (std::is_same_v<T, double>) {
     if (ccache_stamp_[v] != stamp_) {
-      ccache_[v] = certified::cert_disc(motion(v), radius(v), now_, g_);
+      certified::cert_disc_into(ccache_[v], motion(v), radius(v), now_, g_);
       ccache_stamp_[v] = stamp_;
     }
     return ccache_[v];
@@ -115,8 +115,9 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
 }
 
 // kBatched: an interior edge of schedule_touched_certified's batch on the plane, rescheduled
-// with just_flipped = false and rechecks_left = kRechecks; dd its discs (edge_certificate's),
-// pre certified_bounds_avx2's record of it (fields 4 apart: the power ball, its tentative
+// with just_flipped = false and rechecks_left = kRechecks (dd unused: its discs are
+// edge_certificate's again, cheaper here than stored for every batched edge), pre
+// certified_bounds_avx2's record of it (fields 4 apart: the power ball, its tentative
 // bound, the contact), the same doubles as the scalar calls. The decisions are the scalar
 // ones, statement for statement; only what the record holds is not recomputed, and the
 // ball is read only where the certificate is solved (most edges get a recheck).
@@ -133,11 +134,8 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
     queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
     VertexId d[4];
     EventKind kind = EventKind::flip;
-    if constexpr (kBatched) {
-      for (int k = 0; k < 4; ++k) d[k] = dd[k];
-    } else {
-      kind = edge_certificate(slot, d);
-    }
+    kind = edge_certificate(slot, d);  // batched: flip, the discs the kernel read
+    (void)dd;
     begin_slot(slot, just_flipped);
     // The new diagonal of a flip whose certificate was proven positive up to now: its own
     // certificate (the old one negated) is negative now, exactly.
@@ -198,8 +196,11 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
         return kind == EventKind::hull ? certified::orient_ball(cdisc(0), cdisc(1), cdisc(2))
                                        : certified::power_ball(cdisc(0), cdisc(1), cdisc(2), disc(3));
     };
-    [[maybe_unused]] certified::Ball c_scalar;
-    if constexpr (!kBatched) c_scalar = ball();
+    // Initialised from ball() itself (scalar; no zeroed Ball assigned over).
+    [[maybe_unused]] const certified::Ball c_scalar = [&] {
+      if constexpr (kBatched) return certified::Ball{};
+      else return ball();
+    }();
     Failure cert;
     double recheck = -1;  // >= 0: the certificate certainly has no failure on [0, recheck]
     if (kind == EventKind::flip && rechecks_left > 0) {
@@ -251,8 +252,10 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
       }
     }
     if (recheck < 0) {
-      certified::Ball c_batched;
-      if constexpr (kBatched) c_batched = ball();
+      const certified::Ball c_batched = [&] {
+        if constexpr (kBatched) return ball();
+        else return certified::Ball{};
+      }();
       const certified::Ball& c = kBatched ? c_batched : c_scalar;
       cert = failure_of(c);
       if (cert.outcome == Outcome::uncertain && kind == EventKind::flip) {
@@ -319,19 +322,19 @@ void Engine<T>::schedule_touched_certified() {
       const std::size_t n = touched_.size();
       if (batch_index_.size() < n) batch_index_.resize(n);
       if (cbatch_discs_.size() < 4 * n) cbatch_discs_.resize(4 * n);
-      if (cbatch_ids_.size() < 4 * n) cbatch_ids_.resize(4 * n);
+      if (cbatch_ids_.size() < 2 * n) cbatch_ids_.resize(2 * n);
       std::uint32_t m = 0;
       for (std::size_t e = 0; e < n; ++e) {
         VertexId d[4];
-        if (edge_certificate(edge_slot(touched_[e]), d) != EventKind::flip) {
+        const HalfEdge slot = edge_slot(touched_[e]);
+        if (edge_certificate(slot, d) != EventKind::flip) {
           batch_index_[e] = kNotBatched;
           continue;
         }
         const certified::CertDisc** out = &cbatch_discs_[4 * m];
-        for (int k = 0; k < 4; ++k) {
-          out[k] = &cmoving(d[k]);
-          cbatch_ids_[4 * m + k] = d[k];
-        }
+        for (int k = 0; k < 4; ++k) out[k] = &cmoving(d[k]);
+        cbatch_ids_[2 * m] = slot;
+        cbatch_ids_[2 * m + 1] = tds_.twin(slot);
         batch_index_[e] = m++;
       }
       if (cbatch_out_.size() < detail::certified_batch_size(m)) cbatch_out_.resize(detail::certified_batch_size(m));
@@ -354,8 +357,8 @@ void Engine<T>::schedule_touched_certified() {
         if (bound > 0) {
           if (code == detail::kContactRoot && c_hi <= bound) {
             if (beyond_event(c_lo)) {  // set_relative then succeeds
-              const HalfEdge slot = edge_slot(touched_[e]);
-              queue_.erase(tds_.twin(slot));
+              const HalfEdge slot = cbatch_ids_[2 * k];
+              queue_.erase(cbatch_ids_[2 * k + 1]);
               begin_slot(slot, false);
               set_relative(slot, EventKind::disc_disc, 0, c_lo, c_hi);
               ++cstats_.filtered;
@@ -363,8 +366,8 @@ void Engine<T>::schedule_touched_certified() {
             }
           } else if ((code == detail::kContactNone || (code == detail::kContactRoot && !(c_lo < bound))) &&
                      beyond_event(bound) && bound != inf) {
-            const HalfEdge slot = edge_slot(touched_[e]);
-            queue_.erase(tds_.twin(slot));
+            const HalfEdge slot = cbatch_ids_[2 * k];
+            queue_.erase(cbatch_ids_[2 * k + 1]);
             begin_slot(slot, false);
             ++cstats_.filtered;
             queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kRechecks});
@@ -372,7 +375,7 @@ void Engine<T>::schedule_touched_certified() {
             continue;
           }
         }
-        schedule_edge_certified_impl<true>(touched_[e], false, kRechecks, r, &cbatch_ids_[4 * k]);
+        schedule_edge_certified_impl<true>(touched_[e], false, kRechecks, r, nullptr);
       }
       return;
     }
