@@ -23,7 +23,7 @@ template <class T>
 [[gnu::always_inline]] inline const certified::CertDisc& Engine<T>::cmoving(VertexId v) const {
   if constexpr (std::is_same_v<T, double>) {
     if (ccache_stamp_[v] != stamp_) {
-      ccache_[v] = certified::cert_disc(motion(v), radius(v), now_, g_);
+      certified::cert_disc_into(ccache_[v], motion(v), radius(v), now_, g_);
       ccache_stamp_[v] = stamp_;
     }
     return ccache_[v];
@@ -62,8 +62,9 @@ inline double exact_time_rounded_down(polynomial::ExactTime f, double at) {
 }
 }  // namespace detail
 
+// Always inlined (about 8 calls an event, from the batch and the walls).
 template <class T>
-bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
+inline bool Engine<T>::set_relative(std::uint32_t slot, EventKind kind, std::uint32_t data, double lo, double hi) {
   if constexpr (std::is_same_v<T, double>) {
     if (!beyond_event(lo)) return false;
     // now + lo rounded, then one double down (below the exact sum) and not before now.
@@ -114,8 +115,9 @@ void Engine<T>::schedule_edge_certified(HalfEdge h, bool just_flipped, std::uint
 }
 
 // kBatched: an interior edge of schedule_touched_certified's batch on the plane, rescheduled
-// with just_flipped = false and rechecks_left = kRechecks; dd its discs (edge_certificate's),
-// pre certified_bounds_avx2's record of it (fields 4 apart: the power ball, its tentative
+// with just_flipped = false and rechecks_left = kRechecks (dd unused: its discs are
+// edge_certificate's again, cheaper here than stored for every batched edge), pre
+// certified_bounds_avx2's record of it (fields 4 apart: the power ball, its tentative
 // bound, the contact), the same doubles as the scalar calls. The decisions are the scalar
 // ones, statement for statement; only what the record holds is not recomputed, and the
 // ball is read only where the certificate is solved (most edges get a recheck).
@@ -132,11 +134,8 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
     queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
     VertexId d[4];
     EventKind kind = EventKind::flip;
-    if constexpr (kBatched) {
-      for (int k = 0; k < 4; ++k) d[k] = dd[k];
-    } else {
-      kind = edge_certificate(slot, d);
-    }
+    kind = edge_certificate(slot, d);  // batched: flip, the discs the kernel read
+    (void)dd;
     begin_slot(slot, just_flipped);
     // The new diagonal of a flip whose certificate was proven positive up to now: its own
     // certificate (the old one negated) is negative now, exactly.
@@ -197,8 +196,11 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
         return kind == EventKind::hull ? certified::orient_ball(cdisc(0), cdisc(1), cdisc(2))
                                        : certified::power_ball(cdisc(0), cdisc(1), cdisc(2), disc(3));
     };
-    [[maybe_unused]] certified::Ball c_scalar;
-    if constexpr (!kBatched) c_scalar = ball();
+    // Initialised from ball() itself (scalar; no zeroed Ball assigned over).
+    [[maybe_unused]] const certified::Ball c_scalar = [&] {
+      if constexpr (kBatched) return certified::Ball{};
+      else return ball();
+    }();
     Failure cert;
     double recheck = -1;  // >= 0: the certificate certainly has no failure on [0, recheck]
     if (kind == EventKind::flip && rechecks_left > 0) {
@@ -250,8 +252,10 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
       }
     }
     if (recheck < 0) {
-      certified::Ball c_batched;
-      if constexpr (kBatched) c_batched = ball();
+      const certified::Ball c_batched = [&] {
+        if constexpr (kBatched) return ball();
+        else return certified::Ball{};
+      }();
       const certified::Ball& c = kBatched ? c_batched : c_scalar;
       cert = failure_of(c);
       if (cert.outcome == Outcome::uncertain && kind == EventKind::flip) {
@@ -313,32 +317,65 @@ void Engine<T>::schedule_touched_certified() {
       // clock and the triangulation stay), so each edge gets the doubles its scalar call
       // would compute and the queue sees the same calls in the same order. Hull edges and
       // spokes keep the scalar call.
+      // The scratch vectors only grow (a resize to a varying size value-initialises, a
+      // memset, whatever it grew by on every call; every entry read below is written first).
       const std::size_t n = touched_.size();
-      batch_index_.resize(n);
-      cbatch_discs_.resize(4 * n);
-      cbatch_ids_.resize(4 * n);
+      if (batch_index_.size() < n) batch_index_.resize(n);
+      if (cbatch_discs_.size() < 4 * n) cbatch_discs_.resize(4 * n);
+      if (cbatch_ids_.size() < 2 * n) cbatch_ids_.resize(2 * n);
       std::uint32_t m = 0;
       for (std::size_t e = 0; e < n; ++e) {
         VertexId d[4];
-        if (edge_certificate(edge_slot(touched_[e]), d) != EventKind::flip) {
+        const HalfEdge slot = edge_slot(touched_[e]);
+        if (edge_certificate(slot, d) != EventKind::flip) {
           batch_index_[e] = kNotBatched;
           continue;
         }
         const certified::CertDisc** out = &cbatch_discs_[4 * m];
-        for (int k = 0; k < 4; ++k) {
-          out[k] = &cmoving(d[k]);
-          cbatch_ids_[4 * m + k] = d[k];
-        }
+        for (int k = 0; k < 4; ++k) out[k] = &cmoving(d[k]);
+        cbatch_ids_[2 * m] = slot;
+        cbatch_ids_[2 * m + 1] = tds_.twin(slot);
         batch_index_[e] = m++;
       }
-      cbatch_out_.resize(detail::certified_batch_size(m));
+      if (cbatch_out_.size() < detail::certified_batch_size(m)) cbatch_out_.resize(detail::certified_batch_size(m));
       if (m > 0) detail::certified_bounds_avx2(cbatch_discs_.data(), m, cbatch_out_.data());
+      const double inf = std::numeric_limits<double>::infinity();
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];
-        if (k == kNotBatched) schedule_edge_certified(touched_[e], false, kRechecks);
-        else
-          schedule_edge_certified_impl<true>(touched_[e], false, kRechecks,
-                                             &cbatch_out_[detail::certified_batch_index(k, 0)], &cbatch_ids_[4 * k]);
+        if (k == kNotBatched) {
+          schedule_edge_certified(touched_[e], false, kRechecks);
+          continue;
+        }
+        const double* r = &cbatch_out_[detail::certified_batch_index(k, 0)];
+        // The two outcomes of most edges, taken here as schedule_edge_certified_impl<true>
+        // takes them (its statements in its order, for its just_flipped = false and
+        // rechecks_left = kRechecks > 0): a tentative bound (pre[40] > 0) with no contact
+        // before it (a recheck), or a contact enclosed by the bound (a disc_disc event).
+        // Everything else (a solve, an uncertain or scalar contact, an exact fallback)
+        // goes to the function.
+        const double bound = r[4 * 10], code = r[4 * 11], c_lo = r[4 * 12], c_hi = r[4 * 13];
+        if (bound > 0) {
+          if (code == detail::kContactRoot && c_hi <= bound) {
+            if (beyond_event(c_lo)) {  // set_relative then succeeds
+              const HalfEdge slot = cbatch_ids_[2 * k];
+              queue_.erase(cbatch_ids_[2 * k + 1]);
+              begin_slot(slot, false);
+              set_relative(slot, EventKind::disc_disc, 0, c_lo, c_hi);
+              ++cstats_.filtered;
+              continue;
+            }
+          } else if ((code == detail::kContactNone || (code == detail::kContactRoot && !(c_lo < bound))) &&
+                     beyond_event(bound) && bound != inf) {
+            const HalfEdge slot = cbatch_ids_[2 * k];
+            queue_.erase(cbatch_ids_[2 * k + 1]);
+            begin_slot(slot, false);
+            ++cstats_.filtered;
+            queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kRechecks});
+            upper_[slot] = inf;
+            continue;
+          }
+        }
+        schedule_edge_certified_impl<true>(touched_[e], false, kRechecks, r, nullptr);
       }
       return;
     }
@@ -386,10 +423,6 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
     double moving_t = inf, recheck = inf;
     std::uint32_t moving_k = 0;
     const double half = 0.5;
-    const double gaps[4][3] = {{d.p.x - d.r, d.v.x, g_.x * half},
-                               {width_ - d.r - d.p.x, -d.v.x, -g_.x * half},
-                               {d.p.y - d.r, d.v.y, g_.y * half},
-                               {height_ - d.r - d.p.y, -d.v.y, -g_.y * half}};
     for (std::uint32_t k = wall_k0_; k < wall_k1_; ++k) {  // the walls that exist (a cylinder has two)
       if (amp_[k] == 0 || omega_[k] == 0) {  // A = 0 or f = 0: a static wall (the scene format's rule)
         const Failure f = certified::static_wall(cd, k, config_.width, config_.height, g_);
@@ -405,9 +438,16 @@ void Engine<T>::schedule_wall_certified(std::uint32_t i) {
         continue;
       }
       const double toward = k % 2 == 0 ? 1.0 : -1.0;
+      // The gap to wall k (only a moving wall needs it; the static ones are done above).
+      const double gap[3] = {k == 0   ? d.p.x - d.r
+                             : k == 1 ? width_ - d.r - d.p.x
+                             : k == 2 ? d.p.y - d.r
+                                      : height_ - d.r - d.p.y,
+                             k == 0 ? d.v.x : k == 1 ? -d.v.x : k == 2 ? d.v.y : -d.v.y,
+                             k == 0 ? g_.x * half : k == 1 ? -g_.x * half : k == 2 ? g_.y * half : -g_.y * half};
       std::optional<double> t;
       const double theta = omega_[k] * now_ + phase_[k];
-      const physics::WallGap<double> g{gaps[k][0], gaps[k][1],       gaps[k][2],       amp_[k],
+      const physics::WallGap<double> g{gap[0], gap[1],       gap[2],       amp_[k],
                                        omega_[k],  toward * std::sin(theta), toward * std::cos(theta)};
       // As the plain engine: while the free flight stays beyond the wall's reach no contact
       // can happen (a closed form); recheck then instead of searching now.
