@@ -282,8 +282,9 @@ TEST(Checkpoint, BadCheckpointsAreRefusedAndLeftAlone) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
     if (fs::exists(dir / "checkpoint")) {
-      if (flags.find("--until") == std::string::npos)  // a flag's message names the flag instead
+      if (flags.find("--until") == std::string::npos) {  // a flag's message names the flag instead
         EXPECT_NE(r.err.find((dir / "checkpoint").string()), std::string::npos) << r.err;
+      }
       EXPECT_TRUE(testing::read_all(dir / "checkpoint") == before) << "the checkpoint was changed";
     }
     EXPECT_TRUE(testing::read_all(dir / "energy.csv.partial") == energy) << "energy.csv.partial was changed";

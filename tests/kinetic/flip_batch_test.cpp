@@ -157,6 +157,74 @@ TEST(FlipBatch, CoefficientsAndBoundsAreTheScalarOnesBitForBit) {
   EXPECT_GT(contacts_now, 100);
 }
 
+TEST(FlipBatch, FromRecordsIsTheKernelOnTheStatesMotionGivesBitForBit) {
+  // The engine's plane path hands the kernel the discs' records (motion and radius) and the
+  // clock: each lane computes the state Motion::position_at / velocity_at give. The result
+  // must be the one of the kernel on those states (tested against the scalar code above),
+  // for every input: mixed scales, t_ref after now (negative dt), gravity of either sign or
+  // none, special values (signed zeros, subnormals, the largest doubles, infinities, NaN) in
+  // every field, and the clock itself special.
+  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-30, 30), pick(0, 7), count(1, 23), which(0, 5), field(0, 5);
+  std::uniform_int_distribution<std::size_t> special(0, test::kSpecialDoubles.size() - 1);
+  int specials = 0, compared = 0, nans = 0, nonzero_dt = 0, with_gravity = 0;
+  for (int trial = 0; trial < 30000; ++trial) {
+    FreeDisc<double> pool[6];
+    const double scale = std::ldexp(1.0, expo(rng));
+    const double now = pick(rng) == 0 ? test::kSpecialDoubles[special(rng)] : unit(rng) * 4 * scale;
+    const Vec2<double> g = pick(rng) < 3 ? Vec2<double>{0, 0} : Vec2<double>{unit(rng) * scale, unit(rng) * 10};
+    for (auto& d : pool) {
+      d.motion = {unit(rng) * scale, unit(rng) * scale, unit(rng) * scale, unit(rng), now - unit(rng) * scale};
+      d.r = std::fabs(unit(rng)) * scale;
+      if (pick(rng) == 0) d.motion.t_ref = now;
+      if (trial % 4 == 0 && pick(rng) == 0) {
+        const double v = test::kSpecialDoubles[special(rng)];
+        double* f[6] = {&d.motion.x, &d.motion.y, &d.motion.vx, &d.motion.vy, &d.motion.t_ref, &d.r};
+        *f[field(rng)] = v;
+        ++specials;
+      }
+    }
+    const int n = count(rng);
+    std::vector<const FreeDisc<double>*> recs(4 * static_cast<std::size_t>(n));
+    for (auto& p : recs) p = &pool[which(rng)];
+    MovingDisc<double> states[6];
+    for (int k = 0; k < 6; ++k) {
+      states[k] = {pool[k].motion.position_at(now, g), pool[k].motion.velocity_at(now, g), pool[k].r};
+      nonzero_dt += now - pool[k].motion.t_ref != 0;
+    }
+    with_gravity += g.x != 0;
+    std::vector<const MovingDisc<double>*> discs(recs.size());
+    for (std::size_t k = 0; k < recs.size(); ++k) discs[k] = &states[recs[k] - pool];
+    std::vector<double> got(detail::flip_batch_size(static_cast<std::size_t>(n)));
+    std::vector<double> want(got.size());
+    detail::flip_bounds_avx2(recs.data(), static_cast<std::size_t>(n), now, g, got.data());
+    detail::flip_bounds_avx2(discs.data(), static_cast<std::size_t>(n), want.data());
+    for (int e = 0; e < n; ++e)
+      for (std::size_t f = 0; f < detail::kFlipBatchFields; ++f) {
+        const std::size_t i = detail::flip_batch_index(static_cast<std::size_t>(e), f);
+        if (f == 6 && want[detail::flip_batch_index(static_cast<std::size_t>(e), 7)] == 0) continue;  // no contact: garbage
+        // A NaN compares as a NaN: which operand's NaN an addition returns (the sign of the
+        // result) follows the operands' order, which the compiler may swap in the scalar
+        // Motion code (x + vx dt is commutative); no decision reads a NaN's sign.
+        if (std::isnan(want[i])) {
+          ASSERT_TRUE(std::isnan(got[i])) << "trial " << trial << ", edge " << e << ", field " << f << ": " << got[i];
+          ++nans;
+        } else {
+          ASSERT_EQ(bits(got[i]), bits(want[i])) << "trial " << trial << ", edge " << e << ", field " << f << ": "
+                                                 << got[i] << " vs " << want[i];
+        }
+        ++compared;
+      }
+  }
+  std::printf("%d fields compared (%d NaN), %d special values planted, %d states with dt != 0, %d trials with gravity\n",
+              compared, nans, specials, nonzero_dt, with_gravity);
+  EXPECT_GT(specials, 1000);
+  EXPECT_GT(nonzero_dt, 100000);
+  EXPECT_GT(with_gravity, 10000);
+}
+
 #endif  // (without KINETRI_POWER_AVX2 there is no kernel: the engine runs the scalar path)
 
 }  // namespace

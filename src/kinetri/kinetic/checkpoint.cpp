@@ -369,9 +369,8 @@ void CheckpointAccess<T>::restore(Engine<T>& e, std::string_view state) {
   e.error_ = r.str();
   e.wall_search_stuck_ = r.u8() != 0;
   if (!r.done()) throw CheckpointError("engine state: trailing bytes after the state");
-  // The per-disc cache is keyed by the stamp: forget it, every entry is recomputed from
-  // the restored motions (the same values, computed the same way).
-  for (auto& d : e.disc_) d.stamp = 0;
+  // (A disc's state at now is computed from its restored motion at every lookup: nothing to
+  // forget. Certified mode's per-disc cache is keyed by the stamp.)
   if (e.stamp_ == 0) throw CheckpointError("engine state: stamp 0");
 }
 

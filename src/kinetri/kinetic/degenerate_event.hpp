@@ -767,6 +767,7 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
         // v's own disc). Degree above kFaceBatchMax: the scalar scan.
         const HalfEdge start = tds_.edge_of(v);
         constexpr std::size_t kMax = detail::kFaceBatchMax;
+        Vec2<double> ring_at[kMax + 1];  // the ring's positions at now_ (moving()'s)
         const Vec2<double>* ring_p[kMax + 4];
         const Motion<double>* ring_mo[kMax + 4];
         std::uint64_t infinite = 0;  // bit k: entry k is the infinite vertex (a hull disc's spoke)
@@ -775,13 +776,9 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
             infinite |= std::uint64_t{1} << k;
             q = v;
           }
-          const DiscState& s = disc_[q];  // moving(q)'s cache, refreshed as moving() does
-          if (s.stamp != stamp_) {
-            s.at.p = s.motion.position_at(now_, g_);
-            s.at.v = s.motion.velocity_at(now_, g_);
-            s.stamp = stamp_;
-          }
-          ring_p[k] = &s.at.p;
+          const DiscState& s = disc_[q];
+          ring_at[k] = s.motion.position_at(now_, g_);
+          ring_p[k] = &ring_at[k];
           ring_mo[k] = &s.motion;
         };
         std::size_t d = 0;

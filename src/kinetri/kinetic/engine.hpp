@@ -179,7 +179,7 @@ class Engine {
   Vec2<T> momentum() const;
   Vec2<T> position(std::uint32_t i) const { return disc_[i].motion.position_at(now_, g_); }
   Vec2<T> velocity(std::uint32_t i) const { return disc_[i].motion.velocity_at(now_, g_); }
-  const T& radius(std::uint32_t i) const { return disc_[i].at.r; }
+  const T& radius(std::uint32_t i) const { return disc_[i].r; }
   const T& mass(std::uint32_t i) const { return m_[i]; }
   /// Time of the next scheduled event, if any.
   std::optional<T> next_event_time() const;
@@ -426,15 +426,12 @@ class Engine {
   Model model_;
   Vec2<T> g_;
   T width_, height_, e_;
-  /// Per disc, what the hot path reads together: the cache of moving() with its stamp,
-  /// then the motion (and the radius, in the cache's r, always valid). At N = 1e5 these
-  /// were four arrays, four cache lines a disc; aligned, a disc of doubles is exactly two
-  /// (88 bytes in 128), and a cache hit reads only the first.
-  struct alignas(64) DiscState {
-    mutable std::uint64_t stamp = 0;  // `at` holds the state at stamp_ when equal (0: never)
-    mutable Moving at{};              // position and velocity at that stamp; r the radius
-    Motion<T> motion{};
-  };
+  /// Per disc, its motion and radius (FreeDisc), one cache line for double. Its state at now
+  /// is computed at each lookup (moving()), in the batch kernels in their lanes: a cache of
+  /// that state (tried until the tenth round) made a disc two lines (88 bytes in 128), which at
+  /// N = 1e5 doubled the lines an event's first lookups miss, and its freshness test was a
+  /// branch the predictor missed about twelve times an event.
+  struct alignas(64) DiscState : FreeDisc<T> {};
   std::vector<DiscState> disc_;
   std::vector<T> m_;
   std::vector<T> w_;                   // angular velocities (friction only)
@@ -466,7 +463,8 @@ class Engine {
   // the kernel's results (laid out as detail::flip_batch_index says, flip_batch.hpp).
   static constexpr std::uint32_t kNotBatched = ~std::uint32_t(0);
   std::vector<std::uint32_t> batch_index_;
-  std::vector<const Moving*> batch_discs_;
+  std::vector<const Moving*> batch_discs_;          // the torus: its images' states
+  std::vector<const FreeDisc<T>*> batch_free_;      // the plane: the discs' records
   std::vector<double> batch_out_;
   // On the torus: the quadrilaterals' images (four an edge, which batch_discs_ points at)
   // and per batched edge whether it crosses a cylinder's padded seam (no contact there).

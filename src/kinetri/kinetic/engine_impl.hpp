@@ -160,7 +160,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     const DiscInit& d = config.discs[i];
     disc_[i].motion = {Traits::from_double(d.x), Traits::from_double(d.y), Traits::from_double(d.vx),
                        Traits::from_double(d.vy), T(0)};
-    disc_[i].at.r = Traits::from_double(d.r);
+    disc_[i].r = Traits::from_double(d.r);
     m_.push_back(Traits::from_double(d.mass));
     w0_.push_back(Traits::from_double(d.w));
   }
@@ -215,26 +215,15 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
 
 template <class T>
 [[gnu::always_inline]] inline typename Engine<T>::Moving Engine<T>::moving(VertexId v) const {
-  // A collision reschedules ~20 edges that read ~10 discs: evaluate each disc once per
-  // state (the stamp changes whenever now_ or a disc's motion changes). Inlined: the
-  // ~80 calls a collision makes mostly hit the cache, where a call and a returned copy
-  // cost more than the lookup.
+  // Inlined: two Horner steps of the disc's one cache line.
   const DiscState& d = disc_[v];
-  if (d.stamp != stamp_) {
-    d.at.p = d.motion.position_at(now_, g_);
-    d.at.v = d.motion.velocity_at(now_, g_);
-    d.stamp = stamp_;
-  }
-  return d.at;
+  return {d.motion.position_at(now_, g_), d.motion.velocity_at(now_, g_), d.r};
 }
 
 template <class T>
 [[gnu::always_inline]] inline void Engine<T>::prefetch_disc(VertexId v) const {
   if (v == kInfinite) return;
-  // The disc's two lines: stamp and cached state, then the motion (read at the first
-  // lookup of each state, i.e. at every event).
-  __builtin_prefetch(&disc_[v]);
-  __builtin_prefetch(&disc_[v].motion);
+  __builtin_prefetch(&disc_[v]);  // the disc's one line
 }
 
 template <class T>
@@ -280,17 +269,10 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 template <class T>
 void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
-  // moving(v) by reference into its cache, always inlined: GCC inlines neither moving()
-  // nor a plain lambda here, and a call plus a returned copy per disc cost more than the
-  // lookup (about 30 lookups an event, most of them hits).
-  const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving& {
+  // moving(v), always inlined: GCC inlines neither moving() nor a plain lambda here.
+  const auto mv = [this](VertexId v) __attribute__((always_inline)) -> Moving {
     const DiscState& d = disc_[v];
-    if (d.stamp != stamp_) {
-      d.at.p = d.motion.position_at(now_, g_);
-      d.at.v = d.motion.velocity_at(now_, g_);
-      d.stamp = stamp_;
-    }
-    return d.at;
+    return {d.motion.position_at(now_, g_), d.motion.velocity_at(now_, g_), d.r};
   };
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
@@ -310,8 +292,8 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
     const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
     t_cert = first_failure_time(orient_certificate(mv(p), mv(x), mv(q)), just_flipped);
   } else {
-    const Moving& mu = mv(u);
-    const Moving& mw = mv(w);
+    const Moving mu = mv(u);
+    const Moving mw = mv(w);
     t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
     if (a == kInfinite || b == kInfinite) {
       // A hull edge: its finite face must stay counterclockwise.
@@ -354,27 +336,19 @@ void Engine<T>::schedule_touched() {
 #ifdef KINETRI_POWER_AVX2
   if constexpr (std::is_same_v<T, double>) {
     if (detail::have_avx2()) {
-      // First every interior edge's four discs (refreshing their cached states, which the
-      // scalar path would read the same), then the certificates and bounds four edges at a
-      // time, then schedule_edge's decisions edge by edge in touched_'s order. Nothing the
-      // kernel reads changes in between (no disc moves, the triangulation stays), so each
-      // edge gets the numbers its schedule_edge call would compute and the queue sees the
-      // same calls in the same order. Hull edges and spokes keep schedule_edge; on the torus
-      // (no hull) every edge is batched, its quadrilateral taken as the images its cells say.
-      const auto mv = [this](VertexId v) __attribute__((always_inline)) -> const Moving* {
-        const DiscState& d = disc_[v];
-        if (d.stamp != stamp_) {
-          d.at.p = d.motion.position_at(now_, g_);
-          d.at.v = d.motion.velocity_at(now_, g_);
-          d.stamp = stamp_;
-        }
-        return &d.at;
-      };
+      // First every interior edge's four discs (on the plane their records: the kernel
+      // computes their states at now_ in its lanes, Motion's operations in its order), then
+      // the certificates and bounds four edges at a time, then schedule_edge's decisions edge
+      // by edge in touched_'s order. Nothing the kernel reads changes in between (no disc
+      // moves, the triangulation stays), so each edge gets the numbers its schedule_edge call
+      // would compute and the queue sees the same calls in the same order. Hull edges and
+      // spokes keep schedule_edge; on the torus (no hull) every edge is batched, its
+      // quadrilateral taken as the images its cells say.
       const std::size_t n = touched_.size();
       batch_index_.resize(n);
-      batch_discs_.resize(4 * n);
       std::uint32_t m = 0;
       if (periodic_) {
+        batch_discs_.resize(4 * n);
         // schedule_periodic_edge's quadrilateral: u as it is, w, a and b as the images its
         // cells say (image_of, the same values), and no contact across a padded seam.
         batch_images_.resize(4 * n);
@@ -385,7 +359,7 @@ void Engine<T>::schedule_touched() {
           triangulation::Cell q[4];
           triangulation::quad_cells(tds_, cells_, slot, q);
           Moving* img = &batch_images_[4 * m];
-          img[0] = *mv(tds_.origin(slot));
+          img[0] = moving(tds_.origin(slot));
           img[1] = image_of(tds_.target(slot), q[1]);
           img[2] = image_of(tds_.apex(slot), q[2]);
           img[3] = image_of(tds_.apex(tw), q[3]);
@@ -394,6 +368,7 @@ void Engine<T>::schedule_touched() {
           batch_index_[e] = m++;
         }
       }
+      if (!periodic_) batch_free_.resize(4 * n);
       for (std::size_t e = 0; e < n && !periodic_; ++e) {
         const HalfEdge slot = edge_slot(touched_[e]);
         const HalfEdge tw = tds_.twin(slot);
@@ -404,15 +379,18 @@ void Engine<T>::schedule_touched() {
           continue;
         }
         batch_index_[e] = m;
-        const Moving** out = &batch_discs_[4 * m];
-        out[0] = mv(u);
-        out[1] = mv(w);
-        out[2] = mv(a);
-        out[3] = mv(b);
+        const FreeDisc<T>** out = &batch_free_[4 * m];
+        out[0] = &disc_[u];
+        out[1] = &disc_[w];
+        out[2] = &disc_[a];
+        out[3] = &disc_[b];
         ++m;
       }
       batch_out_.resize(detail::flip_batch_size(m));
-      if (m > 0) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
+      if (m > 0) {
+        if (periodic_) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
+        else detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+      }
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];
         if (k == kNotBatched) {

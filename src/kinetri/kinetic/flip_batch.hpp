@@ -131,6 +131,36 @@ __attribute__((target("avx2"), always_inline)) inline void gather_x4(const Movin
   }
 }
 
+/// gather_x4 from the discs' records: lane l's disc of edge e[l] at `now` under gravity g,
+/// Motion::position_at and velocity_at in their order in each lane (dt = now - t_ref,
+/// half = dt dt / 2, x + vx dt + gx half, vx + gx dt: the scalar bits, as no lane contracts to
+/// FMA), then the radius. A record's x, y, vx, vy are one 32-byte load and a 4 x 4 transpose.
+__attribute__((target("avx2"), always_inline)) inline void gather_free_x4(const FreeDisc<double>* const* const e[4],
+                                                                          __m256d now, __m256d gx, __m256d gy,
+                                                                          __m256d g[4][5]) {
+  static_assert(offsetof(FreeDisc<double>, motion) == 0 && offsetof(Motion<double>, vx) == 16 &&
+                    offsetof(Motion<double>, t_ref) == 32 && offsetof(FreeDisc<double>, r) == 40,
+                "a record's x, y, vx, vy, t_ref, r are consecutive doubles");
+  const __m256d two = _mm256_set1_pd(2.0);
+  for (int disc = 0; disc < 4; ++disc) {
+    const FreeDisc<double>&m0 = *e[0][disc], &m1 = *e[1][disc], &m2 = *e[2][disc], &m3 = *e[3][disc];
+    const __m256d r0 = _mm256_loadu_pd(&m0.motion.x), r1 = _mm256_loadu_pd(&m1.motion.x);
+    const __m256d r2 = _mm256_loadu_pd(&m2.motion.x), r3 = _mm256_loadu_pd(&m3.motion.x);
+    const __m256d x01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1
+    const __m256d x23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
+    const __m256d x = _mm256_permute2f128_pd(x01, x23, 0x20), y = _mm256_permute2f128_pd(y01, y23, 0x20);
+    const __m256d vx = _mm256_permute2f128_pd(x01, x23, 0x31), vy = _mm256_permute2f128_pd(y01, y23, 0x31);
+    const __m256d t_ref = _mm256_set_pd(m3.motion.t_ref, m2.motion.t_ref, m1.motion.t_ref, m0.motion.t_ref);
+    const __m256d dt = _mm256_sub_pd(now, t_ref);
+    const __m256d half = _mm256_div_pd(_mm256_mul_pd(dt, dt), two);
+    g[disc][0] = _mm256_add_pd(_mm256_add_pd(x, _mm256_mul_pd(vx, dt)), _mm256_mul_pd(gx, half));
+    g[disc][1] = _mm256_add_pd(_mm256_add_pd(y, _mm256_mul_pd(vy, dt)), _mm256_mul_pd(gy, half));
+    g[disc][2] = _mm256_add_pd(vx, _mm256_mul_pd(gx, dt));
+    g[disc][3] = _mm256_add_pd(vy, _mm256_mul_pd(gy, dt));
+    g[disc][4] = _mm256_set_pd(m3.r, m2.r, m1.r, m0.r);
+  }
+}
+
 /// A row of the power determinant in four lanes: X = x + u t, Y = y + v t, Z = z0 + z1 t + z2 t^2.
 struct PowerRowX4 {
   __m256d x, u, y, v, z0, z1, z2;
@@ -216,6 +246,18 @@ inline std::size_t flip_batch_index(std::size_t edge, std::size_t field) {
 /// The doubles flip_bounds_avx2 writes for n edges.
 inline std::size_t flip_batch_size(std::size_t n) { return 4 * kFlipBatchFields * ((n + 3) / 4); }
 
+/// The certificates, bounds and contacts of four gathered edges into out (one group).
+__attribute__((target("avx2"), always_inline)) inline void flip_group_x4(const __m256d g[4][5], double* out) {
+  __m256d v[5];
+  power_coefficients_x4(g, v);
+  for (int k = 0; k < 5; ++k) _mm256_storeu_pd(out + 4 * k, v[k]);
+  _mm256_storeu_pd(out + 20, no_root_before_x4(v));
+  __m256d time, has;
+  contact_time_x4(g, time, has);
+  _mm256_storeu_pd(out + 24, time);
+  _mm256_storeu_pd(out + 28, _mm256_and_pd(has, _mm256_set1_pd(1.0)));
+}
+
 /// For n edges (edge i: discs e[4 i .. 4 i + 3], flip_coefficients' p, q, r, s, with u = p
 /// and w = q the edge's endpoints): out as flip_batch_index says, bit for bit the scalar
 /// results. Four edges at a time; the last group repeats its last edge in the unused lanes.
@@ -226,14 +268,23 @@ __attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const Mov
     for (std::size_t l = 0; l < 4; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
     __m256d g[4][5];
     gather_x4(q, g);
-    __m256d v[5];
-    power_coefficients_x4(g, v);
-    for (int k = 0; k < 5; ++k) _mm256_storeu_pd(out + 4 * k, v[k]);
-    _mm256_storeu_pd(out + 20, no_root_before_x4(v));
-    __m256d time, has;
-    contact_time_x4(g, time, has);
-    _mm256_storeu_pd(out + 24, time);
-    _mm256_storeu_pd(out + 28, _mm256_and_pd(has, _mm256_set1_pd(1.0)));
+    flip_group_x4(g, out);
+  }
+}
+
+/// The same from the discs' records (edge i: records e[4 i .. 4 i + 3]), their states at now
+/// under gravity g computed in the lanes (gather_free_x4): the bits of flip_bounds_avx2 on
+/// the states Motion::position_at and velocity_at give.
+__attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const FreeDisc<double>* const* e,
+                                                                      std::size_t n, double now,
+                                                                      const Vec2<double>& gravity, double* out) {
+  const __m256d t = _mm256_set1_pd(now), gx = _mm256_set1_pd(gravity.x), gy = _mm256_set1_pd(gravity.y);
+  for (std::size_t i = 0; i < n; i += 4, out += 4 * kFlipBatchFields) {
+    const FreeDisc<double>* const* q[4];
+    for (std::size_t l = 0; l < 4; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
+    __m256d g[4][5];
+    gather_free_x4(q, t, gx, gy, g);
+    flip_group_x4(g, out);
   }
 }
 

@@ -39,6 +39,15 @@ struct Motion {
   }
 };
 
+/// What the engine stores of a disc: its motion and its radius. A disc's state at now is
+/// computed from it at every lookup (two Horner steps), never cached: for double the record is
+/// 48 bytes, one cache line (the engine aligns it to 64).
+template <class T>
+struct FreeDisc {
+  Motion<T> motion;
+  T r;
+};
+
 /// A disc's state at one instant, as certificates see it.
 template <class T>
 struct MovingDisc {
