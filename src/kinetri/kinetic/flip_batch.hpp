@@ -111,6 +111,20 @@ __attribute__((target("avx2"), noinline)) inline void no_root_before_x4(const do
   _mm256_storeu_pd(out, no_root_before_x4(v));
 }
 
+/// Four rows of four consecutive doubles (x, y, vx, vy of four discs) as four columns:
+/// out[k] lane l is row l's double k. One 32-byte load a row, then moves only.
+__attribute__((target("avx2"), always_inline)) inline void transpose_x4(const double* a, const double* b,
+                                                                        const double* c, const double* d,
+                                                                        __m256d out[4]) {
+  const __m256d r0 = _mm256_loadu_pd(a), r1 = _mm256_loadu_pd(b), r2 = _mm256_loadu_pd(c), r3 = _mm256_loadu_pd(d);
+  const __m256d x01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1
+  const __m256d x23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
+  out[0] = _mm256_permute2f128_pd(x01, x23, 0x20);
+  out[1] = _mm256_permute2f128_pd(y01, y23, 0x20);
+  out[2] = _mm256_permute2f128_pd(x01, x23, 0x31);
+  out[3] = _mm256_permute2f128_pd(y01, y23, 0x31);
+}
+
 /// The discs of four edges in lanes: g[disc][field], lane l from edge l's discs e[l][0..3]
 /// (flip_coefficients' p, q, r, s), fields x, y, vx, vy, r. A disc's x, y, vx, vy are one
 /// 32-byte load, then a 4 x 4 transpose (moves only: the values are not touched).
@@ -119,14 +133,7 @@ __attribute__((target("avx2"), always_inline)) inline void gather_x4(const Movin
                 offsetof(MovingDisc<double>, r) == 32, "a disc's x, y, vx, vy, r are consecutive doubles");
   for (int disc = 0; disc < 4; ++disc) {
     const MovingDisc<double>&m0 = *e[0][disc], &m1 = *e[1][disc], &m2 = *e[2][disc], &m3 = *e[3][disc];
-    const __m256d r0 = _mm256_loadu_pd(&m0.p.x), r1 = _mm256_loadu_pd(&m1.p.x);
-    const __m256d r2 = _mm256_loadu_pd(&m2.p.x), r3 = _mm256_loadu_pd(&m3.p.x);
-    const __m256d x01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1
-    const __m256d x23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
-    g[disc][0] = _mm256_permute2f128_pd(x01, x23, 0x20);
-    g[disc][1] = _mm256_permute2f128_pd(y01, y23, 0x20);
-    g[disc][2] = _mm256_permute2f128_pd(x01, x23, 0x31);
-    g[disc][3] = _mm256_permute2f128_pd(y01, y23, 0x31);
+    transpose_x4(&m0.p.x, &m1.p.x, &m2.p.x, &m3.p.x, g[disc]);
     g[disc][4] = _mm256_set_pd(m3.r, m2.r, m1.r, m0.r);
   }
 }
@@ -144,12 +151,9 @@ __attribute__((target("avx2"), always_inline)) inline void gather_free_x4(const 
   const __m256d two = _mm256_set1_pd(2.0);
   for (int disc = 0; disc < 4; ++disc) {
     const FreeDisc<double>&m0 = *e[0][disc], &m1 = *e[1][disc], &m2 = *e[2][disc], &m3 = *e[3][disc];
-    const __m256d r0 = _mm256_loadu_pd(&m0.motion.x), r1 = _mm256_loadu_pd(&m1.motion.x);
-    const __m256d r2 = _mm256_loadu_pd(&m2.motion.x), r3 = _mm256_loadu_pd(&m3.motion.x);
-    const __m256d x01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1
-    const __m256d x23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
-    const __m256d x = _mm256_permute2f128_pd(x01, x23, 0x20), y = _mm256_permute2f128_pd(y01, y23, 0x20);
-    const __m256d vx = _mm256_permute2f128_pd(x01, x23, 0x31), vy = _mm256_permute2f128_pd(y01, y23, 0x31);
+    __m256d c[4];
+    transpose_x4(&m0.motion.x, &m1.motion.x, &m2.motion.x, &m3.motion.x, c);
+    const __m256d x = c[0], y = c[1], vx = c[2], vy = c[3];
     const __m256d t_ref = _mm256_set_pd(m3.motion.t_ref, m2.motion.t_ref, m1.motion.t_ref, m0.motion.t_ref);
     const __m256d dt = _mm256_sub_pd(now, t_ref);
     const __m256d half = _mm256_div_pd(_mm256_mul_pd(dt, dt), two);
