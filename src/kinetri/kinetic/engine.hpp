@@ -432,7 +432,7 @@ class Engine {
   T width_, height_, e_;
   /// Per disc, its motion and radius (FreeDisc), one cache line for double. Its state at now
   /// is computed at each lookup (moving()), in the batch kernels in their lanes: a cache of
-  /// that state (tried until the tenth round) made a disc two lines (88 bytes in 128), which at
+  /// that state (kept until the tenth round) made a disc two lines (88 bytes in 128), which at
   /// N = 1e5 doubled the lines an event's first lookups miss, and its freshness test was a
   /// branch the predictor missed about twelve times an event.
   struct alignas(64) DiscState : FreeDisc<T> {};
