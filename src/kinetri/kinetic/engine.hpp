@@ -264,12 +264,32 @@ class Engine {
   /// Certified mode on the plane: touched_ = the edges whose certificates read i or j,
   /// sorted, each once; false when j != i is not adjacent to i (touched_ then undefined).
   bool collect_edges_sorted(std::uint32_t i, std::uint32_t j);
-  /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs
-  /// and apply_flip). For double on an AVX2 CPU the interior edges' flip certificates, bounds
-  /// and contact times are computed first, four edges at a time (flip_batch.hpp, the same
-  /// bits), then each edge is decided and queued in touched_'s order, so the queue sees the
-  /// calls of the scalar loop.
+  /// schedule_edge(h, false) for each h of touched_, in order (the torus's reschedule_discs;
+  /// the plane has schedule_touched_plane). For double on an AVX2 CPU the edges' flip
+  /// certificates, bounds and contact times are computed first, four edges at a time
+  /// (flip_batch.hpp, the same bits), then each edge is decided and queued in touched_'s
+  /// order, so the queue sees the calls of the scalar loop.
   void schedule_touched();
+  /// An edge a plane's reschedule takes: its canonical slot, the slot's twin, and the
+  /// quadrilateral schedule_edge(slot) reads: u = origin(slot), w = target(slot),
+  /// a = apex(slot), b = apex(twin) (any may be kInfinite).
+  struct TouchedEdge {
+    triangulation::HalfEdge slot, twin;
+    triangulation::VertexId u, w, a, b;
+  };
+  /// Pushes h's edge onto touched_plane_, read from the triangulation.
+  void touch_edge(triangulation::HalfEdge h);
+  /// Pushes the edges at c and those opposite c in its faces onto touched_plane_, in the order
+  /// of tds_.for_each_outgoing(c) (h then next(h) for each h leaving c), each read off the
+  /// walk; skip_at(x) and skip_opposite(x, y) (x, y: the ends of next(h)) drop h's edge and
+  /// next(h)'s. Calls seen(x, y) on every face.
+  template <class SkipAt, class SkipOpposite, class Seen>
+  void touch_link(triangulation::VertexId c, SkipAt&& skip_at, SkipOpposite&& skip_opposite, Seen&& seen);
+  /// schedule_touched on the plane (reschedule_discs and apply_flip, not certified):
+  /// schedule_edge(e.slot, false) for each e of touched_plane_, in order; for double on an
+  /// AVX2 CPU the interior edges (no vertex at infinity) batched as schedule_touched batches
+  /// the torus's (the same bits, the same queue calls in the same order).
+  void schedule_touched_plane();
   /// schedule_edge's last step, shared by the batch: the earlier of contact and certificate
   /// failure goes into the queue (a tentative certificate as a recheck), or nothing.
   void set_edge_event(std::uint32_t slot, const std::optional<T>& t_contact, const std::optional<T>& t_cert,
@@ -462,6 +482,7 @@ class Engine {
   std::uint64_t same_time_events_ = 0;
   std::uint64_t rechecks_ = 0;
   std::vector<triangulation::HalfEdge> touched_;  // scratch for reschedule_discs
+  std::vector<TouchedEdge> touched_plane_;        // the same on the plane (not certified)
   // Scratch for schedule_touched's batch: per touched edge its index among the interior
   // edges (or kNotBatched), their discs (p, q, r, s of flip_coefficients, four an edge), and
   // the kernel's results (laid out as detail::flip_batch_index says, flip_batch.hpp).

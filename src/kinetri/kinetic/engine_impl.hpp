@@ -336,73 +336,40 @@ void Engine<T>::schedule_touched() {
 #ifdef KINETRI_POWER_AVX2
   if constexpr (std::is_same_v<T, double>) {
     if (detail::have_avx2()) {
-      // First every interior edge's four discs (on the plane their records: the kernel
-      // computes their states at now_ in its lanes, Motion's operations in its order), then
+      // The torus (the plane has schedule_touched_plane): first every edge's quadrilateral
+      // (no hull: every edge is batched, its discs taken as the images its cells say), then
       // the certificates and bounds four edges at a time, then schedule_edge's decisions edge
       // by edge in touched_'s order. Nothing the kernel reads changes in between (no disc
       // moves, the triangulation stays), so each edge gets the numbers its schedule_edge call
-      // would compute and the queue sees the same calls in the same order. Hull edges and
-      // spokes keep schedule_edge; on the torus (no hull) every edge is batched, its
-      // quadrilateral taken as the images its cells say.
+      // would compute and the queue sees the same calls in the same order.
       const std::size_t n = touched_.size();
-      batch_index_.resize(n);
-      std::uint32_t m = 0;
-      if (periodic_) {
-        batch_discs_.resize(4 * n);
-        // schedule_periodic_edge's quadrilateral: u as it is, w, a and b as the images its
-        // cells say (image_of, the same values), and no contact across a padded seam.
-        batch_images_.resize(4 * n);
-        batch_padded_.resize(n);
-        for (std::size_t e = 0; e < n; ++e) {
-          const HalfEdge slot = edge_slot(touched_[e]);
-          const HalfEdge tw = tds_.twin(slot);
-          triangulation::Cell q[4];
-          triangulation::quad_cells(tds_, cells_, slot, q);
-          Moving* img = &batch_images_[4 * m];
-          img[0] = moving(tds_.origin(slot));
-          img[1] = image_of(tds_.target(slot), q[1]);
-          img[2] = image_of(tds_.apex(slot), q[2]);
-          img[3] = image_of(tds_.apex(tw), q[3]);
-          batch_padded_[m] = q[1].x * padded_.x + q[1].y * padded_.y != 0;
-          for (int k = 0; k < 4; ++k) batch_discs_[4 * m + k] = &img[k];
-          batch_index_[e] = m++;
-        }
-      }
-      if (!periodic_) batch_free_.resize(4 * n);
-      for (std::size_t e = 0; e < n && !periodic_; ++e) {
+      batch_discs_.resize(4 * n);
+      // schedule_periodic_edge's quadrilateral: u as it is, w, a and b as the images its
+      // cells say (image_of, the same values), and no contact across a padded seam.
+      batch_images_.resize(4 * n);
+      batch_padded_.resize(n);
+      for (std::size_t e = 0; e < n; ++e) {
         const HalfEdge slot = edge_slot(touched_[e]);
         const HalfEdge tw = tds_.twin(slot);
-        const VertexId u = tds_.origin(slot), w = tds_.target(slot);
-        const VertexId a = tds_.apex(slot), b = tds_.apex(tw);
-        if (u == kInfinite || w == kInfinite || a == kInfinite || b == kInfinite) {
-          batch_index_[e] = kNotBatched;
-          continue;
-        }
-        batch_index_[e] = m;
-        const FreeDisc<T>** out = &batch_free_[4 * m];
-        out[0] = &disc_[u];
-        out[1] = &disc_[w];
-        out[2] = &disc_[a];
-        out[3] = &disc_[b];
-        ++m;
+        triangulation::Cell q[4];
+        triangulation::quad_cells(tds_, cells_, slot, q);
+        Moving* img = &batch_images_[4 * e];
+        img[0] = moving(tds_.origin(slot));
+        img[1] = image_of(tds_.target(slot), q[1]);
+        img[2] = image_of(tds_.apex(slot), q[2]);
+        img[3] = image_of(tds_.apex(tw), q[3]);
+        batch_padded_[e] = q[1].x * padded_.x + q[1].y * padded_.y != 0;
+        for (int k = 0; k < 4; ++k) batch_discs_[4 * e + k] = &img[k];
       }
-      batch_out_.resize(detail::flip_batch_size(m));
-      if (m > 0) {
-        if (periodic_) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
-        else detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
-      }
+      batch_out_.resize(detail::flip_batch_size(n));
+      if (n > 0) detail::flip_bounds_avx2(batch_discs_.data(), n, batch_out_.data());
       for (std::size_t e = 0; e < n; ++e) {
-        const std::uint32_t k = batch_index_[e];
-        if (k == kNotBatched) {
-          schedule_edge(touched_[e], false);
-          continue;
-        }
         // schedule_edge(touched_[e], false) from here on, its interior branch.
         const HalfEdge slot = edge_slot(touched_[e]);
         queue_.erase(tds_.twin(slot));
-        const double* r = &batch_out_[detail::flip_batch_index(k, 0)];  // field f at r[4 f]
+        const double* r = &batch_out_[detail::flip_batch_index(e, 0)];  // field f at r[4 f]
         std::optional<T> t_contact;
-        if (r[28] != 0 && !(periodic_ && batch_padded_[k])) t_contact = r[24];
+        if (r[28] != 0 && !batch_padded_[e]) t_contact = r[24];
         const double bound = r[20];
         std::optional<T> t_cert;
         const bool tentative = bound > 0;
@@ -419,6 +386,104 @@ void Engine<T>::schedule_touched() {
   }
 #endif
   for (HalfEdge h : touched_) schedule_edge(h, false);
+}
+
+template <class T>
+void Engine<T>::touch_edge(HalfEdge h) {
+  const HalfEdge slot = edge_slot(h);
+  const HalfEdge tw = tds_.twin(slot);
+  touched_plane_.push_back({slot, tw, tds_.origin(slot), tds_.target(slot), tds_.apex(slot), tds_.apex(tw)});
+}
+
+template <class T>
+template <class SkipAt, class SkipOpposite, class Seen>
+[[gnu::always_inline]] inline void Engine<T>::touch_link(VertexId c, SkipAt&& skip_at, SkipOpposite&& skip_opposite,
+                                                         Seen&& seen) {
+  // Around c, tds_.for_each_outgoing's half-edges h_n = c -> x_n, h_(n+1) = twin(prev(h_n)),
+  // face n = (c, x_n, x_(n+1)): so twin(h_n) = prev(h_(n-1)), the half-edge x_n -> c of face
+  // n - 1, whose apex is x_(n-1). Edge c x_n's quadrilateral is (c, x_n, x_(n+1), x_(n-1))
+  // seen from h_n; edge x_n x_(n+1) (next(h_n)) has apex c and across it its twin's apex,
+  // the one load a face beyond the walk's own. Each edge is taken from its slot's side
+  // (the smaller half-edge), as schedule_edge(slot) reads it.
+  using triangulation::next;
+  using triangulation::prev;
+  const HalfEdge start = tds_.edge_of(c);
+  if (start == triangulation::kNoEdge) return;
+  HalfEdge h = start;
+  HalfEdge tw = tds_.twin(h);
+  VertexId xm = tds_.apex(tw), x = tds_.target(h);
+  do {
+    const HalfEdge k = next(h), p = prev(h);
+    const VertexId y = tds_.origin(p);
+    if (!skip_at(x)) touched_plane_.push_back(h < tw ? TouchedEdge{h, tw, c, x, y, xm} : TouchedEdge{tw, h, x, c, xm, y});
+    if (!skip_opposite(x, y)) {
+      const HalfEdge kt = tds_.twin(k);
+      const VertexId z = tds_.apex(kt);
+      touched_plane_.push_back(k < kt ? TouchedEdge{k, kt, x, y, c, z} : TouchedEdge{kt, k, y, x, z, c});
+    }
+    seen(x, y);
+    tw = p;
+    xm = x;
+    x = y;
+    h = tds_.twin(p);
+  } while (h != start);
+}
+
+template <class T>
+void Engine<T>::schedule_touched_plane() {
+#ifdef KINETRI_POWER_AVX2
+  if constexpr (std::is_same_v<T, double>) {
+    if (detail::have_avx2()) {
+      // schedule_touched's batch on the plane, each edge's slot, twin and discs as
+      // touched_plane_ holds them.
+      const std::size_t n = touched_plane_.size();
+      batch_index_.resize(n);
+      batch_free_.resize(4 * n);
+      std::uint32_t m = 0;
+      for (std::size_t e = 0; e < n; ++e) {
+        const TouchedEdge& q = touched_plane_[e];
+        if (q.u == kInfinite || q.w == kInfinite || q.a == kInfinite || q.b == kInfinite) {
+          batch_index_[e] = kNotBatched;
+          continue;
+        }
+        batch_index_[e] = m;
+        const FreeDisc<T>** out = &batch_free_[4 * m];
+        out[0] = &disc_[q.u];
+        out[1] = &disc_[q.w];
+        out[2] = &disc_[q.a];
+        out[3] = &disc_[q.b];
+        ++m;
+      }
+      batch_out_.resize(detail::flip_batch_size(m));
+      if (m > 0) detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+      for (std::size_t e = 0; e < n; ++e) {
+        const TouchedEdge& q = touched_plane_[e];
+        const std::uint32_t k = batch_index_[e];
+        if (k == kNotBatched) {
+          schedule_edge(q.slot, false);
+          continue;
+        }
+        // schedule_edge(q.slot, false) from here on, its interior branch.
+        queue_.erase(q.twin);
+        const double* r = &batch_out_[detail::flip_batch_index(k, 0)];  // field f at r[4 f]
+        std::optional<T> t_contact;
+        if (r[28] != 0) t_contact = r[24];
+        const double bound = r[20];
+        std::optional<T> t_cert;
+        const bool tentative = bound > 0;
+        if (tentative) {
+          if (bound < std::numeric_limits<double>::infinity()) t_cert = bound;
+        } else {
+          const double d[5] = {r[0], r[4], r[8], r[12], r[16]};
+          t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
+        }
+        set_edge_event(q.slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);
+      }
+      return;
+    }
+  }
+#endif
+  for (const TouchedEdge& e : touched_plane_) schedule_edge(e.slot, false);
 }
 
 template <class T>
@@ -556,33 +621,30 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
     // the calls changes the heap's layout only, never its top (the queue's order is
     // total), so the event sequence is the one of sorted order. (A duplicate would only
     // schedule an edge twice, to the same event; none is ever missed.)
-    touched_.clear();
+    // Each edge is read off the walk (its slot, twin and quadrilateral: touch_link), as
+    // schedule_edge(slot) would derive them.
+    touched_plane_.clear();
     VertexId x1 = kInfinite, x2 = kInfinite;  // the apexes of edge ij, when j != i
-    tds_.for_each_outgoing(i, [&](HalfEdge h) {
-      const HalfEdge k = triangulation::next(h);
-      touched_.push_back(edge_slot(h));
-      touched_.push_back(edge_slot(k));
-      if (tds_.origin(k) == j) x1 = tds_.target(k);
-      else if (tds_.target(k) == j) x2 = tds_.origin(k);
-      prefetch_disc(tds_.origin(k));  // i's neighbours: every certificate here reads some of them
-    });
+    touch_link(
+        i, [](VertexId) { return false; }, [](VertexId, VertexId) { return false; },
+        [&](VertexId x, VertexId y) {
+          if (x == j) x1 = y;
+          else if (y == j) x2 = x;
+          prefetch_disc(x);  // i's neighbours: every certificate here reads some of them
+        });
     if (j != i) {
-      tds_.for_each_outgoing(j, [&](HalfEdge h) {
-        const HalfEdge k = triangulation::next(h);
-        const VertexId x = tds_.origin(k), y = tds_.target(k);
-        prefetch_disc(x);
-        if (x != i && x != x1 && x != x2) touched_.push_back(edge_slot(h));
-        if (x != i && y != i) touched_.push_back(edge_slot(k));
-      });
+      touch_link(
+          j, [&](VertexId x) { return x == i || x == x1 || x == x2; },
+          [&](VertexId x, VertexId y) { return x == i || y == i; }, [&](VertexId x, VertexId) { prefetch_disc(x); });
     }
     // Memory first (N = 1e5: the heap and the discs' arrays are beyond the caches): start
     // loading every queue entry these reschedules touch, so the loads overlap instead of
     // each schedule_edge waiting for its own. No effect on any result.
-    for (HalfEdge h : touched_) {
-      queue_.prefetch(h);
-      queue_.prefetch_position(tds_.twin(h));  // schedule_edge erases the twin slot
+    for (const TouchedEdge& e : touched_plane_) {
+      queue_.prefetch(e.slot);
+      queue_.prefetch_position(e.twin);  // schedule_edge erases the twin slot
     }
-    schedule_touched();
+    schedule_touched_plane();
   } else if (triangulated_ && !periodic_ && collect_edges_sorted(i, j)) {
     schedule_touched_certified();
   } else if (triangulated_) {
@@ -675,9 +737,14 @@ bool Engine<T>::apply_flip(HalfEdge h) {
   if (!periodic_) {
     // The same four schedule_edge (or schedule_edge_certified) calls in this order, their
     // certificates batched.
-    touched_.assign({h, g, around[0], around[2]});
-    if (certified_) schedule_touched_certified();
-    else schedule_touched();
+    if (certified_) {
+      touched_.assign({h, g, around[0], around[2]});
+      schedule_touched_certified();
+    } else {
+      touched_plane_.clear();
+      for (HalfEdge k : {h, g, around[0], around[2]}) touch_edge(k);
+      schedule_touched_plane();
+    }
   } else {
     schedule(h, false);
     schedule(g, false);
