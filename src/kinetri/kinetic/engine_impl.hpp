@@ -405,21 +405,29 @@ template <class SkipAt, class SkipOpposite, class Seen>
   // seen from h_n; edge x_n x_(n+1) (next(h_n)) has apex c and across it its twin's apex,
   // the one load a face beyond the walk's own. Each edge is taken from its slot's side
   // (the smaller half-edge), as schedule_edge(slot) reads it.
-  using triangulation::next;
-  using triangulation::prev;
+  // next and prev without branches (GCC made branches of triangulation::next and prev here,
+  // on h % 3, a half-edge's place in its face, which the walk meets in no pattern), and each
+  // edge's side taken without one either (h < twin(h) has no pattern either).
+  const auto next = [](HalfEdge e) { return e + 1 - 3 * HalfEdge(e % 3 == 2); };
+  const auto prev = [](HalfEdge e) { return e - 1 + 3 * HalfEdge(e % 3 == 0); };
+  const auto push = [this](HalfEdge e, HalfEdge t, VertexId u, VertexId w, VertexId a, VertexId b) {
+    // {e, t, u, w, a, b} from e's side, or {t, e, w, u, b, a} from t's: the slot's.
+    const std::uint32_t m = -std::uint32_t(t < e);
+    const std::uint32_t ds = (e ^ t) & m, dv = (u ^ w) & m, da = (a ^ b) & m;
+    touched_plane_.push_back({e ^ ds, t ^ ds, u ^ dv, w ^ dv, a ^ da, b ^ da});
+  };
   const HalfEdge start = tds_.edge_of(c);
   if (start == triangulation::kNoEdge) return;
   HalfEdge h = start;
   HalfEdge tw = tds_.twin(h);
-  VertexId xm = tds_.apex(tw), x = tds_.target(h);
+  VertexId xm = tds_.origin(prev(tw)), x = tds_.origin(next(h));
   do {
     const HalfEdge k = next(h), p = prev(h);
     const VertexId y = tds_.origin(p);
-    if (!skip_at(x)) touched_plane_.push_back(h < tw ? TouchedEdge{h, tw, c, x, y, xm} : TouchedEdge{tw, h, x, c, xm, y});
+    if (!skip_at(x)) push(h, tw, c, x, y, xm);
     if (!skip_opposite(x, y)) {
       const HalfEdge kt = tds_.twin(k);
-      const VertexId z = tds_.apex(kt);
-      touched_plane_.push_back(k < kt ? TouchedEdge{k, kt, x, y, c, z} : TouchedEdge{kt, k, y, x, z, c});
+      push(k, kt, x, y, c, tds_.origin(prev(kt)));
     }
     seen(x, y);
     tw = p;
