@@ -234,7 +234,9 @@ class Engine {
   template <class U>
   friend struct CheckpointAccess;
   using Moving = MovingDisc<T>;
-  Moving moving(triangulation::VertexId v) const;
+  /// Disc v's state at now_. Always inlined (the attribute here, where GCC heeds it: on the
+  /// definition alone GCC kept it a call in schedule_edge).
+  [[gnu::always_inline]] inline Moving moving(triangulation::VertexId v) const;
   /// Starts loading what moving(v) reads (v may be kInfinite: nothing). Changes nothing.
   void prefetch_disc(triangulation::VertexId v) const;
   /// Starts loading the discs of the event most likely to come next (the earliest of the heap

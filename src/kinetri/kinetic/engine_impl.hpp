@@ -269,11 +269,6 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 template <class T>
 void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
-  // moving(v), always inlined: GCC inlines neither moving() nor a plain lambda here.
-  const auto mv = [this](VertexId v) __attribute__((always_inline)) -> Moving {
-    const DiscState& d = disc_[v];
-    return {d.motion.position_at(now_, g_), d.motion.velocity_at(now_, g_), d.r};
-  };
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
   queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
@@ -290,22 +285,22 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
     kind = EventKind::hull;
     const VertexId x = u == kInfinite ? w : u;
     const VertexId p = u == kInfinite ? a : b, q = u == kInfinite ? b : a;
-    t_cert = first_failure_time(orient_certificate(mv(p), mv(x), mv(q)), just_flipped);
+    t_cert = first_failure_time(orient_certificate(moving(p), moving(x), moving(q)), just_flipped);
   } else {
-    const Moving mu = mv(u);
-    const Moving mw = mv(w);
+    const Moving mu = moving(u);
+    const Moving mw = moving(w);
     t_contact = contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
     if (a == kInfinite || b == kInfinite) {
       // A hull edge: its finite face must stay counterclockwise.
       kind = EventKind::hull;
-      t_cert = b == kInfinite ? first_failure_time(orient_certificate(mu, mw, mv(a)), just_flipped)
-                              : first_failure_time(orient_certificate(mw, mu, mv(b)), just_flipped);
+      t_cert = b == kInfinite ? first_failure_time(orient_certificate(mu, mw, moving(a)), just_flipped)
+                              : first_failure_time(orient_certificate(mw, mu, moving(b)), just_flipped);
     } else {
       // An interior edge stays legal while b is outside the power circle of (u, w, a).
       // Most such certificates are replaced (a disc of the four collides) long before
       // they fail, so the failure time is first bounded cheaply: a recheck at a time
       // before which it cannot fail; the exact solve runs only if it survives.
-      const polynomial::Polynomial<T> c = flip_certificate(mu, mw, mv(a), mv(b));
+      const polynomial::Polynomial<T> c = flip_certificate(mu, mw, moving(a), moving(b));
       const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
       if (bound > 0) {
         tentative = true;
