@@ -642,7 +642,9 @@ void Engine<T>::reschedule_discs(std::uint32_t i, std::uint32_t j) {
     }
     // Memory first (N = 1e5: the heap and the discs' arrays are beyond the caches): start
     // loading every queue entry these reschedules touch, so the loads overlap instead of
-    // each schedule_edge waiting for its own. No effect on any result.
+    // each schedule_edge waiting for its own. No effect on any result. Only from
+    // kPrefetchNextFrom discs, as prefetch_next_event: below that everything stays in the caches.
+    if (disc_.size() >= kPrefetchNextFrom)
     for (const TouchedEdge& e : touched_plane_) {
       queue_.prefetch(e.slot);
       queue_.prefetch_position(e.twin);  // schedule_edge erases the twin slot
