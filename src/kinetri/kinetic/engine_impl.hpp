@@ -388,8 +388,15 @@ void Engine<T>::schedule_touched() {
       }
       batch_out_.resize(detail::flip_batch_size(m));
       if (m > 0) {
-        if (periodic_) detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
-        else detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+        // Eight edges a vector where the CPU has AVX-512 (the same bits, the same layout).
+        if (detail::have_avx512()) {
+          if (periodic_) detail::flip_bounds_avx512(batch_discs_.data(), m, batch_out_.data());
+          else detail::flip_bounds_avx512(batch_free_.data(), m, now_, g_, batch_out_.data());
+        } else if (periodic_) {
+          detail::flip_bounds_avx2(batch_discs_.data(), m, batch_out_.data());
+        } else {
+          detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+        }
       }
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];

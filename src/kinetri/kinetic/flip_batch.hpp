@@ -292,5 +292,24 @@ __attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const Fre
   }
 }
 
+/// Whether this CPU runs AVX-512 F, DQ and VL (the eight-lane kernel's instructions), asked
+/// once at start-up like kHaveAvx2.
+inline const bool kHaveAvx512 = (__builtin_cpu_init(), __builtin_cpu_supports("avx512f") != 0 &&
+                                                           __builtin_cpu_supports("avx512dq") != 0 &&
+                                                           __builtin_cpu_supports("avx512vl") != 0);
+inline bool have_avx512() { return kHaveAvx512; }
+
+/// flip_bounds_avx2 with eight edges a 512-bit vector (flip_batch_avx512.cpp, compiled without
+/// contraction to FMA): the same operations in the same order in each lane, so the same bits,
+/// written in the same layout (flip_batch_index's groups of four, flip_batch_size(n) doubles).
+/// Edges go eight at a time while more than four are left (the last eight-lane group repeats
+/// its last edge); four or fewer left are one AVX2 group. Only where have_avx512().
+void flip_bounds_avx512(const MovingDisc<double>* const* e, std::size_t n, double* out);
+void flip_bounds_avx512(const FreeDisc<double>* const* e, std::size_t n, double now, const Vec2<double>& gravity,
+                        double* out);
+/// no_root_before_x4 in eight lanes on arrays (d[k][lane] in, out[lane] out), for the tests.
+/// Only where have_avx512().
+void no_root_before_x8(const double d[5][8], double out[8]);
+
 }  // namespace kinetri::kinetic::detail
 #endif
