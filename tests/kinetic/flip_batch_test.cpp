@@ -263,8 +263,10 @@ TEST(FlipBatch, Avx512BoundsAreNoRootBeforeBitForBit) {
   } else if (bits(got) == bits(want)) {
     return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << got << " vs " << want << " (bits " << std::hex << bits(got) << " vs "
-                                       << bits(want) << std::dec << ")";
+  char hex[64];
+  std::snprintf(hex, sizeof hex, " (bits %016llx vs %016llx)", static_cast<unsigned long long>(bits(got)),
+                static_cast<unsigned long long>(bits(want)));
+  return ::testing::AssertionFailure() << got << " vs " << want << hex;
 }
 
 /// The scalar results of one edge (discs q[0..3]) as the engine's schedule_edge computes them.
