@@ -312,7 +312,8 @@ void expect_scalar_results(const std::vector<double>& out, std::size_t n, const 
 
 TEST(FlipBatch, Avx512KernelIsTheScalarCodeBitForBitForEveryBatchSize) {
   // The two entry points (the discs' states, as on the torus; the discs' records and the
-  // clock, as on the plane) against the scalar code, for n = 1..20 edges a batch. States:
+  // clock, as on the plane) against the scalar code, for n = 1..20 edges a batch and three
+  // splits into eight-lane and AVX2 groups. States:
   // CoefficientsAndBounds' pools (mixed scales, degeneracies, overflows), compared bit for
   // bit. Records: FromRecords' pools (special values in every field, the clock special,
   // gravity or none), their states by Motion, then the scalar code on them, NaN as NaN.
@@ -339,8 +340,11 @@ TEST(FlipBatch, Avx512KernelIsTheScalarCodeBitForBitForEveryBatchSize) {
       if (pick(rng) == 0) pool[2].p.y = pool[3].p.y;
       std::vector<const MovingDisc<double>*> discs(4 * n);
       for (auto& p : discs) p = &pool[which(rng)];
+      // The engine's split (eight lanes from five edges left), and all eight-lane groups or
+      // eight-lane groups only when full (the alternatives bench_flip_batch measures).
+      const std::size_t eight_from = std::array<std::size_t, 3>{detail::kEightLanesFrom, 1, 8}[trial % 3];
       std::vector<double> out(detail::flip_batch_size(n) + 8, -1234.5);
-      detail::flip_bounds_avx512(discs.data(), n, out.data());
+      detail::flip_bounds_avx512(discs.data(), n, out.data(), eight_from);
       expect_scalar_results(out, n, discs.data(), false, "states", trial, nans);
       if (::testing::Test::HasFatalFailure()) return;
       for (std::size_t e = 0; e < n; ++e) {
@@ -372,7 +376,7 @@ TEST(FlipBatch, Avx512KernelIsTheScalarCodeBitForBitForEveryBatchSize) {
       std::vector<const MovingDisc<double>*> sp(rp.size());
       for (std::size_t k = 0; k < rp.size(); ++k) sp[k] = &states[rp[k] - recs];
       std::fill(out.begin(), out.end(), -1234.5);
-      detail::flip_bounds_avx512(rp.data(), n, now, g, out.data());
+      detail::flip_bounds_avx512(rp.data(), n, now, g, out.data(), eight_from);
       expect_scalar_results(out, n, sp.data(), true, "records", trial, nans);
       if (::testing::Test::HasFatalFailure()) return;
       edges += static_cast<int>(n);

@@ -302,11 +302,16 @@ inline bool have_avx512() { return kHaveAvx512; }
 /// flip_bounds_avx2 with eight edges a 512-bit vector (flip_batch_avx512.cpp, compiled without
 /// contraction to FMA): the same operations in the same order in each lane, so the same bits,
 /// written in the same layout (flip_batch_index's groups of four, flip_batch_size(n) doubles).
-/// Edges go eight at a time while more than four are left (the last eight-lane group repeats
-/// its last edge); four or fewer left are one AVX2 group. Only where have_avx512().
-void flip_bounds_avx512(const MovingDisc<double>* const* e, std::size_t n, double* out);
+/// Edges go eight at a time while at least eight_from are left (an eight-lane group of fewer
+/// than eight repeats its last edge), the rest (fewer than eight_from) four at a time in
+/// AVX2. The default, five: four or fewer left are one AVX2 group, five to seven one padded
+/// eight-lane group (tests/bench/bench_flip_batch.cpp measured the choice, docs/benchmarks.md
+/// eleventh round). Only where have_avx512().
+inline constexpr std::size_t kEightLanesFrom = 5;
+void flip_bounds_avx512(const MovingDisc<double>* const* e, std::size_t n, double* out,
+                        std::size_t eight_from = kEightLanesFrom);
 void flip_bounds_avx512(const FreeDisc<double>* const* e, std::size_t n, double now, const Vec2<double>& gravity,
-                        double* out);
+                        double* out, std::size_t eight_from = kEightLanesFrom);
 /// no_root_before_x4 in eight lanes on arrays (d[k][lane] in, out[lane] out), for the tests.
 /// Only where have_avx512().
 void no_root_before_x8(const double d[5][8], double out[8]);

@@ -233,57 +233,54 @@ KINETRI_AVX512 void contact_time_x8(const __m512d g[4][5], __m512d& time, __mmas
 }
 
 /// A 512-bit vector of edges 8 j .. 8 j + 7's field f into flip_batch_index's groups 2 j and
-/// 2 j + 1 (group g's field f at out + 32 g + 4 f): the layout the AVX2 kernel writes.
-KINETRI_AVX512 void store_x8(double* out, std::size_t field, __m512d v) {
+/// 2 j + 1 (group g's field f at out + 32 g + 4 f): the layout the AVX2 kernel writes. The
+/// second group only if `high` (a group of four edges or fewer has no second in out).
+KINETRI_AVX512 void store_x8(double* out, std::size_t field, __m512d v, bool high) {
   _mm256_storeu_pd(out + 4 * field, _mm512_castpd512_pd256(v));
-  _mm256_storeu_pd(out + 4 * kFlipBatchFields + 4 * field, _mm512_extractf64x4_pd(v, 1));
+  if (high) _mm256_storeu_pd(out + 4 * kFlipBatchFields + 4 * field, _mm512_extractf64x4_pd(v, 1));
 }
 
-/// flip_group_x4 for eight gathered edges (two groups of out).
-KINETRI_AVX512 void flip_group_x8(const __m512d g[4][5], double* out) {
+/// flip_group_x4 for eight gathered edges (two groups of out, the second if `high`).
+KINETRI_AVX512 void flip_group_x8(const __m512d g[4][5], double* out, bool high) {
   __m512d v[5];
   power_coefficients_x8(g, v);
-  for (int k = 0; k < 5; ++k) store_x8(out, k, v[k]);
-  store_x8(out, 5, no_root_before_x8(v));
+  for (int k = 0; k < 5; ++k) store_x8(out, k, v[k], high);
+  store_x8(out, 5, no_root_before_x8(v), high);
   __m512d time;
   __mmask8 has;
   contact_time_x8(g, time, has);
-  store_x8(out, 6, time);
-  store_x8(out, 7, _mm512_maskz_mov_pd(has, _mm512_set1_pd(1.0)));
+  store_x8(out, 6, time, high);
+  store_x8(out, 7, _mm512_maskz_mov_pd(has, _mm512_set1_pd(1.0)), high);
 }
-
-/// Whether the edges from i on (n - i of them) take an eight-lane group: more than four
-/// left (five to seven repeat the last edge in the unused lanes); four or fewer are one AVX2
-/// group (docs/benchmarks.md, eleventh round: a half-empty 512-bit group costs more).
-inline bool eight_lanes(std::size_t left) { return left > 4; }
 
 }  // namespace
 
 __attribute__((target("avx512f,avx512dq,avx512vl"))) void flip_bounds_avx512(const MovingDisc<double>* const* e,
-                                                                             std::size_t n, double* out) {
+                                                                             std::size_t n, double* out,
+                                                                             std::size_t eight_from) {
   std::size_t i = 0;
-  for (; i < n && eight_lanes(n - i); i += 8, out += 8 * kFlipBatchFields) {
+  for (; i < n && n - i >= eight_from; i += 8, out += 8 * kFlipBatchFields) {
     const MovingDisc<double>* const* q[8];
     for (std::size_t l = 0; l < 8; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
     __m512d g[4][5];
     gather_x8(q, g);
-    flip_group_x8(g, out);
+    flip_group_x8(g, out, n - i > 4);
   }
-  if (i < n) flip_bounds_avx2(e + 4 * i, n - i, out);
+  if (i < n) flip_bounds_avx2(e + 4 * i, n - i, out);  // out is at group i / 4
 }
 
 __attribute__((target("avx512f,avx512dq,avx512vl"))) void flip_bounds_avx512(const FreeDisc<double>* const* e,
                                                                              std::size_t n, double now,
                                                                              const Vec2<double>& gravity,
-                                                                             double* out) {
+                                                                             double* out, std::size_t eight_from) {
   const __m512d t = _mm512_set1_pd(now), gx = _mm512_set1_pd(gravity.x), gy = _mm512_set1_pd(gravity.y);
   std::size_t i = 0;
-  for (; i < n && eight_lanes(n - i); i += 8, out += 8 * kFlipBatchFields) {
+  for (; i < n && n - i >= eight_from; i += 8, out += 8 * kFlipBatchFields) {
     const FreeDisc<double>* const* q[8];
     for (std::size_t l = 0; l < 8; ++l) q[l] = e + 4 * (i + l < n ? i + l : n - 1);
     __m512d g[4][5];
     gather_free_x8(q, t, gx, gy, g);
-    flip_group_x8(g, out);
+    flip_group_x8(g, out, n - i > 4);
   }
   if (i < n) flip_bounds_avx2(e + 4 * i, n - i, now, gravity, out);
 }
