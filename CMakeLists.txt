@@ -44,7 +44,7 @@ add_library(kinetri::core ALIAS kinetri_core)
 # GCC 12 warns (maybe-)uninitialized in its own avx512fintrin.h (_mm512_undefined_pd's `__Y = __Y`,
 # GCC bug 105593): a false positive, silenced for this file alone.
 set_source_files_properties(src/kinetri/kinetic/flip_batch_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
+  COMPILE_OPTIONS "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
 target_include_directories(kinetri_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kinetri_core
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
