@@ -266,9 +266,9 @@ class Engine {
   bool collect_edges_sorted(std::uint32_t i, std::uint32_t j);
   /// schedule_edge(h, false) for each h of touched_, in order (the plane's reschedule_discs
   /// and apply_flip). For double on an AVX2 CPU the interior edges' flip certificates, bounds
-  /// and contact times are computed first, four edges at a time (flip_batch.hpp, the same
-  /// bits), then each edge is decided and queued in touched_'s order, so the queue sees the
-  /// calls of the scalar loop.
+  /// and contact times are computed first, four edges at a time (eight on an AVX-512 CPU:
+  /// flip_batch.hpp and flip_batch_avx512.cpp, the same bits), then each edge is decided and
+  /// queued in touched_'s order, so the queue sees the calls of the scalar loop.
   void schedule_touched();
   /// schedule_edge's last step, shared by the batch: the earlier of contact and certificate
   /// failure goes into the queue (a tentative certificate as a recheck), or nothing.

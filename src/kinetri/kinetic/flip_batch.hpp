@@ -5,7 +5,9 @@
 // side run the same operations in the same order, each IEEE-rounded (the target is avx2
 // alone: GCC contracts to FMA only with fma), so every lane's result is the scalar one bit
 // for bit, signs of zeros included (tests/kinetic/flip_batch_test.cpp), and the engine's
-// event sequence cannot move. Other CPUs and compilers keep the scalar path.
+// event sequence cannot move. Where the CPU has AVX-512 the engine runs the same kernel eight
+// edges a vector (flip_bounds_avx512, flip_batch_avx512.cpp, the same bits and layout). Other
+// CPUs and compilers keep the scalar path.
 #pragma once
 
 #include <array>
