@@ -268,9 +268,10 @@ class Engine {
   bool collect_edges_sorted(std::uint32_t i, std::uint32_t j);
   /// schedule_edge(h, false) for each h of touched_, in order (the torus's reschedule_discs;
   /// the plane has schedule_touched_plane). For double on an AVX2 CPU the edges' flip
-  /// certificates, bounds and contact times are computed first, four edges at a time
-  /// (flip_batch.hpp, the same bits), then each edge is decided and queued in touched_'s
-  /// order, so the queue sees the calls of the scalar loop.
+  /// certificates, bounds and contact times are computed first, four edges at a time (eight
+  /// on an AVX-512 CPU: flip_batch.hpp and flip_batch_avx512.cpp, the same bits), then each
+  /// edge is decided and queued in touched_'s order, so the queue sees the calls of the
+  /// scalar loop.
   void schedule_touched();
   /// An edge a plane's reschedule takes: its canonical slot, the slot's twin, and the
   /// quadrilateral schedule_edge(slot) reads: u = origin(slot), w = target(slot),

@@ -357,7 +357,11 @@ void Engine<T>::schedule_touched() {
         for (int k = 0; k < 4; ++k) batch_discs_[4 * e + k] = &img[k];
       }
       batch_out_.resize(detail::flip_batch_size(n));
-      if (n > 0) detail::flip_bounds_avx2(batch_discs_.data(), n, batch_out_.data());
+      // Eight edges a vector where the CPU has AVX-512 (the same bits, the same layout).
+      if (n > 0) {
+        if (detail::have_avx512()) detail::flip_bounds_avx512(batch_discs_.data(), n, batch_out_.data());
+        else detail::flip_bounds_avx2(batch_discs_.data(), n, batch_out_.data());
+      }
       for (std::size_t e = 0; e < n; ++e) {
         // schedule_edge(touched_[e], false) from here on, its interior branch.
         const HalfEdge slot = edge_slot(touched_[e]);
@@ -458,7 +462,11 @@ void Engine<T>::schedule_touched_plane() {
         ++m;
       }
       batch_out_.resize(detail::flip_batch_size(m));
-      if (m > 0) detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+      if (m > 0) {
+        // Eight edges a vector where the CPU has AVX-512 (the same bits, the same layout).
+        if (detail::have_avx512()) detail::flip_bounds_avx512(batch_free_.data(), m, now_, g_, batch_out_.data());
+        else detail::flip_bounds_avx2(batch_free_.data(), m, now_, g_, batch_out_.data());
+      }
       for (std::size_t e = 0; e < n; ++e) {
         const TouchedEdge& q = touched_plane_[e];
         const std::uint32_t k = batch_index_[e];

@@ -5,7 +5,9 @@
 // side run the same operations in the same order, each IEEE-rounded (the target is avx2
 // alone: GCC contracts to FMA only with fma), so every lane's result is the scalar one bit
 // for bit, signs of zeros included (tests/kinetic/flip_batch_test.cpp), and the engine's
-// event sequence cannot move. Other CPUs and compilers keep the scalar path.
+// event sequence cannot move. Where the CPU has AVX-512 the engine runs the same kernel eight
+// edges a vector (flip_bounds_avx512, flip_batch_avx512.cpp, the same bits and layout). Other
+// CPUs and compilers keep the scalar path.
 #pragma once
 
 #include <array>
@@ -291,6 +293,30 @@ __attribute__((target("avx2"), noinline)) inline void flip_bounds_avx2(const Fre
     flip_group_x4(g, out);
   }
 }
+
+/// Whether this CPU runs AVX-512 F, DQ and VL (the eight-lane kernel's instructions), asked
+/// once at start-up like kHaveAvx2.
+inline const bool kHaveAvx512 = (__builtin_cpu_init(), __builtin_cpu_supports("avx512f") != 0 &&
+                                                           __builtin_cpu_supports("avx512dq") != 0 &&
+                                                           __builtin_cpu_supports("avx512vl") != 0);
+inline bool have_avx512() { return kHaveAvx512; }
+
+/// flip_bounds_avx2 with eight edges a 512-bit vector (flip_batch_avx512.cpp, compiled without
+/// contraction to FMA): the same operations in the same order in each lane, so the same bits,
+/// written in the same layout (flip_batch_index's groups of four, flip_batch_size(n) doubles).
+/// Edges go eight at a time while at least eight_from are left (an eight-lane group of fewer
+/// than eight repeats its last edge), the rest (fewer than eight_from) four at a time in
+/// AVX2. The default, five: four or fewer left are one AVX2 group, five to seven one padded
+/// eight-lane group (tests/bench/bench_flip_batch.cpp measured the choice, docs/benchmarks.md
+/// eleventh round). Only where have_avx512().
+inline constexpr std::size_t kEightLanesFrom = 5;
+void flip_bounds_avx512(const MovingDisc<double>* const* e, std::size_t n, double* out,
+                        std::size_t eight_from = kEightLanesFrom);
+void flip_bounds_avx512(const FreeDisc<double>* const* e, std::size_t n, double now, const Vec2<double>& gravity,
+                        double* out, std::size_t eight_from = kEightLanesFrom);
+/// no_root_before_x4 in eight lanes on arrays (d[k][lane] in, out[lane] out), for the tests.
+/// Only where have_avx512().
+void no_root_before_x8(const double d[5][8], double out[8]);
 
 }  // namespace kinetri::kinetic::detail
 #endif
