@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
 namespace kinetri::kinetic {
 namespace {
@@ -98,6 +100,117 @@ TYPED_TEST(EventQueueTest, MatchesAnOrderedSetUnderRandomOperations) {
     q.clear();
     EXPECT_TRUE(q.empty());
     EXPECT_FALSE(q.contains(0));
+  }
+}
+
+// The order itself, against std::tuple's lexicographic order of (time, kind, slot), which
+// owes nothing to EventQueue::less: every pair of events built from times with ties, signed
+// zeros, subnormals and infinities, every kind, slots at the ends of their range and data
+// (which never decides) at both ends of its own.
+template <class T>
+std::tuple<T, int, std::uint32_t> ordered_as(const Event<T>& e) {
+  return {e.time, static_cast<int>(e.kind), e.slot};
+}
+
+template <class T>
+std::vector<double> awkward_times() {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double sub = std::numeric_limits<double>::denorm_min();
+  return {-inf, -1e300, -1.5, -sub, -0.0, 0.0, sub, 0.25, 1.0, 1.0 + 0x1p-52, 1e300, inf};
+}
+
+TYPED_TEST(EventQueueTest, LessIsTheLexicographicOrderOfTimeKindSlot) {
+  using T = TypeParam;
+  const std::uint32_t data_max = Event<T>::kDataLimit - 1;
+  std::vector<Event<T>> events;
+  for (const double t : awkward_times<T>())
+    for (int k = 0; k < 4; ++k)
+      for (const std::uint32_t slot : {0u, 1u, 0xFFFFFFu, 0x1000000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFEu})
+        for (const std::uint32_t data : {0u, 1u, data_max}) events.push_back({T(t), static_cast<EventKind>(k), slot, data});
+  for (const Event<T>& a : events)
+    for (const Event<T>& b : events) {
+      const bool want = ordered_as(a) < ordered_as(b);
+      ASSERT_EQ(EventQueue<T>::less(a, b), want)
+          << "times " << number::NumberTraits<T>::to_double(a.time) << ", " << number::NumberTraits<T>::to_double(b.time)
+          << "; kinds " << int(a.kind) << ", " << int(b.kind) << "; slots " << a.slot << ", " << b.slot << "; data "
+          << a.data << ", " << b.data;
+    }
+  // -0.0 and +0.0 are the same time: kind, then slot decide, either way round.
+  EXPECT_TRUE(EventQueue<T>::less({T(0.0), EventKind::flip, 9, 0}, {T(-0.0), EventKind::hull, 1, 0}));
+  EXPECT_TRUE(EventQueue<T>::less({T(-0.0), EventKind::flip, 9, 0}, {T(0.0), EventKind::hull, 1, 0}));
+  EXPECT_TRUE(EventQueue<T>::less({T(0.0), EventKind::hull, 1, 0}, {T(-0.0), EventKind::hull, 2, 0}));
+  EXPECT_TRUE(EventQueue<T>::less({T(-0.0), EventKind::hull, 1, 0}, {T(0.0), EventKind::hull, 2, 0}));
+}
+
+// The queue against a reference that shares nothing with it: a std::set of (time, kind,
+// slot) tuples. Random sets (new slots and reschedules), erases (of queued and absent
+// slots), pops, the engine's pop-and-reschedule of the top's slot, and erases followed by
+// a set of the same slot, with times drawn from a small pool of ties, signed zeros and
+// infinities. After every operation: the top, the size, every slot's event, and the heap
+// property over heap(); at the end, draining gives the reference order.
+TYPED_TEST(EventQueueTest, MatchesATupleSetWithSignedZerosInfinitiesAndTies) {
+  using T = TypeParam;
+  const std::vector<double> times = awkward_times<T>();
+  for (const std::uint32_t slots : {1u, 3u, 4u, 5u, 21u, 85u, 200u}) {
+    std::mt19937 rng(1000 + slots);
+    EventQueue<T> q;
+    q.resize(slots);
+    std::set<std::tuple<T, int, std::uint32_t>> ref;
+    std::map<std::uint32_t, Event<T>> of_slot;
+    const auto draw = [&](std::uint32_t s) {
+      return Event<T>{T(times[rng() % times.size()]), static_cast<EventKind>(rng() % 4), s,
+                      static_cast<std::uint32_t>(rng() % 2 ? rng() % 7 : Event<T>::kDataLimit - 1)};
+    };
+    const auto set = [&](const Event<T>& e) {
+      if (of_slot.count(e.slot)) ref.erase(ordered_as(of_slot.at(e.slot)));
+      ref.insert(ordered_as(e));
+      of_slot.insert_or_assign(e.slot, e);
+      q.set(e);
+    };
+    const auto erase = [&](std::uint32_t s) {
+      if (of_slot.count(s)) {
+        ref.erase(ordered_as(of_slot.at(s)));
+        of_slot.erase(s);
+      }
+      q.erase(s);
+    };
+    for (int op = 0; op < 3000; ++op) {
+      const std::uint32_t s = static_cast<std::uint32_t>(rng() % slots);
+      const int what = static_cast<int>(rng() % 16);
+      if (what < 7) {
+        set(draw(s));
+      } else if (what < 10) {
+        erase(s);
+      } else if (what < 12) {
+        erase(s);
+        set(draw(s));
+      } else if (!ref.empty()) {
+        const std::uint32_t top = std::get<2>(*ref.begin());
+        ASSERT_EQ(q.top().slot, top) << "slots " << slots << ", operation " << op;
+        erase(top);
+        if (what < 15) set(draw(top));  // the engine reschedules the applied event's edge
+      }
+      ASSERT_EQ(q.size(), ref.size());
+      if (!ref.empty()) ASSERT_EQ(ordered_as(q.top()), *ref.begin()) << "slots " << slots << ", operation " << op;
+      const std::vector<Event<T>>& heap = q.heap();
+      for (std::size_t c = 1; c < heap.size(); ++c)
+        ASSERT_FALSE(ordered_as(heap[c]) < ordered_as(heap[(c - 1) / EventQueue<T>::kArity]))
+            << "heap property at " << c << ", slots " << slots << ", operation " << op;
+      for (std::uint32_t k = 0; k < slots; ++k) {
+        ASSERT_EQ(q.contains(k), of_slot.count(k) == 1) << "slot " << k;
+        if (q.contains(k)) {
+          const Event<T>& e = q.at(k);
+          const Event<T>& want = of_slot.at(k);
+          ASSERT_TRUE(e.slot == k && ordered_as(e) == ordered_as(want) && e.data == want.data) << "slot " << k;
+        }
+      }
+    }
+    while (!ref.empty()) {
+      ASSERT_EQ(ordered_as(q.top()), *ref.begin());
+      q.erase(q.top().slot);
+      ref.erase(ref.begin());
+    }
+    EXPECT_TRUE(q.empty());
   }
 }
 
