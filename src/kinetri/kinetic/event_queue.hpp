@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -125,7 +126,7 @@ class EventQueue {
       Event<T> moved = std::move(heap_[last]);
       heap_.pop_back();
       if (i > 0 && less(moved, heap_[(i - 1) / kArity])) sift_up(i, std::move(moved));
-      else sift_down(i, std::move(moved));
+      else sift_hole_to_leaf(i, std::move(moved));
     } else {
       heap_.pop_back();
     }
@@ -147,6 +148,31 @@ class EventQueue {
     }
     place(i, std::forward<E>(e));
   }
+  /// The least of the children first ... min(first + kArity, n) - 1 (at least one).
+  [[gnu::always_inline]] std::uint32_t least_child(std::uint32_t first, std::uint32_t n) const {
+    const Event<T>* c = heap_.data() + first;
+    if constexpr (std::is_same_v<T, double>) {
+      // A full node (all but at most one): a tournament of three comparisons of the times,
+      // the winners chosen by conditional moves, not branches (a branch on which child is
+      // earliest is a coin toss, and was the engine's largest source of mispredictions). If
+      // any compared pair is not strictly ordered in time (a tie, or a NaN), the general
+      // comparison decides instead: a branch that is almost never taken.
+      if (first + kArity <= n) [[likely]] {
+        const double t0 = c[0].time, t1 = c[1].time, t2 = c[2].time, t3 = c[3].time;
+        const bool b10 = t1 < t0, b32 = t3 < t2;
+        const bool ordered = (b10 | (t0 < t1)) & (b32 | (t2 < t3));
+        const std::uint32_t a = b10 ? 1u : 0u;
+        const std::uint32_t b = b32 ? 3u : 2u;
+        const double ta = c[a].time, tb = c[b].time;
+        const bool bwins = tb < ta;
+        if (ordered & (bwins | (ta < tb))) [[likely]] return first + (bwins ? b : a);
+      }
+    }
+    std::uint32_t m = 0;
+    for (std::uint32_t k = 1; k < kArity && first + k < n; ++k)
+      if (less(c[k], c[m])) m = k;
+    return first + m;
+  }
   /// Places e at hole i or below it.
   template <class E>
   void sift_down(std::uint32_t i, E&& e) {
@@ -156,15 +182,34 @@ class EventQueue {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
       if (deep) prefetch_grandchildren(first, n);
-      const std::uint32_t end = first + kArity < n ? first + kArity : n;
-      std::uint32_t m = first;
-      for (std::uint32_t c = first + 1; c < end; ++c)
-        if (less(heap_[c], heap_[m])) m = c;
+      const std::uint32_t m = least_child(first, n);
       if (!less(heap_[m], e)) break;
       place(i, std::move(heap_[m]));
       i = m;
     }
     place(i, std::forward<E>(e));
+  }
+  /// Places e at hole i or below it, e not earlier than i's parent: the hole goes down the
+  /// path of least children to a leaf, then e rises from there (Floyd). For the events an
+  /// erase moves up from the last leaf, which mostly belong near the leaves (the pop's erase
+  /// of the root crosses the whole heap): no comparison with e on the way down, whose
+  /// outcome (go on or stop) is a mispredicted branch once a sift, and one fewer comparison a
+  /// level. The place is sift_down's (the same path of least children, and e stops below the
+  /// first event on it that is earlier), so the layout and heap() are unchanged, as long as
+  /// no queued time is NaN (then the comparison is no order and neither sift is exact).
+  template <class E>
+  void sift_hole_to_leaf(std::uint32_t i, E&& e) {
+    const std::uint32_t n = static_cast<std::uint32_t>(heap_.size());
+    const bool deep = n >= kPrefetchFrom;
+    for (;;) {
+      const std::uint32_t first = kArity * i + 1;
+      if (first >= n) break;
+      if (deep) prefetch_grandchildren(first, n);
+      const std::uint32_t m = least_child(first, n);
+      place(i, std::move(heap_[m]));
+      i = m;
+    }
+    sift_up(i, std::forward<E>(e));
   }
   // A sift down from near the root (the pop: the applied event's slot rescheduled or erased)
   // crosses about nine levels at N = 1e5, the lower ones beyond the caches, each level's load
