@@ -126,7 +126,8 @@ class EventQueue {
       Event<T> moved = std::move(heap_[last]);
       heap_.pop_back();
       if (i > 0 && less(moved, heap_[(i - 1) / kArity])) sift_up(i, std::move(moved));
-      else sift_hole_to_leaf(i, std::move(moved));
+      else if (last < kPrefetchFrom) sift_hole_to_leaf(i, std::move(moved));
+      else sift_down(i, std::move(moved));
     } else {
       heap_.pop_back();
     }
@@ -149,15 +150,18 @@ class EventQueue {
     place(i, std::forward<E>(e));
   }
   /// The least of the children first ... min(first + kArity, n) - 1 (at least one).
-  [[gnu::always_inline]] std::uint32_t least_child(std::uint32_t first, std::uint32_t n) const {
+  [[gnu::always_inline]] std::uint32_t least_child(std::uint32_t first, std::uint32_t n, bool deep) const {
     const Event<T>* c = heap_.data() + first;
     if constexpr (std::is_same_v<T, double>) {
       // A full node (all but at most one): a tournament of three comparisons of the times,
       // the winners chosen by conditional moves, not branches (a branch on which child is
       // earliest is a coin toss, and was the engine's largest source of mispredictions). If
       // any compared pair is not strictly ordered in time (a tie, or a NaN), the general
-      // comparison decides instead: a branch that is almost never taken.
-      if (first + kArity <= n) [[likely]] {
+      // comparison decides instead: a branch that is almost never taken. Not in a deep heap
+      // (kPrefetchFrom events on, beyond the caches): there the branches' speculation starts
+      // the next level's loads before the comparisons are done, and the conditional moves'
+      // wait for them was measured slower at N = 1e5 (docs/benchmarks.md, eleventh round).
+      if (!deep && first + kArity <= n) [[likely]] {
         const double t0 = c[0].time, t1 = c[1].time, t2 = c[2].time, t3 = c[3].time;
         const bool b10 = t1 < t0, b32 = t3 < t2;
         const bool ordered = (b10 | (t0 < t1)) & (b32 | (t2 < t3));
@@ -182,14 +186,16 @@ class EventQueue {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
       if (deep) prefetch_grandchildren(first, n);
-      const std::uint32_t m = least_child(first, n);
+      const std::uint32_t m = least_child(first, n, deep);
       if (!less(heap_[m], e)) break;
       place(i, std::move(heap_[m]));
       i = m;
     }
     place(i, std::forward<E>(e));
   }
-  /// Places e at hole i or below it, e not earlier than i's parent: the hole goes down the
+  /// Places e at hole i or below it, e not earlier than i's parent, in a heap below
+  /// kPrefetchFrom events (in a deep one going to the leaf loads lines sift_down would not
+  /// need; measured slower at N = 1e5 with the tournament): the hole goes down the
   /// path of least children to a leaf, then e rises from there (Floyd). For the events an
   /// erase moves up from the last leaf, which mostly belong near the leaves (the pop's erase
   /// of the root crosses the whole heap): no comparison with e on the way down, whose
@@ -205,7 +211,7 @@ class EventQueue {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
       if (deep) prefetch_grandchildren(first, n);
-      const std::uint32_t m = least_child(first, n);
+      const std::uint32_t m = least_child(first, n, deep);
       place(i, std::move(heap_[m]));
       i = m;
     }
