@@ -6,8 +6,7 @@
 namespace kinetri::triangulation {
 
 void Tds::clear(std::size_t num_vertices) {
-  v_.clear();
-  twin_.clear();
+  he_.clear();
   free_faces_.clear();
   vertex_edge_.assign(num_vertices, kNoEdge);
   inf_edge_ = kNoEdge;
@@ -26,26 +25,25 @@ FaceId Tds::add_face(VertexId a, VertexId b, VertexId c) {
     free_faces_.pop_back();
   } else {
     f = static_cast<FaceId>(face_capacity());
-    v_.resize(v_.size() + 3);
-    twin_.resize(twin_.size() + 3);
+    he_.resize(he_.size() + 3);
   }
-  v_[3 * f] = a;
-  v_[3 * f + 1] = b;
-  v_[3 * f + 2] = c;
-  twin_[3 * f] = twin_[3 * f + 1] = twin_[3 * f + 2] = kNoEdge;
+  he_[3 * f].v = a;
+  he_[3 * f + 1].v = b;
+  he_[3 * f + 2].v = c;
+  he_[3 * f].twin = he_[3 * f + 1].twin = he_[3 * f + 2].twin = kNoEdge;
   return f;
 }
 
 HalfEdge Tds::flip(HalfEdge h) {
-  const HalfEdge g = twin_[h];
+  const HalfEdge g = he_[h].twin;
   const HalfEdge a1 = next(h), a2 = prev(h);
   const HalfEdge b1 = next(g), b2 = prev(g);
-  const VertexId u = v_[h], w = v_[a1], pa = v_[a2], pb = v_[b2];
-  assert(v_[g] == w && v_[b1] == u);
+  const VertexId u = he_[h].v, w = he_[a1].v, pa = he_[a2].v, pb = he_[b2].v;
+  assert(he_[g].v == w && he_[b1].v == u);
   // Face of h becomes (pb, w, pa), face of g becomes (pa, u, pb); a2/b2 are the diagonal.
-  const HalfEdge tb2 = twin_[b2], ta2 = twin_[a2];
-  v_[h] = pb;
-  v_[g] = pa;
+  const HalfEdge tb2 = he_[b2].twin, ta2 = he_[a2].twin;
+  he_[h].v = pb;
+  he_[g].v = pa;
   link(h, tb2);
   link(g, ta2);
   link(a2, b2);
@@ -56,11 +54,11 @@ HalfEdge Tds::flip(HalfEdge h) {
 
 HalfEdge Tds::split_face(FaceId f, VertexId p) {
   const HalfEdge e0 = 3 * f, e1 = e0 + 1, e2 = e0 + 2;
-  const VertexId a = v_[e0], b = v_[e1], c = v_[e2];
-  const HalfEdge t1 = twin_[e1], t2 = twin_[e2];
+  const VertexId a = he_[e0].v, b = he_[e1].v, c = he_[e2].v;
+  const HalfEdge t1 = he_[e1].twin, t2 = he_[e2].twin;
   const FaceId f1 = add_face(b, c, p);
   const FaceId f2 = add_face(c, a, p);
-  v_[e2] = p;  // f becomes (a, b, p)
+  he_[e2].v = p;  // f becomes (a, b, p)
   const HalfEdge g0 = 3 * f1, g1 = g0 + 1, g2 = g0 + 2;  // b->c, c->p, p->b
   const HalfEdge k0 = 3 * f2, k1 = k0 + 1, k2 = k0 + 2;  // c->a, a->p, p->c
   link(g0, t1);
@@ -85,18 +83,18 @@ FaceId Tds::remove_degree_3(VertexId p) {
   VertexId nv[3];
   HalfEdge nt[3];
   for (int i = 0; i < 3; ++i) {
-    nv[i] = v_[next(out[i])];
-    nt[i] = twin_[next(out[i])];
+    nv[i] = he_[next(out[i])].v;
+    nt[i] = he_[next(out[i])].twin;
   }
   const FaceId keep = face_of(out[0]);
   const FaceId drop1 = face_of(out[1]), drop2 = face_of(out[2]);
   for (FaceId d : {drop1, drop2}) {
-    v_[3 * d] = v_[3 * d + 1] = v_[3 * d + 2] = kNoVertex;
-    twin_[3 * d] = twin_[3 * d + 1] = twin_[3 * d + 2] = kNoEdge;
+    he_[3 * d].v = he_[3 * d + 1].v = he_[3 * d + 2].v = kNoVertex;
+    he_[3 * d].twin = he_[3 * d + 1].twin = he_[3 * d + 2].twin = kNoEdge;
     free_faces_.push_back(d);
   }
   for (int j = 0; j < 3; ++j) {
-    v_[3 * keep + j] = nv[j];
+    he_[3 * keep + j].v = nv[j];
     link(3 * keep + j, nt[j]);
     set_edge_of(nv[j], 3 * keep + j);
   }
@@ -108,7 +106,7 @@ void Tds::replace_vertex(VertexId v, VertexId p) {
   const HalfEdge start = edge_of(v);
   std::vector<HalfEdge> out;
   for_each_outgoing(v, [&](HalfEdge h) { out.push_back(h); });
-  for (HalfEdge h : out) v_[h] = p;
+  for (HalfEdge h : out) he_[h].v = p;
   set_edge_of(p, start);
   set_edge_of(v, kNoEdge);
 }
@@ -128,26 +126,26 @@ bool Tds::is_valid(std::ostream* out) const {
     return false;
   };
   std::size_t live_half_edges = 0;
-  for (HalfEdge h = 0; h < v_.size(); ++h) {
-    if (v_[h] == kNoVertex) continue;
+  for (HalfEdge h = 0; h < he_.size(); ++h) {
+    if (he_[h].v == kNoVertex) continue;
     ++live_half_edges;
-    const HalfEdge t = twin_[h];
-    if (t == kNoEdge || t >= v_.size() || v_[t] == kNoVertex)
+    const HalfEdge t = he_[h].twin;
+    if (t == kNoEdge || t >= he_.size() || he_[t].v == kNoVertex)
       return fail("half-edge ", h, " has no live twin");
-    if (twin_[t] != h) return fail("twin of twin of half-edge ", h, " is ", twin_[t]);
-    if (v_[t] != target(h) || target(t) != v_[h])
+    if (he_[t].twin != h) return fail("twin of twin of half-edge ", h, " is ", he_[t].twin);
+    if (he_[t].v != target(h) || target(t) != he_[h].v)
       return fail("half-edge ", h, " and its twin ", t, " are not reversed");
-    if (v_[h] == target(h) || v_[h] == apex(h) || target(h) == apex(h))
+    if (he_[h].v == target(h) || he_[h].v == apex(h) || target(h) == apex(h))
       return fail("face ", face_of(h), " repeats a vertex");
-    if (v_[h] != kInfinite && v_[h] >= vertex_edge_.size())
-      return fail("half-edge ", h, " starts at unknown vertex ", v_[h]);
+    if (he_[h].v != kInfinite && he_[h].v >= vertex_edge_.size())
+      return fail("half-edge ", h, " starts at unknown vertex ", he_[h].v);
   }
   for (VertexId v = 0; v < vertex_edge_.size(); ++v) {
     const HalfEdge h = vertex_edge_[v];
-    if (h != kNoEdge && (h >= v_.size() || v_[h] != v))
+    if (h != kNoEdge && (h >= he_.size() || he_[h].v != v))
       return fail("stored half-edge of vertex ", v, " does not start at it");
   }
-  if (inf_edge_ != kNoEdge && (inf_edge_ >= v_.size() || v_[inf_edge_] != kInfinite))
+  if (inf_edge_ != kNoEdge && (inf_edge_ >= he_.size() || he_[inf_edge_].v != kInfinite))
     return fail("stored half-edge of the infinite vertex does not start at it");
   // Every half-edge starting at a vertex must be reachable around it (one umbrella), and
   // the count of half-edges must match: then V - E + F = 2 states a sphere.
@@ -156,10 +154,10 @@ bool Tds::is_valid(std::ostream* out) const {
     // Walked by hand, not with for_each_outgoing: a broken umbrella may never close.
     const HalfEdge start = edge_of(v);
     HalfEdge h = start;
-    for (std::size_t steps = 0; steps <= v_.size(); ++steps) {
-      if (h >= v_.size() || v_[h] != v) return false;
+    for (std::size_t steps = 0; steps <= he_.size(); ++steps) {
+      if (h >= he_.size() || he_[h].v != v) return false;
       ++reached;
-      h = twin_[prev(h)];
+      h = he_[prev(h)].twin;
       if (h == start) return true;
     }
     return false;

@@ -33,22 +33,22 @@ class Tds {
   std::size_t vertex_slots() const { return vertex_edge_.size(); }
   void resize_vertex_slots(std::size_t n) { vertex_edge_.resize(n, kNoEdge); }
 
-  VertexId origin(HalfEdge h) const { return v_[h]; }
-  VertexId target(HalfEdge h) const { return v_[next(h)]; }
+  VertexId origin(HalfEdge h) const { return he_[h].v; }
+  VertexId target(HalfEdge h) const { return he_[next(h)].v; }
   /// The vertex of h's face opposite h.
-  VertexId apex(HalfEdge h) const { return v_[prev(h)]; }
-  HalfEdge twin(HalfEdge h) const { return twin_[h]; }
-  VertexId vertex(FaceId f, int i) const { return v_[3 * f + i]; }
+  VertexId apex(HalfEdge h) const { return he_[prev(h)].v; }
+  HalfEdge twin(HalfEdge h) const { return he_[h].twin; }
+  VertexId vertex(FaceId f, int i) const { return he_[3 * f + i].v; }
 
   /// A half-edge starting at v, or kNoEdge when v is not a vertex (absent or hidden).
   HalfEdge edge_of(VertexId v) const { return v == kInfinite ? inf_edge_ : vertex_edge_[v]; }
   bool contains(VertexId v) const { return edge_of(v) != kNoEdge; }
 
   bool is_infinite(FaceId f) const {
-    return v_[3 * f] == kInfinite || v_[3 * f + 1] == kInfinite || v_[3 * f + 2] == kInfinite;
+    return he_[3 * f].v == kInfinite || he_[3 * f + 1].v == kInfinite || he_[3 * f + 2].v == kInfinite;
   }
-  bool face_alive(FaceId f) const { return v_[3 * f] != kNoVertex; }
-  std::size_t face_capacity() const { return v_.size() / 3; }
+  bool face_alive(FaceId f) const { return he_[3 * f].v != kNoVertex; }
+  std::size_t face_capacity() const { return he_.size() / 3; }
   std::size_t num_faces() const { return face_capacity() - free_faces_.size(); }
   std::size_t num_half_edges() const { return 3 * num_faces(); }
   /// Number of vertices in the structure, the infinite one included.
@@ -58,7 +58,7 @@ class Tds {
   void clear(std::size_t num_vertices);
   /// Appends (or recycles) a face (a, b, c), counterclockwise, with unset twins.
   FaceId add_face(VertexId a, VertexId b, VertexId c);
-  void link(HalfEdge a, HalfEdge b) { twin_[a] = b; twin_[b] = a; }
+  void link(HalfEdge a, HalfEdge b) { he_[a].twin = b; he_[b].twin = a; }
   void set_edge_of(VertexId v, HalfEdge h) { (v == kInfinite ? inf_edge_ : vertex_edge_[v]) = h; }
 
   // --- the local operations ---
@@ -82,8 +82,8 @@ class Tds {
   /// Calls f(h) for each undirected edge once (h < twin(h)).
   template <class F>
   void for_each_edge(F&& f) const {
-    for (HalfEdge h = 0; h < v_.size(); ++h)
-      if (v_[h] != kNoVertex && h < twin_[h]) f(h);
+    for (HalfEdge h = 0; h < he_.size(); ++h)
+      if (he_[h].v != kNoVertex && h < he_[h].twin) f(h);
   }
   /// Calls f(h) for each half-edge h leaving v, counterclockwise around v.
   template <class F>
@@ -93,7 +93,7 @@ class Tds {
     HalfEdge h = start;
     do {
       f(h);
-      h = twin_[prev(h)];  // the next half-edge leaving v, counterclockwise
+      h = he_[prev(h)].twin;  // the next half-edge leaving v, counterclockwise
     } while (h != start);
   }
   template <class F>
@@ -107,8 +107,14 @@ class Tds {
   bool is_valid(std::ostream* out = nullptr) const;
 
  private:
-  std::vector<VertexId> v_;       // origin of each half-edge; kNoVertex for a free face
-  std::vector<HalfEdge> twin_;    // twin of each half-edge
+  // A half-edge's origin and twin side by side: a walk around a vertex reads both of each
+  // half-edge it visits, so at N = 1e5 (arrays beyond the caches) one line holds what two
+  // separate arrays held in two.
+  struct HalfEdgeRecord {
+    VertexId v;     // origin; kNoVertex for a free face
+    HalfEdge twin;  // twin
+  };
+  std::vector<HalfEdgeRecord> he_;
   std::vector<HalfEdge> vertex_edge_;  // a half-edge leaving each finite vertex
   HalfEdge inf_edge_ = kNoEdge;   // a half-edge leaving the infinite vertex
   std::vector<FaceId> free_faces_;
