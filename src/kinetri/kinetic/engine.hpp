@@ -458,7 +458,12 @@ class Engine {
   /// that state (kept until the tenth round) made a disc two lines (88 bytes in 128), which at
   /// N = 1e5 doubled the lines an event's first lookups miss, and its freshness test was a
   /// branch the predictor missed about twelve times an event.
-  struct alignas(64) DiscState : FreeDisc<T> {};
+  struct alignas(64) DiscState : FreeDisc<T> {
+    // The scene's material, in the line an impact has just read (law(): config_.discs, 64
+    // bytes a disc, was one more line an impact).
+    std::uint32_t material = 0;
+  };
+  static_assert(!std::is_same_v<T, double> || sizeof(DiscState) == 64, "a double disc is one cache line");
   std::vector<DiscState> disc_;
   std::vector<T> m_;
   std::vector<T> w_;                   // angular velocities (friction only)

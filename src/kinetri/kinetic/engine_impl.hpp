@@ -161,6 +161,7 @@ Engine<T>::Engine(const EngineConfig& config) : config_(config) {
     disc_[i].motion = {Traits::from_double(d.x), Traits::from_double(d.y), Traits::from_double(d.vx),
                        Traits::from_double(d.vy), T(0)};
     disc_[i].r = Traits::from_double(d.r);
+    disc_[i].material = d.material;
     m_.push_back(Traits::from_double(d.mass));
     w0_.push_back(Traits::from_double(d.w));
   }
@@ -784,8 +785,8 @@ typename Engine<T>::LawT Engine<T>::law(std::uint32_t i, std::uint32_t j, bool w
       return {T(1), T(0), T(0)};
     }
   }
-  const std::uint32_t mi = config_.discs[i].material;
-  const std::uint32_t mj = wall ? config_.walls[j].material : config_.discs[j].material;
+  const std::uint32_t mi = disc_[i].material;
+  const std::uint32_t mj = wall ? config_.walls[j].material : disc_[j].material;
   return laws_[static_cast<std::size_t>(mi) * materials_ + mj];
 }
 
