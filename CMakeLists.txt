@@ -38,12 +38,13 @@ file(GLOB_RECURSE KINETRI_CORE_SOURCES CONFIGURE_DEPENDS src/kinetri/*.cpp)
 list(FILTER KINETRI_CORE_SOURCES EXCLUDE REGEX ".*/src/kinetri/cli/.*")
 add_library(kinetri_core STATIC ${KINETRI_CORE_SOURCES})
 add_library(kinetri::core ALIAS kinetri_core)
-# The AVX-512 flip kernel: each lane must round every multiply and add on its own, as the
+# The AVX-512 flip kernel and face filter: each lane must round every multiply and add on its own, as the
 # scalar code does, and avx512f enables FMA, into which GCC contracts vector a * b + c
-# (src/kinetri/kinetic/flip_batch_avx512.cpp; the target flags are its functions' attributes).
+# (src/kinetri/kinetic/flip_batch_avx512.cpp, face_batch_avx512.cpp; the target flags are their
+# functions' attributes).
 # GCC 12 warns (maybe-)uninitialized in its own avx512fintrin.h (_mm512_undefined_pd's `__Y = __Y`,
 # GCC bug 105593): a false positive, silenced for this file alone.
-set_source_files_properties(src/kinetri/kinetic/flip_batch_avx512.cpp PROPERTIES
+set_source_files_properties(src/kinetri/kinetic/flip_batch_avx512.cpp src/kinetri/kinetic/face_batch_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
 target_include_directories(kinetri_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kinetri_core

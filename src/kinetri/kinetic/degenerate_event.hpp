@@ -768,8 +768,8 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
         const HalfEdge start = tds_.edge_of(v);
         constexpr std::size_t kMax = detail::kFaceBatchMax;
         Vec2<double> ring_at[kMax + 1];  // the ring's positions at now_ (moving()'s)
-        const Vec2<double>* ring_p[kMax + 4];
-        const Motion<double>* ring_mo[kMax + 4];
+        const Vec2<double>* ring_p[kMax + 8];
+        const Motion<double>* ring_mo[kMax + 8];
         std::uint64_t infinite = 0;  // bit k: entry k is the infinite vertex (a hull disc's spoke)
         const auto put = [&](std::size_t k, VertexId q) __attribute__((always_inline)) {
           if (q == kInfinite) [[unlikely]] {
@@ -796,9 +796,14 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
           batched = true;
           const std::uint64_t all = (std::uint64_t{1} << d) - 1, finite = ~infinite;
           on_hull = (infinite & all) != 0;
-          for (std::size_t k = d + 1; k < d + 4; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
+          // The padding the kernels read: up to entry 4 ceil((d + 1) / 4) - 1 (AVX2), 8 ceil((d + 1) / 8) - 1
+          // (AVX-512, eight faces a vector where the CPU has it: face_batch_avx512.cpp, the same decision).
+          for (std::size_t k = d + 1; k < d + 8; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
           const std::uint64_t faces = finite & (finite >> 1) & all;  // entry d is entry 0
-          if (!detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_)) suspect = true;
+          const bool proven = detail::have_avx512()
+                                  ? detail::faces_proven_ccw_avx512(dv, ring_p, ring_mo, d, faces, now_, g_)
+                                  : detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_);
+          if (!proven) suspect = true;
         }
       }
     }

@@ -6,8 +6,9 @@
 // scalar order, each IEEE-rounded (the target is avx2 alone: GCC contracts to FMA only
 // with fma), so every lane decides what the scalar filter decides, for every input
 // (NaN, infinities, huge and subnormal values included: tests/kinetic/face_batch_test.cpp),
-// and the engine's event sequence cannot move. Other CPUs, compilers and number types keep
-// the scalar path.
+// and the engine's event sequence cannot move. Where the CPU has AVX-512 F/DQ/VL,
+// faces_proven_ccw_avx512 (face_batch_avx512.cpp) runs the same lanes eight faces a vector.
+// Other CPUs, compilers and number types keep the scalar path.
 #pragma once
 
 #include <algorithm>
@@ -175,6 +176,18 @@ __attribute__((target("avx2"), noinline)) inline bool faces_proven_ccw_avx2(cons
   }
   return true;
 }
+
+/// faces_proven_ccw_avx2 with eight faces (and eight discs' filter values) a 512-bit vector
+/// (face_batch_avx512.cpp, compiled without contraction to FMA): the same operations in the
+/// same order in each lane, so the same decision for every input. Every pointer up to entry
+/// 8 ceil((n + 1) / 8) - 1 must be valid (at most entry 63). Only where have_avx512()
+/// (flip_batch.hpp).
+bool faces_proven_ccw_avx512(const FaceFilterDisc& base, const Vec2<double>* const* p,
+                             const Motion<double>* const* mo, std::size_t n, std::uint64_t faces, double now,
+                             const Vec2<double>& g);
+/// face_discs_x4 in eight lanes (x, y, m [0..7]), for the tests. Only where have_avx512().
+void face_discs_x8(const Vec2<double>* const p[8], const Motion<double>* const mo[8], double now,
+                   const Vec2<double>& g, double* x, double* y, double* m);
 
 }  // namespace kinetri::kinetic::detail
 #endif

@@ -1,0 +1,146 @@
+// face_batch.hpp's filter in AVX-512 lanes: eight faces (and eight discs' filter values) a
+// __m512d, each lane running face_filter_disc_of's and face_filter_ccw's operations in the
+// scalar order, like the AVX2 filter's four. The traps of flip_batch_avx512.cpp, shut the
+// same way:
+//  - Contraction. avx512f enables FMA, and GCC contracts a plain vector `a * b + c` into
+//    vfmadd when FMA is on (one rounding where the scalar code rounds twice). This file is
+//    compiled with -ffp-contract=off (CMakeLists.txt, set_source_files_properties); its
+//    disassembly has no vfmadd/vfmsub/vfnmadd (docs/benchmarks.md, eleventh round, branch
+//    fb512) and tests/kinetic/face_batch_test.cpp compares it with the scalar filter.
+//  - The target. Only this file's functions carry target("avx512f,avx512dq,avx512vl"): the
+//    file is not compiled with -mavx512f, so the inline functions of the headers it includes
+//    stay plain x86-64 code.
+// Masks: a __mmask8 compare with the AVX2 compare's predicate (the same NaN answers); max
+// is vmaxpd with the AVX2 filter's operand order (the second operand on NaN or equal zeros).
+#include "kinetri/kinetic/face_batch.hpp"
+
+#ifdef KINETRI_POWER_AVX2
+
+namespace kinetri::kinetic::detail {
+
+#define KINETRI_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) inline
+
+namespace {
+
+/// Four consecutive doubles of eight rows (r[0..7]) as four vectors, out[k] lane l row l's
+/// double k: moves only (flip_batch_avx512.cpp's transpose_x8).
+KINETRI_AVX512 void rows4_x8(const double* const r[8], __m512d out[4]) {
+  __m512d z[4];
+  for (int l = 0; l < 4; ++l)
+    z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(r[l])), _mm256_loadu_pd(r[l + 4]), 1);
+  const __m512d lo01 = _mm512_unpacklo_pd(z[0], z[1]), hi01 = _mm512_unpackhi_pd(z[0], z[1]);
+  const __m512d lo23 = _mm512_unpacklo_pd(z[2], z[3]), hi23 = _mm512_unpackhi_pd(z[2], z[3]);
+  const __m512i first = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  out[0] = _mm512_permutex2var_pd(lo01, first, lo23);
+  out[1] = _mm512_permutex2var_pd(hi01, first, hi23);
+  out[2] = _mm512_permutex2var_pd(lo01, second, lo23);
+  out[3] = _mm512_permutex2var_pd(hi01, second, hi23);
+}
+
+/// Two consecutive doubles of eight rows as two vectors (flip_batch_avx512.cpp's pairs_x8).
+KINETRI_AVX512 void rows2_x8(const double* const r[8], __m512d& a, __m512d& b) {
+  __m512d w[2];
+  for (int h = 0; h < 2; ++h) {
+    const double* const* p = r + 4 * h;
+    const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0])), _mm_loadu_pd(p[1]), 1);
+    const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[2])), _mm_loadu_pd(p[3]), 1);
+    w[h] = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+  }
+  a = _mm512_permutex2var_pd(w[0], _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), w[1]);
+  b = _mm512_permutex2var_pd(w[0], _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1), w[1]);
+}
+
+/// face_discs_x4 in eight lanes: m = ((|x| + |y|) + (|vx| + |vy|) dt) + (g_abs dt) dt.
+KINETRI_AVX512 void face_discs_x8(const Vec2<double>* const p[8], const Motion<double>* const mo[8], __m512d now,
+                                  __m512d g_abs, double* x, double* y, double* m) {
+  static_assert(sizeof(Vec2<double>) == 16 && offsetof(Motion<double>, vx) == 16 &&
+                    offsetof(Motion<double>, t_ref) == 32,
+                "a motion's x, y, vx, vy, t_ref are consecutive doubles");
+  const __m512d sign = _mm512_set1_pd(-0.0);
+  const double* rows[8];
+  for (int l = 0; l < 8; ++l) rows[l] = &p[l]->x;
+  __m512d px, py;
+  rows2_x8(rows, px, py);
+  _mm512_storeu_pd(x, px);
+  _mm512_storeu_pd(y, py);
+  for (int l = 0; l < 8; ++l) rows[l] = &mo[l]->x;
+  __m512d c[4];
+  rows4_x8(rows, c);
+  const __m512d t_ref = _mm512_set_pd(mo[7]->t_ref, mo[6]->t_ref, mo[5]->t_ref, mo[4]->t_ref, mo[3]->t_ref,
+                                      mo[2]->t_ref, mo[1]->t_ref, mo[0]->t_ref);
+  const __m512d dt = _mm512_andnot_pd(sign, _mm512_sub_pd(now, t_ref));
+  const __m512d s0 = _mm512_add_pd(_mm512_andnot_pd(sign, c[0]), _mm512_andnot_pd(sign, c[1]));
+  const __m512d s1 = _mm512_mul_pd(_mm512_add_pd(_mm512_andnot_pd(sign, c[2]), _mm512_andnot_pd(sign, c[3])), dt);
+  const __m512d s2 = _mm512_mul_pd(_mm512_mul_pd(g_abs, dt), dt);
+  _mm512_storeu_pd(m, _mm512_add_pd(_mm512_add_pd(s0, s1), s2));
+}
+
+/// face_ccw_x4 in eight lanes: the mask of the lanes where face_filter_ccw holds.
+KINETRI_AVX512 __mmask8 face_ccw_x8(__m512d px, __m512d py, __m512d base_m0, __m512d qx, __m512d qy, __m512d qm,
+                                    __m512d rx, __m512d ry, __m512d rm) {
+  // std::max(a, b) is (a < b) ? b : a, i.e. _mm512_max_pd(b, a).
+  const __m512d sign = _mm512_set1_pd(-0.0), zero = _mm512_setzero_pd();
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512d m = _mm512_max_pd(rm, _mm512_max_pd(qm, base_m0));
+  const __m512d eps = _mm512_mul_pd(_mm512_set1_pd(0x1p-46), m);
+  const __m512d dx1 = _mm512_sub_pd(qx, px), dy1 = _mm512_sub_pd(qy, py);
+  const __m512d dx2 = _mm512_sub_pd(rx, px), dy2 = _mm512_sub_pd(ry, py);
+  const __m512d l = _mm512_mul_pd(dx1, dy2), r2 = _mm512_mul_pd(dy1, dx2);
+  __m512d dmax = _mm512_max_pd(_mm512_andnot_pd(sign, dx1), zero);
+  dmax = _mm512_max_pd(_mm512_andnot_pd(sign, dy1), dmax);
+  dmax = _mm512_max_pd(_mm512_andnot_pd(sign, dx2), dmax);
+  dmax = _mm512_max_pd(_mm512_andnot_pd(sign, dy2), dmax);
+  // bound = 2 * ((8 eps) (dmax (1 + 2^-50) + eps) + 2^-51 (|l| + |r2|))
+  const __m512d t0 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(8.0), eps),
+                                   _mm512_add_pd(_mm512_mul_pd(dmax, _mm512_set1_pd(1 + 0x1p-50)), eps));
+  const __m512d t1 = _mm512_mul_pd(_mm512_set1_pd(4 * 0x1p-53),
+                                   _mm512_add_pd(_mm512_andnot_pd(sign, l), _mm512_andnot_pd(sign, r2)));
+  const __m512d bound = _mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_add_pd(t0, t1));
+  const __m512d det = _mm512_sub_pd(l, r2);
+  const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_andnot_pd(sign, det), inf, _CMP_LT_OQ) &
+                          _mm512_cmp_pd_mask(_mm512_andnot_pd(sign, bound), inf, _CMP_LT_OQ);
+  return _mm512_mask_cmp_pd_mask(finite, det, bound, _CMP_GT_OQ);
+}
+
+}  // namespace
+
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void face_discs_x8(const Vec2<double>* const p[8],
+                                                                        const Motion<double>* const mo[8],
+                                                                        double now, const Vec2<double>& g,
+                                                                        double* x, double* y, double* m) {
+  face_discs_x8(p, mo, _mm512_set1_pd(now), _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y)), x, y, m);
+}
+
+__attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx512(
+    const FaceFilterDisc& base, const Vec2<double>* const* p, const Motion<double>* const* mo, std::size_t n,
+    std::uint64_t faces, double now, const Vec2<double>& g) {
+  // The ring's filter values, entries 0..n and the padding after them, eight at a time (up
+  // to entry 8 ceil((n + 1) / 8) - 1 <= 63); then entry n once more past them: the last
+  // group of faces reads up to entry 8 ceil(n / 8) <= 64.
+  alignas(64) double x[kFaceBatchMax + 8], y[kFaceBatchMax + 8], m[kFaceBatchMax + 8];
+  static_assert(8 * ((kFaceBatchMax + 1 + 7) / 8) + 1 <= kFaceBatchMax + 8 && kFaceBatchMax < 64,
+                "the buffers hold the padded ring and its closing entry");
+  const __m512d now8 = _mm512_set1_pd(now);
+  const __m512d g_abs = _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y));
+  std::size_t filled = 0;
+  for (; filled <= n; filled += 8) face_discs_x8(p + filled, mo + filled, now8, g_abs, x + filled, y + filled, m + filled);
+  x[filled] = x[n], y[filled] = y[n], m[filled] = m[n];
+  const __m512d px = _mm512_set1_pd(base.x), py = _mm512_set1_pd(base.y);
+  const __m512d base_m0 = _mm512_set1_pd(std::max(0.0, base.m));
+  for (std::size_t k = 0; k < n; k += 8) {
+    const unsigned want = static_cast<unsigned>(faces >> k) & 0xFFu;
+    if (want == 0) continue;
+    const __mmask8 ok = face_ccw_x8(px, py, base_m0, _mm512_load_pd(x + k), _mm512_load_pd(y + k),
+                                    _mm512_load_pd(m + k), _mm512_loadu_pd(x + k + 1), _mm512_loadu_pd(y + k + 1),
+                                    _mm512_loadu_pd(m + k + 1));
+    if ((want & ~static_cast<unsigned>(ok)) != 0) return false;
+  }
+  return true;
+}
+
+#undef KINETRI_AVX512
+
+}  // namespace kinetri::kinetic::detail
+
+#endif
