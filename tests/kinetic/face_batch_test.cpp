@@ -1,6 +1,7 @@
 // The batched face filter (kinetic/face_batch.hpp: the faces at a disc four at a time in the
-// lanes of AVX2 vectors, as repair_faces_after_impact's scan runs it after every impact)
-// against the scalar filter the engine runs otherwise: the discs' filter values bit for bit
+// lanes of AVX2 vectors, or eight at a time in AVX-512 lanes (face_batch_avx512.cpp) where the
+// CPU has it, as repair_faces_after_impact's scan runs it after every impact) against the
+// scalar filter the engine runs otherwise, both kernels alike: the discs' filter values bit for bit
 // against face_filter_disc_of, and the decision, for rings of random and adversarial discs
 // (NaNs, infinities, huge and subnormal values, zeros of both signs, nearly flat faces, faces
 // not counted), against face_filter_ccw of every counted face. A different decision would
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "kinetri/kinetic/face_batch.hpp"
+#include "kinetri/kinetic/flip_batch.hpp"  // detail::have_avx512
 #include "support/adversarial_doubles.hpp"
 
 namespace kinetri::kinetic {
@@ -45,35 +47,50 @@ bool scalar_all_proven(const FaceFilterDisc& base, const std::vector<Disc>& ring
   return all;
 }
 
+/// Faces a vector: the AVX2 filter's four, the AVX-512 filter's eight.
+enum class Lanes { kFour = 4, kEight = 8 };
+
 bool batch_all_proven(const FaceFilterDisc& base, const std::vector<Disc>& ring, std::size_t n, std::uint64_t faces,
-                      double now, const Vec2<double>& g) {
-  // Entries 0..n, then the padding the kernel reads (up to 4 ceil((n + 1) / 4) - 1): the
-  // padding points at a disc whose values would refute any face, ignored all the same.
+                      double now, const Vec2<double>& g, Lanes lanes) {
+  // Entries 0..n, then the padding the kernel reads (up to L ceil((n + 1) / L) - 1, L its
+  // lanes): the padding points at a disc whose values would refute any face, ignored all
+  // the same.
   static const Disc poison = {{std::numeric_limits<double>::quiet_NaN(), 0}, {0, 0, 0, 0, 0}};
-  const std::size_t size = 4 * ((n + 4) / 4);
+  const std::size_t L = static_cast<std::size_t>(lanes);
+  const std::size_t size = L * ((n + L) / L);
   std::vector<const Vec2<double>*> p(size, &poison.p);
   std::vector<const Motion<double>*> mo(size, &poison.mo);
   for (std::size_t k = 0; k <= n; ++k) p[k] = &ring[k].p, mo[k] = &ring[k].mo;
-  return detail::faces_proven_ccw_avx2(base, p.data(), mo.data(), n, faces, now, g);
+  return lanes == Lanes::kFour ? detail::faces_proven_ccw_avx2(base, p.data(), mo.data(), n, faces, now, g)
+                               : detail::faces_proven_ccw_avx512(base, p.data(), mo.data(), n, faces, now, g);
 }
 
-TEST(FaceBatch, DiscValuesAreFaceFilterDiscOfBitForBit) {
-  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  test::AdversarialDoubles gen(31);
+#define KINETRI_SKIP_WITHOUT(lanes)                                                                  \
+  do {                                                                                             \
+    if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path"; \
+    if ((lanes) == Lanes::kEight && !detail::have_avx512())                                        \
+      GTEST_SKIP() << "this CPU has no AVX-512 F/DQ/VL: the engine runs the AVX2 filter, not tested here"; \
+  } while (false)
+
+void check_disc_values(Lanes lanes, std::uint64_t seed) {
+  test::AdversarialDoubles gen(seed);
+  const int L = static_cast<int>(lanes);
   for (int trial = 0; trial < 200000; ++trial) {
-    Disc d[4];
+    Disc d[8];
     for (auto& e : d) {
       e.p = {gen.mixed(), gen.mixed()};
       e.mo = {gen.mixed(), gen.mixed(), gen.mixed(), gen.mixed(), gen.mixed()};
     }
-    if (trial % 5 == 0) d[3] = d[0];
+    if (trial % 5 == 0) d[L - 1] = d[0];
     const double now = gen.mixed();
     const Vec2<double> g = {gen.mixed(), gen.mixed()};
-    const Vec2<double>* p[4] = {&d[0].p, &d[1].p, &d[2].p, &d[3].p};
-    const Motion<double>* mo[4] = {&d[0].mo, &d[1].mo, &d[2].mo, &d[3].mo};
-    alignas(32) double x[4], y[4], m[4];
-    detail::face_discs_x4(p, mo, now, g, x, y, m);
-    for (int l = 0; l < 4; ++l) {
+    const Vec2<double>* p[8];
+    const Motion<double>* mo[8];
+    for (int l = 0; l < 8; ++l) p[l] = &d[l].p, mo[l] = &d[l].mo;
+    alignas(64) double x[8], y[8], m[8];
+    if (lanes == Lanes::kFour) detail::face_discs_x4(p, mo, now, g, x, y, m);
+    else detail::face_discs_x8(p, mo, now, g, x, y, m);
+    for (int l = 0; l < L; ++l) {
       const FaceFilterDisc want = face_filter_disc_of(d[l].p, d[l].mo, now, g);
       ASSERT_EQ(bits(x[l]), bits(want.x)) << "trial " << trial << ", lane " << l;
       ASSERT_EQ(bits(y[l]), bits(want.y)) << "trial " << trial << ", lane " << l;
@@ -82,20 +99,30 @@ TEST(FaceBatch, DiscValuesAreFaceFilterDiscOfBitForBit) {
   }
 }
 
+TEST(FaceBatch, DiscValuesAreFaceFilterDiscOfBitForBit) {
+  KINETRI_SKIP_WITHOUT(Lanes::kFour);
+  check_disc_values(Lanes::kFour, 31);
+}
+
+TEST(FaceBatch, DiscValuesAreFaceFilterDiscOfBitForBitInEightLanes) {
+  KINETRI_SKIP_WITHOUT(Lanes::kEight);
+  check_disc_values(Lanes::kEight, 34);
+}
+
 // Rings as the engine meets them: a base disc and 3..kFaceBatchMax neighbours around it at
 // one scale (the faces counterclockwise and proven), with perturbations that make faces
 // nearly flat (a neighbour moved onto the line of the base and the next one, by a few ulps
 // or exactly), clockwise, at the filter's margin (huge motions: eps large) and adversarial
-// values in any field; faces at the infinite vertex not counted (a hull disc's ring).
-TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRing) {
-  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  test::AdversarialDoubles gen(32);
+// values in any field; faces at the infinite vertex not counted (a hull disc's ring). Every
+// ring size 1..kFaceBatchMax, every fifth trial (hundreds of rings each).
+void check_rings(Lanes lanes, std::uint64_t seed) {
+  test::AdversarialDoubles gen(seed);
   std::mt19937_64& rng = gen.rng();
   std::uniform_real_distribution<double> unit(-1, 1), angle(0, 2 * std::acos(-1.0));
   int rings = 0, proven_rings = 0, refuted_rings = 0, proven = 0, refuted = 0, lone_refuted = 0;
   for (int trial = 0; trial < 60000; ++trial) {
-    const std::size_t n = trial % 10 == 0 ? 1 + static_cast<std::size_t>(gen.below(static_cast<int>(detail::kFaceBatchMax)))
-                                          : 3 + static_cast<std::size_t>(gen.below(12));
+    const std::size_t n = trial % 5 == 0 ? 1 + static_cast<std::size_t>(trial / 5) % detail::kFaceBatchMax
+                                         : 3 + static_cast<std::size_t>(gen.below(12));
     const double scale = std::ldexp(1.0, gen.below(60) - 30);
     const double cx = unit(rng) * scale * 8, cy = unit(rng) * scale * 8;
     const double now = trial % 3 == 0 ? 0.0 : std::fabs(unit(rng)) * 100;
@@ -167,7 +194,7 @@ TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRing) {
     const FaceFilterDisc base = face_filter_disc_of(base_copy.p, base_copy.mo, now, g);
     int pr = 0, rf = 0;
     const bool want = scalar_all_proven(base, ring, n, faces, now, g, &pr, &rf);
-    const bool got = batch_all_proven(base, ring, n, faces, now, g);
+    const bool got = batch_all_proven(base, ring, n, faces, now, g, lanes);
     ASSERT_EQ(got, want) << "trial " << trial << ", n " << n << ", faces " << std::hex << faces;
     // Each refuted face alone: the lane that refutes must be the face's own.
     if (rf > 0)
@@ -176,7 +203,7 @@ TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRing) {
           int p1 = 0, r1 = 0;
           const std::uint64_t one = std::uint64_t{1} << k;
           const bool w1 = scalar_all_proven(base, ring, n, one, now, g, &p1, &r1);
-          ASSERT_EQ(batch_all_proven(base, ring, n, one, now, g), w1) << "trial " << trial << ", face " << k;
+          ASSERT_EQ(batch_all_proven(base, ring, n, one, now, g, lanes), w1) << "trial " << trial << ", face " << k;
           lone_refuted += !w1;
         }
     ++rings;
@@ -191,11 +218,22 @@ TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRing) {
   EXPECT_GT(lone_refuted, 1000);
 }
 
+TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRing) {
+  KINETRI_SKIP_WITHOUT(Lanes::kFour);
+  check_rings(Lanes::kFour, 32);
+}
+
+TEST(FaceBatch, DecisionIsTheScalarFiltersOnEveryRingInEightLanes) {
+  KINETRI_SKIP_WITHOUT(Lanes::kEight);
+  check_rings(Lanes::kEight, 35);
+}
+
 // Single faces from adversarial values in every field of all three discs: the decision
-// lane by lane (a one-face ring, the face in every lane position of a four-face ring).
-TEST(FaceBatch, DecisionOnAdversarialFacesInEveryLane) {
-  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  test::AdversarialDoubles gen(33);
+// lane by lane (a one-face ring, the face in every lane position of a ring of four faces, or
+// eight in AVX-512 lanes).
+void check_lanes(Lanes lanes, std::uint64_t seed) {
+  const std::size_t L = static_cast<std::size_t>(lanes);
+  test::AdversarialDoubles gen(seed);
   int proven = 0, refuted = 0;
   for (int trial = 0; trial < 200000; ++trial) {
     const auto draw = [&]() {
@@ -210,19 +248,30 @@ TEST(FaceBatch, DecisionOnAdversarialFacesInEveryLane) {
     const Vec2<double> g = trial % 2 ? Vec2<double>{gx, gy} : Vec2<double>{0, -1};
     const double t = trial % 2 ? now : 0.0;
     const Disc b = draw();
-    std::vector<Disc> ring(5);
+    std::vector<Disc> ring(L + 1);
     for (auto& d : ring) d = draw();
     const FaceFilterDisc base = face_filter_disc_of(b.p, b.mo, t, g);
-    for (std::size_t k = 0; k < 4; ++k) {
+    for (std::size_t k = 0; k < L; ++k) {
       int p1 = 0, r1 = 0;
-      const bool want = scalar_all_proven(base, ring, 4, std::uint64_t{1} << k, t, g, &p1, &r1);
-      ASSERT_EQ(batch_all_proven(base, ring, 4, std::uint64_t{1} << k, t, g), want) << "trial " << trial << ", lane " << k;
+      const bool want = scalar_all_proven(base, ring, L, std::uint64_t{1} << k, t, g, &p1, &r1);
+      ASSERT_EQ(batch_all_proven(base, ring, L, std::uint64_t{1} << k, t, g, lanes), want)
+          << "trial " << trial << ", lane " << k;
       ++(want ? proven : refuted);
     }
   }
   std::printf("%d faces proven, %d not\n", proven, refuted);
   EXPECT_GT(proven, 50000);
   EXPECT_GT(refuted, 50000);
+}
+
+TEST(FaceBatch, DecisionOnAdversarialFacesInEveryLane) {
+  KINETRI_SKIP_WITHOUT(Lanes::kFour);
+  check_lanes(Lanes::kFour, 33);
+}
+
+TEST(FaceBatch, DecisionOnAdversarialFacesInEveryLaneOfEight) {
+  KINETRI_SKIP_WITHOUT(Lanes::kEight);
+  check_lanes(Lanes::kEight, 36);
 }
 
 #endif  // (without KINETRI_POWER_AVX2 there is no kernel: the engine runs the scalar path)
