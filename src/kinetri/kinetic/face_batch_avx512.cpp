@@ -51,19 +51,16 @@ KINETRI_AVX512 void rows2_x8(const double* const r[8], __m512d& a, __m512d& b) {
   b = _mm512_permutex2var_pd(w[0], _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1), w[1]);
 }
 
-/// face_discs_x4 in eight lanes: m = ((|x| + |y|) + (|vx| + |vy|) dt) + (g_abs dt) dt.
+/// face_discs_x4 in eight lanes, into vectors: m = ((|x| + |y|) + (|vx| + |vy|) dt) + (g_abs dt) dt.
 KINETRI_AVX512 void face_discs_x8(const Vec2<double>* const p[8], const Motion<double>* const mo[8], __m512d now,
-                                  __m512d g_abs, double* x, double* y, double* m) {
+                                  __m512d g_abs, __m512d& x, __m512d& y, __m512d& m) {
   static_assert(sizeof(Vec2<double>) == 16 && offsetof(Motion<double>, vx) == 16 &&
                     offsetof(Motion<double>, t_ref) == 32,
                 "a motion's x, y, vx, vy, t_ref are consecutive doubles");
   const __m512d sign = _mm512_set1_pd(-0.0);
   const double* rows[8];
   for (int l = 0; l < 8; ++l) rows[l] = &p[l]->x;
-  __m512d px, py;
-  rows2_x8(rows, px, py);
-  _mm512_storeu_pd(x, px);
-  _mm512_storeu_pd(y, py);
+  rows2_x8(rows, x, y);
   for (int l = 0; l < 8; ++l) rows[l] = &mo[l]->x;
   __m512d c[4];
   rows4_x8(rows, c);
@@ -73,7 +70,7 @@ KINETRI_AVX512 void face_discs_x8(const Vec2<double>* const p[8], const Motion<d
   const __m512d s0 = _mm512_add_pd(_mm512_andnot_pd(sign, c[0]), _mm512_andnot_pd(sign, c[1]));
   const __m512d s1 = _mm512_mul_pd(_mm512_add_pd(_mm512_andnot_pd(sign, c[2]), _mm512_andnot_pd(sign, c[3])), dt);
   const __m512d s2 = _mm512_mul_pd(_mm512_mul_pd(g_abs, dt), dt);
-  _mm512_storeu_pd(m, _mm512_add_pd(_mm512_add_pd(s0, s1), s2));
+  m = _mm512_add_pd(_mm512_add_pd(s0, s1), s2);
 }
 
 /// face_ccw_x4 in eight lanes: the mask of the lanes where face_filter_ccw holds.
@@ -109,32 +106,42 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) void face_discs_x8(const Ve
                                                                         const Motion<double>* const mo[8],
                                                                         double now, const Vec2<double>& g,
                                                                         double* x, double* y, double* m) {
-  face_discs_x8(p, mo, _mm512_set1_pd(now), _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y)), x, y, m);
+  __m512d vx, vy, vm;
+  face_discs_x8(p, mo, _mm512_set1_pd(now), _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y)), vx, vy, vm);
+  _mm512_storeu_pd(x, vx);
+  _mm512_storeu_pd(y, vy);
+  _mm512_storeu_pd(m, vm);
 }
 
 __attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx512(
     const FaceFilterDisc& base, const Vec2<double>* const* p, const Motion<double>* const* mo, std::size_t n,
     std::uint64_t faces, double now, const Vec2<double>& g) {
-  // The ring's filter values, entries 0..n and the padding after them, eight at a time (up
-  // to entry 8 ceil((n + 1) / 8) - 1 <= 63); then entry n once more past them: the last
-  // group of faces reads up to entry 8 ceil(n / 8) <= 64.
-  alignas(64) double x[kFaceBatchMax + 8], y[kFaceBatchMax + 8], m[kFaceBatchMax + 8];
-  static_assert(8 * ((kFaceBatchMax + 1 + 7) / 8) + 1 <= kFaceBatchMax + 8 && kFaceBatchMax < 64,
-                "the buffers hold the padded ring and its closing entry");
+  // The ring's filter values eight entries a group (group j: entries 8 j .. 8 j + 7), each
+  // group computed just before the faces that read it: the faces 8 j .. 8 j + 7 read q from
+  // group j and r from its entries shifted down one lane, the next group's first entering
+  // lane 7 (valignq: moves only, in registers; the AVX2 filter's unaligned reloads of the
+  // stored values failed store-to-load forwarding). Group j + 1 is computed only where face
+  // 8 j + 7 is in the ring (8 j + 8 <= n), so entries past 8 ceil((n + 1) / 8) - 1 are never
+  // read; lane 7's r of a last group is otherwise padding, of no counted face.
   const __m512d now8 = _mm512_set1_pd(now);
   const __m512d g_abs = _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y));
-  std::size_t filled = 0;
-  for (; filled <= n; filled += 8) face_discs_x8(p + filled, mo + filled, now8, g_abs, x + filled, y + filled, m + filled);
-  x[filled] = x[n], y[filled] = y[n], m[filled] = m[n];
   const __m512d px = _mm512_set1_pd(base.x), py = _mm512_set1_pd(base.y);
   const __m512d base_m0 = _mm512_set1_pd(std::max(0.0, base.m));
+  static_assert(kFaceBatchMax < 64, "a face is a bit of a 64-bit mask");
+  const auto shift = [](__m512d next, __m512d cur) __attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) {
+    return _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(next), _mm512_castpd_si512(cur), 1));
+  };
+  __m512d cx, cy, cm;
+  face_discs_x8(p, mo, now8, g_abs, cx, cy, cm);
   for (std::size_t k = 0; k < n; k += 8) {
+    __m512d nx = cx, ny = cy, nm = cm;
+    if (k + 8 <= n) face_discs_x8(p + k + 8, mo + k + 8, now8, g_abs, nx, ny, nm);
     const unsigned want = static_cast<unsigned>(faces >> k) & 0xFFu;
-    if (want == 0) continue;
-    const __mmask8 ok = face_ccw_x8(px, py, base_m0, _mm512_load_pd(x + k), _mm512_load_pd(y + k),
-                                    _mm512_load_pd(m + k), _mm512_loadu_pd(x + k + 1), _mm512_loadu_pd(y + k + 1),
-                                    _mm512_loadu_pd(m + k + 1));
-    if ((want & ~static_cast<unsigned>(ok)) != 0) return false;
+    if (want != 0) {
+      const __mmask8 ok = face_ccw_x8(px, py, base_m0, cx, cy, cm, shift(nx, cx), shift(ny, cy), shift(nm, cm));
+      if ((want & ~static_cast<unsigned>(ok)) != 0) return false;
+    }
+    cx = nx, cy = ny, cm = nm;
   }
   return true;
 }
