@@ -62,8 +62,25 @@ bool batch_all_proven(const FaceFilterDisc& base, const std::vector<Disc>& ring,
   std::vector<const Motion<double>*> mo(size, &poison.mo);
   for (std::size_t k = 0; k <= n; ++k) p[k] = &ring[k].p, mo[k] = &ring[k].mo;
   return lanes == Lanes::kFour ? detail::faces_proven_ccw_avx2(base, p.data(), mo.data(), n, faces, now, g)
-                               : detail::faces_proven_ccw_avx512(base, p.data(), mo.data(), n, faces, now, g);
+                               : detail::faces_proven_ccw_avx512(base, mo.data(), n, faces, now, g);
 }
+
+/// The AVX-512 filter computes the positions from the motions (Motion::position_at at now,
+/// as the engine's are): a ring for it has p = mo.position_at(now, g). Fifteen discs in 16
+/// keep the position the ring drew (nearly flat faces and all: a motion with x, y there and
+/// t_ref = now, whose position at now is x, y, a zero perhaps of the other sign, unless vx,
+/// vy or g is not finite), the sixteenth takes its motion's.
+void positions_from_motions(std::vector<Disc>& ring, std::size_t n, double now, const Vec2<double>& g,
+                            test::AdversarialDoubles& gen) {
+  for (std::size_t k = 0; k < n; ++k) {
+    Disc& d = ring[k];
+    if (gen.below(16) != 0) d.mo = {d.p.x, d.p.y, d.mo.vx, d.mo.vy, now};
+    d.p = d.mo.position_at(now, g);
+  }
+  if (ring.size() > n) ring[n] = ring[0];
+}
+
+bool same_double(double a, double b) { return bits(a) == bits(b) || (std::isnan(a) && std::isnan(b)); }
 
 #define KINETRI_SKIP_WITHOUT(lanes)                                                                  \
   do {                                                                                             \
@@ -88,8 +105,18 @@ void check_disc_values(Lanes lanes, std::uint64_t seed) {
     const Motion<double>* mo[8];
     for (int l = 0; l < 8; ++l) p[l] = &d[l].p, mo[l] = &d[l].mo;
     alignas(64) double x[8], y[8], m[8];
-    if (lanes == Lanes::kFour) detail::face_discs_x4(p, mo, now, g, x, y, m);
-    else detail::face_discs_x8(p, mo, now, g, x, y, m);
+    if (lanes == Lanes::kFour) {
+      detail::face_discs_x4(p, mo, now, g, x, y, m);
+    } else {
+      // Positions from the motions: Motion::position_at's (a NaN as a NaN), then m bit for bit.
+      detail::face_discs_x8(mo, now, g, x, y, m);
+      for (int l = 0; l < L; ++l) {
+        const Vec2<double> at = d[l].mo.position_at(now, g);
+        ASSERT_TRUE(same_double(x[l], at.x)) << "trial " << trial << ", lane " << l << ": " << x[l] << " vs " << at.x;
+        ASSERT_TRUE(same_double(y[l], at.y)) << "trial " << trial << ", lane " << l << ": " << y[l] << " vs " << at.y;
+        x[l] = at.x, y[l] = at.y, d[l].p = at;
+      }
+    }
     for (int l = 0; l < L; ++l) {
       const FaceFilterDisc want = face_filter_disc_of(d[l].p, d[l].mo, now, g);
       ASSERT_EQ(bits(x[l]), bits(want.x)) << "trial " << trial << ", lane " << l;
@@ -189,6 +216,7 @@ void check_rings(Lanes lanes, std::uint64_t seed) {
       }
       if (k == 0) ring[n] = ring[0];
     }
+    if (lanes == Lanes::kEight) positions_from_motions(ring, n, now, g, gen);
     Disc base_copy = base_disc;
     if (trial % 97 == 0) base_copy.p.x = gen.mixed();
     const FaceFilterDisc base = face_filter_disc_of(base_copy.p, base_copy.mo, now, g);
@@ -250,6 +278,9 @@ void check_lanes(Lanes lanes, std::uint64_t seed) {
     const Disc b = draw();
     std::vector<Disc> ring(L + 1);
     for (auto& d : ring) d = draw();
+    if (lanes == Lanes::kEight) {
+      positions_from_motions(ring, L + 1, t, g, gen);  // every entry its own (no closing copy)
+    }
     const FaceFilterDisc base = face_filter_disc_of(b.p, b.mo, t, g);
     for (std::size_t k = 0; k < L; ++k) {
       int p1 = 0, r1 = 0;

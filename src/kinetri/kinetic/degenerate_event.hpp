@@ -759,8 +759,8 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
 #ifdef KINETRI_POWER_AVX2
     if constexpr (std::is_same_v<T, double>) {
       if (detail::have_avx2() && !suspect) {
-        // The same faces four at a time (face_batch.hpp, the same decision for every
-        // input). v's neighbours in counterclockwise order are the ring: entry 0 the target
+        // The same faces four at a time, or eight where the CPU has AVX-512 (face_batch.hpp,
+        // face_batch_avx512.cpp, the same decision for every input). v's neighbours in counterclockwise order are the ring: entry 0 the target
         // of v's first outgoing half-edge h_0, entry k + 1 the apex of h_k (the target of
         // h_k+1), so that face k is (v, entry k, entry k + 1) and entry d = entry 0 closes
         // it (d: v's degree). A face at the infinite vertex is not counted (its entry reads
@@ -768,17 +768,22 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
         const HalfEdge start = tds_.edge_of(v);
         constexpr std::size_t kMax = detail::kFaceBatchMax;
         Vec2<double> ring_at[kMax + 1];  // the ring's positions at now_ (moving()'s)
-        const Vec2<double>* ring_p[kMax + 8];
+        const Vec2<double>* ring_p[kMax + 4];
         const Motion<double>* ring_mo[kMax + 8];
         std::uint64_t infinite = 0;  // bit k: entry k is the infinite vertex (a hull disc's spoke)
+        // AVX-512: eight faces a vector, the positions computed in the lanes from the motions
+        // (face_batch_avx512.cpp, the same decision); ring_at and ring_p stay unset.
+        const bool eight = detail::have_avx512();
         const auto put = [&](std::size_t k, VertexId q) __attribute__((always_inline)) {
           if (q == kInfinite) [[unlikely]] {
             infinite |= std::uint64_t{1} << k;
             q = v;
           }
           const DiscState& s = disc_[q];
-          ring_at[k] = s.motion.position_at(now_, g_);
-          ring_p[k] = &ring_at[k];
+          if (!eight) {
+            ring_at[k] = s.motion.position_at(now_, g_);
+            ring_p[k] = &ring_at[k];
+          }
           ring_mo[k] = &s.motion;
         };
         std::size_t d = 0;
@@ -796,13 +801,17 @@ bool Engine<T>::repair_faces_after_impact(std::uint32_t i, std::uint32_t j) {
           batched = true;
           const std::uint64_t all = (std::uint64_t{1} << d) - 1, finite = ~infinite;
           on_hull = (infinite & all) != 0;
-          // The padding the kernels read: up to entry 4 ceil((d + 1) / 4) - 1 (AVX2), 8 ceil((d + 1) / 8) - 1
-          // (AVX-512, eight faces a vector where the CPU has it: face_batch_avx512.cpp, the same decision).
-          for (std::size_t k = d + 1; k < d + 8; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
           const std::uint64_t faces = finite & (finite >> 1) & all;  // entry d is entry 0
-          const bool proven = detail::have_avx512()
-                                  ? detail::faces_proven_ccw_avx512(dv, ring_p, ring_mo, d, faces, now_, g_)
-                                  : detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_);
+          // The padding the kernels read: up to entry 8 ceil((d + 1) / 8) - 1 (AVX-512),
+          // 4 ceil((d + 1) / 4) - 1 (AVX2).
+          bool proven;
+          if (eight) {
+            for (std::size_t k = d + 1; k < d + 8; ++k) ring_mo[k] = ring_mo[0];
+            proven = detail::faces_proven_ccw_avx512(dv, ring_mo, d, faces, now_, g_);
+          } else {
+            for (std::size_t k = d + 1; k < d + 4; ++k) ring_p[k] = ring_p[0], ring_mo[k] = ring_mo[0];
+            proven = detail::faces_proven_ccw_avx2(dv, ring_p, ring_mo, d, faces, now_, g_);
+          }
           if (!proven) suspect = true;
         }
       }

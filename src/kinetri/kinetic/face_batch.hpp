@@ -178,16 +178,20 @@ __attribute__((target("avx2"), noinline)) inline bool faces_proven_ccw_avx2(cons
 }
 
 /// faces_proven_ccw_avx2 with eight faces (and eight discs' filter values) a 512-bit vector
-/// (face_batch_avx512.cpp, compiled without contraction to FMA): the same operations in the
-/// same order in each lane, so the same decision for every input. Every pointer up to entry
+/// (face_batch_avx512.cpp, compiled without contraction to FMA), the ring given by its
+/// motions alone: entry k's position is mo[k]->position_at(now, g), computed in the lanes
+/// with Motion::position_at's operations in its order (the engine's positions at now), and
+/// the rest the same operations in the same order in each lane, so the same decision as
+/// face_filter_ccw(base, face_filter_disc_of(mo[k]->position_at(now, g), *mo[k], now, g), ...
+/// entry k + 1 ...) over the counted faces, for every input. Every pointer up to entry
 /// 8 ceil((n + 1) / 8) - 1 must be valid (at most entry 63). Only where have_avx512()
 /// (flip_batch.hpp).
-bool faces_proven_ccw_avx512(const FaceFilterDisc& base, const Vec2<double>* const* p,
-                             const Motion<double>* const* mo, std::size_t n, std::uint64_t faces, double now,
-                             const Vec2<double>& g);
-/// face_discs_x4 in eight lanes (x, y, m [0..7]), for the tests. Only where have_avx512().
-void face_discs_x8(const Vec2<double>* const p[8], const Motion<double>* const mo[8], double now,
-                   const Vec2<double>& g, double* x, double* y, double* m);
+bool faces_proven_ccw_avx512(const FaceFilterDisc& base, const Motion<double>* const* mo, std::size_t n,
+                             std::uint64_t faces, double now, const Vec2<double>& g);
+/// The eight-lane disc values (x, y: mo[l]->position_at(now, g); m: face_filter_disc_of's)
+/// into x, y, m [0..7], for the tests. Only where have_avx512().
+void face_discs_x8(const Motion<double>* const mo[8], double now, const Vec2<double>& g, double* x, double* y,
+                   double* m);
 
 }  // namespace kinetri::kinetic::detail
 #endif

@@ -38,35 +38,27 @@ KINETRI_AVX512 void rows4_x8(const double* const r[8], __m512d out[4]) {
   out[3] = _mm512_permutex2var_pd(hi01, second, hi23);
 }
 
-/// Two consecutive doubles of eight rows as two vectors (flip_batch_avx512.cpp's pairs_x8).
-KINETRI_AVX512 void rows2_x8(const double* const r[8], __m512d& a, __m512d& b) {
-  __m512d w[2];
-  for (int h = 0; h < 2; ++h) {
-    const double* const* p = r + 4 * h;
-    const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0])), _mm_loadu_pd(p[1]), 1);
-    const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[2])), _mm_loadu_pd(p[3]), 1);
-    w[h] = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
-  }
-  a = _mm512_permutex2var_pd(w[0], _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), w[1]);
-  b = _mm512_permutex2var_pd(w[0], _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1), w[1]);
-}
-
-/// face_discs_x4 in eight lanes, into vectors: m = ((|x| + |y|) + (|vx| + |vy|) dt) + (g_abs dt) dt.
-KINETRI_AVX512 void face_discs_x8(const Vec2<double>* const p[8], const Motion<double>* const mo[8], __m512d now,
+/// face_filter_disc_of(mo.position_at(now, g), mo, now, g) of eight motions (lane l:
+/// *mo[l]), into vectors: a motion's x, y, vx, vy one 32-byte load, eight of them transposed
+/// (moves only); the position Motion::position_at's operations in its order,
+/// (x + vx dt) + gx (dt dt / 2) with dt = now - t_ref (as flip_batch_avx512.cpp's
+/// gather_free_x8), and m face_filter_disc_of's: ((|x| + |y|) + (|vx| + |vy|) |dt|) + (g_abs |dt|) |dt|.
+KINETRI_AVX512 void face_discs_x8(const Motion<double>* const mo[8], __m512d now, __m512d gx, __m512d gy,
                                   __m512d g_abs, __m512d& x, __m512d& y, __m512d& m) {
-  static_assert(sizeof(Vec2<double>) == 16 && offsetof(Motion<double>, vx) == 16 &&
-                    offsetof(Motion<double>, t_ref) == 32,
+  static_assert(offsetof(Motion<double>, vx) == 16 && offsetof(Motion<double>, t_ref) == 32,
                 "a motion's x, y, vx, vy, t_ref are consecutive doubles");
   const __m512d sign = _mm512_set1_pd(-0.0);
   const double* rows[8];
-  for (int l = 0; l < 8; ++l) rows[l] = &p[l]->x;
-  rows2_x8(rows, x, y);
   for (int l = 0; l < 8; ++l) rows[l] = &mo[l]->x;
   __m512d c[4];
   rows4_x8(rows, c);
   const __m512d t_ref = _mm512_set_pd(mo[7]->t_ref, mo[6]->t_ref, mo[5]->t_ref, mo[4]->t_ref, mo[3]->t_ref,
                                       mo[2]->t_ref, mo[1]->t_ref, mo[0]->t_ref);
-  const __m512d dt = _mm512_andnot_pd(sign, _mm512_sub_pd(now, t_ref));
+  const __m512d delta = _mm512_sub_pd(now, t_ref);
+  const __m512d half = _mm512_div_pd(_mm512_mul_pd(delta, delta), _mm512_set1_pd(2.0));
+  x = _mm512_add_pd(_mm512_add_pd(c[0], _mm512_mul_pd(c[2], delta)), _mm512_mul_pd(gx, half));
+  y = _mm512_add_pd(_mm512_add_pd(c[1], _mm512_mul_pd(c[3], delta)), _mm512_mul_pd(gy, half));
+  const __m512d dt = _mm512_andnot_pd(sign, delta);
   const __m512d s0 = _mm512_add_pd(_mm512_andnot_pd(sign, c[0]), _mm512_andnot_pd(sign, c[1]));
   const __m512d s1 = _mm512_mul_pd(_mm512_add_pd(_mm512_andnot_pd(sign, c[2]), _mm512_andnot_pd(sign, c[3])), dt);
   const __m512d s2 = _mm512_mul_pd(_mm512_mul_pd(g_abs, dt), dt);
@@ -102,19 +94,19 @@ KINETRI_AVX512 __mmask8 face_ccw_x8(__m512d px, __m512d py, __m512d base_m0, __m
 
 }  // namespace
 
-__attribute__((target("avx512f,avx512dq,avx512vl"))) void face_discs_x8(const Vec2<double>* const p[8],
-                                                                        const Motion<double>* const mo[8],
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void face_discs_x8(const Motion<double>* const mo[8],
                                                                         double now, const Vec2<double>& g,
                                                                         double* x, double* y, double* m) {
   __m512d vx, vy, vm;
-  face_discs_x8(p, mo, _mm512_set1_pd(now), _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y)), vx, vy, vm);
+  face_discs_x8(mo, _mm512_set1_pd(now), _mm512_set1_pd(g.x), _mm512_set1_pd(g.y),
+                _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y)), vx, vy, vm);
   _mm512_storeu_pd(x, vx);
   _mm512_storeu_pd(y, vy);
   _mm512_storeu_pd(m, vm);
 }
 
 __attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx512(
-    const FaceFilterDisc& base, const Vec2<double>* const* p, const Motion<double>* const* mo, std::size_t n,
+    const FaceFilterDisc& base, const Motion<double>* const* mo, std::size_t n,
     std::uint64_t faces, double now, const Vec2<double>& g) {
   // The ring's filter values eight entries a group (group j: entries 8 j .. 8 j + 7), each
   // group computed just before the faces that read it: the faces 8 j .. 8 j + 7 read q from
@@ -123,7 +115,7 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx51
   // stored values failed store-to-load forwarding). Group j + 1 is computed only where face
   // 8 j + 7 is in the ring (8 j + 8 <= n), so entries past 8 ceil((n + 1) / 8) - 1 are never
   // read; lane 7's r of a last group is otherwise padding, of no counted face.
-  const __m512d now8 = _mm512_set1_pd(now);
+  const __m512d now8 = _mm512_set1_pd(now), gx = _mm512_set1_pd(g.x), gy = _mm512_set1_pd(g.y);
   const __m512d g_abs = _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y));
   const __m512d px = _mm512_set1_pd(base.x), py = _mm512_set1_pd(base.y);
   const __m512d base_m0 = _mm512_set1_pd(std::max(0.0, base.m));
@@ -132,10 +124,10 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx51
     return _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(next), _mm512_castpd_si512(cur), 1));
   };
   __m512d cx, cy, cm;
-  face_discs_x8(p, mo, now8, g_abs, cx, cy, cm);
+  face_discs_x8(mo, now8, gx, gy, g_abs, cx, cy, cm);
   for (std::size_t k = 0; k < n; k += 8) {
     __m512d nx = cx, ny = cy, nm = cm;
-    if (k + 8 <= n) face_discs_x8(p + k + 8, mo + k + 8, now8, g_abs, nx, ny, nm);
+    if (k + 8 <= n) face_discs_x8(mo + k + 8, now8, gx, gy, g_abs, nx, ny, nm);
     const unsigned want = static_cast<unsigned>(faces >> k) & 0xFFu;
     if (want != 0) {
       const __mmask8 ok = face_ccw_x8(px, py, base_m0, cx, cy, cm, shift(nx, cx), shift(ny, cy), shift(nm, cm));
