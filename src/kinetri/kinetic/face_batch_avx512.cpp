@@ -1,7 +1,7 @@
 // face_batch.hpp's filter in AVX-512 lanes: eight faces (and eight discs' filter values) a
-// __m512d, each lane running face_filter_disc_of's and face_filter_ccw's operations in the
-// scalar order, like the AVX2 filter's four. The traps of flip_batch_avx512.cpp, shut the
-// same way:
+// __m512d, each lane running Motion::position_at's (the ring's positions at now),
+// face_filter_disc_of's and face_filter_ccw's operations in the scalar order, like the AVX2
+// filter's four. The traps of flip_batch_avx512.cpp, shut the same way:
 //  - Contraction. avx512f enables FMA, and GCC contracts a plain vector `a * b + c` into
 //    vfmadd when FMA is on (one rounding where the scalar code rounds twice). This file is
 //    compiled with -ffp-contract=off (CMakeLists.txt, set_source_files_properties); its
@@ -111,10 +111,11 @@ __attribute__((target("avx512f,avx512dq,avx512vl"))) bool faces_proven_ccw_avx51
   // The ring's filter values eight entries a group (group j: entries 8 j .. 8 j + 7), each
   // group computed just before the faces that read it: the faces 8 j .. 8 j + 7 read q from
   // group j and r from its entries shifted down one lane, the next group's first entering
-  // lane 7 (valignq: moves only, in registers; the AVX2 filter's unaligned reloads of the
-  // stored values failed store-to-load forwarding). Group j + 1 is computed only where face
-  // 8 j + 7 is in the ring (8 j + 8 <= n), so entries past 8 ceil((n + 1) / 8) - 1 are never
-  // read; lane 7's r of a last group is otherwise padding, of no counted face.
+  // lane 7 (valignq: moves only, in registers; a first version's unaligned reloads of the
+  // stored values, as the AVX2 filter's, made it no faster than the AVX2 filter in the
+  // profile: docs/benchmarks.md, eleventh round, branch fb512). Group j + 1 is computed only
+  // where face 8 j + 7 is in the ring (8 j + 8 <= n), so entries past 8 ceil((n + 1) / 8) - 1
+  // are never read; lane 7's r of a last group is otherwise padding, of no counted face.
   const __m512d now8 = _mm512_set1_pd(now), gx = _mm512_set1_pd(g.x), gy = _mm512_set1_pd(g.y);
   const __m512d g_abs = _mm512_set1_pd(std::fabs(g.x) + std::fabs(g.y));
   const __m512d px = _mm512_set1_pd(base.x), py = _mm512_set1_pd(base.y);
