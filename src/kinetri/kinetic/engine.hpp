@@ -295,6 +295,9 @@ class Engine {
   void schedule_touched_plane();
   /// schedule_edge's last step, shared by the batch: the earlier of contact and certificate
   /// failure goes into the queue (a tentative certificate as a recheck), or nothing.
+  /// set_edge_event from a flip batch's fields r of one edge (flip_batch_index(edge, 0)): the
+  /// interior branch of schedule_edge; contact_allowed false drops the contact (a padded seam).
+  void set_batched_edge_event(std::uint32_t slot, const double* r, bool contact_allowed);
   void set_edge_event(std::uint32_t slot, const std::optional<T>& t_contact, const std::optional<T>& t_cert,
                       EventKind kind, bool tentative, std::uint32_t rechecks_left);
   void collect_edges(std::uint32_t i);

@@ -328,6 +328,25 @@ template <class T>
 }
 
 template <class T>
+[[gnu::always_inline]] inline void Engine<T>::set_batched_edge_event(std::uint32_t slot, const double* r,
+                                                                     bool contact_allowed) {
+  // schedule_edge's interior branch from the batch's fields (field f at r[4 f]): the contact
+  // where there is one, the bound as a recheck, or the exact failure when there is no bound.
+  std::optional<T> t_contact;
+  if (r[28] != 0 && contact_allowed) t_contact = T(r[24]);
+  const double bound = r[20];
+  std::optional<T> t_cert;
+  const bool tentative = bound > 0;
+  if (tentative) {
+    if (bound < std::numeric_limits<double>::infinity()) t_cert = T(bound);
+  } else {
+    const T d[5] = {T(r[0]), T(r[4]), T(r[8]), T(r[12]), T(r[16])};  // double only: the same values
+    t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
+  }
+  set_edge_event(slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);
+}
+
+template <class T>
 void Engine<T>::schedule_touched() {
 #ifdef KINETRI_POWER_AVX2
   if constexpr (std::is_same_v<T, double>) {
@@ -367,19 +386,7 @@ void Engine<T>::schedule_touched() {
         // schedule_edge(touched_[e], false) from here on, its interior branch.
         const HalfEdge slot = edge_slot(touched_[e]);
         queue_.erase(tds_.twin(slot));
-        const double* r = &batch_out_[detail::flip_batch_index(e, 0)];  // field f at r[4 f]
-        std::optional<T> t_contact;
-        if (r[28] != 0 && !batch_padded_[e]) t_contact = r[24];
-        const double bound = r[20];
-        std::optional<T> t_cert;
-        const bool tentative = bound > 0;
-        if (tentative) {
-          if (bound < std::numeric_limits<double>::infinity()) t_cert = bound;
-        } else {
-          const double d[5] = {r[0], r[4], r[8], r[12], r[16]};
-          t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
-        }
-        set_edge_event(slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);
+        set_batched_edge_event(slot, &batch_out_[detail::flip_batch_index(e, 0)], !batch_padded_[e]);
       }
       return;
     }
@@ -477,19 +484,7 @@ void Engine<T>::schedule_touched_plane() {
         }
         // schedule_edge(q.slot, false) from here on, its interior branch.
         queue_.erase(q.twin);
-        const double* r = &batch_out_[detail::flip_batch_index(k, 0)];  // field f at r[4 f]
-        std::optional<T> t_contact;
-        if (r[28] != 0) t_contact = r[24];
-        const double bound = r[20];
-        std::optional<T> t_cert;
-        const bool tentative = bound > 0;
-        if (tentative) {
-          if (bound < std::numeric_limits<double>::infinity()) t_cert = bound;
-        } else {
-          const double d[5] = {r[0], r[4], r[8], r[12], r[16]};
-          t_cert = first_failure_time(polynomial::Polynomial<T>::negated(d), false);
-        }
-        set_edge_event(q.slot, t_contact, t_cert, EventKind::flip, tentative, kRechecks);
+        set_batched_edge_event(q.slot, &batch_out_[detail::flip_batch_index(k, 0)], true);
       }
       return;
     }
