@@ -195,9 +195,13 @@ class Engine {
   std::vector<geometry::Disc<number::Rational>> discs_exact(const std::optional<T>& t = {}) const;
 
   /// Whether the triangulation is valid and regular for the positions at time t (default
-  /// now), decided with exact predicates on the positions converted exactly to rationals.
-  /// An observer: it changes nothing.
+  /// now), decided with exact predicates on the positions converted exactly to rationals,
+  /// and every edge event sits at its edge's slot (events_at_edge_slots). An observer: it
+  /// changes nothing.
   bool triangulation_is_valid(std::ostream* out = nullptr, const std::optional<T>& t = {}) const;
+  /// Whether every queued edge event sits at its edge's slot, the smaller of its two
+  /// half-edges (schedule_edge relies on it: it never erases the twin's).
+  bool events_at_edge_slots(std::ostream* out = nullptr) const;
   /// Pairs of discs whose gap (distance - r1 - r2) at time t is <= tolerance * (r1 + r2)
   /// and that are not an edge of the triangulation; decided exactly.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_edge_violations(

@@ -270,9 +270,13 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 template <class T>
 void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
+  // Only an edge's slot (its smaller half-edge) ever holds its event: a flip, the one
+  // change of pairing (on the plane and the torus), erases both half-edges of the five
+  // edges it changes before they are scheduled again (apply_flip), and a rebuild erases
+  // every edge's; so the twin needs no erase here (triangulation_is_valid checks this,
+  // events_at_edge_slots, wherever the tests check the structure).
   const HalfEdge slot = edge_slot(h);
   const HalfEdge tw = tds_.twin(slot);
-  queue_.erase(tw);  // it may have been the canonical half-edge of an earlier pairing
   const VertexId u = tds_.origin(slot), w = tds_.target(slot);
   const VertexId a = tds_.apex(slot), b = tds_.apex(tw);
 
@@ -383,9 +387,9 @@ void Engine<T>::schedule_touched() {
         else detail::flip_bounds_avx2(batch_discs_.data(), n, batch_out_.data());
       }
       for (std::size_t e = 0; e < n; ++e) {
-        // schedule_edge(touched_[e], false) from here on, its interior branch.
+        // schedule_edge(touched_[e], false) from here on, its interior branch (no erase of
+        // the twin: schedule_edge says why).
         const HalfEdge slot = edge_slot(touched_[e]);
-        queue_.erase(tds_.twin(slot));
         set_batched_edge_event(slot, &batch_out_[detail::flip_batch_index(e, 0)], !batch_padded_[e]);
       }
       return;
@@ -482,8 +486,8 @@ void Engine<T>::schedule_touched_plane() {
           schedule_edge(q.slot, false);
           continue;
         }
-        // schedule_edge(q.slot, false) from here on, its interior branch.
-        queue_.erase(q.twin);
+        // schedule_edge(q.slot, false) from here on, its interior branch (no erase of the
+        // twin: schedule_edge says why).
         set_batched_edge_event(q.slot, &batch_out_[detail::flip_batch_index(k, 0)], true);
       }
       return;
@@ -1039,10 +1043,23 @@ std::vector<geometry::Disc<number::Rational>> Engine<T>::discs_exact(const std::
 
 template <class T>
 bool Engine<T>::triangulation_is_valid(std::ostream* out, const std::optional<T>& t) const {
-  if (periodic_) return periodic_triangulation_is_valid(out, t);
   if (!triangulated_) return true;
+  if (!events_at_edge_slots(out)) return false;
+  if (periodic_) return periodic_triangulation_is_valid(out, t);
   const ExactGeometry geometry(discs_exact(t));
   return triangulation::is_valid(tds_, geometry, out);
+}
+
+template <class T>
+bool Engine<T>::events_at_edge_slots(std::ostream* out) const {
+  for (const Event<T>& e : queue_.heap()) {
+    if (e.slot >= wall_slot0_ || e.slot == edge_slot(e.slot)) continue;
+    if (out)
+      *out << "the event of edge " << tds_.origin(e.slot) << "-" << tds_.target(e.slot) << " (" << to_string(e.kind)
+           << ") sits at half-edge " << e.slot << ", not at its edge's slot " << edge_slot(e.slot);
+    return false;
+  }
+  return true;
 }
 
 template <class T>

@@ -149,9 +149,7 @@ void Engine<T>::shift_exact(polynomial::MovingDisc<number::Rational>& d, const t
 template <class T>
 void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   // schedule_edge's interior case on the quadrilateral's images (there is no hull).
-  const HalfEdge slot = edge_slot(h);
-  const HalfEdge tw = tds_.twin(slot);
-  queue_.erase(tw);
+  const HalfEdge slot = edge_slot(h);  // its twin holds no event (schedule_edge says why)
   triangulation::Cell q[4];
   triangulation::quad_cells(tds_, cells_, slot, q);
   const Moving mu = moving(tds_.origin(slot)), mw = image_of(tds_.target(slot), q[1]);
@@ -160,7 +158,7 @@ void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint3
   const std::optional<T> t_contact =
       padded_seam ? std::nullopt : contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
   const polynomial::Polynomial<T> c =
-      flip_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tw), q[3]));
+      flip_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tds_.twin(slot)), q[3]));
   const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
   std::optional<T> t_cert;
   bool tentative = false;
