@@ -265,7 +265,11 @@ class Engine {
   double diagonal_bound(const polynomial::Polynomial<T>& c) const;
   /// Processes a plain-mode flip recheck's event data: schedule_edge with one recheck less.
   void recheck_edge(std::uint32_t slot, std::uint32_t data) {
-    schedule_edge(slot, false, (data & ~kShownPositive) - 1, (data & kShownPositive) != 0);
+    // Queued with at least one recheck left; a checkpoint's event data is only range-checked,
+    // so kShownPositive alone is solved exactly rather than wrapped around (data - 1 would
+    // exceed Event::kDataLimit).
+    const std::uint32_t left = data & ~kShownPositive;
+    schedule_edge(slot, false, left == 0 ? 0 : left - 1, (data & kShownPositive) != 0);
   }
   /// schedule_edge, or its certified counterpart in certified mode (the test sits in the
   /// callers so that the plain function stays as it was).
