@@ -253,10 +253,13 @@ class Engine {
   /// = rechecks left) up to kRechecks times before it is solved exactly.
   void schedule_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left = kRechecks);
   static constexpr std::uint32_t kRechecks = 3;
+  /// Certified mode's count (its tentative bound is widened, widen_positive_until: two
+  /// rechecks then a solve measured cheaper than three; docs/certified.md section 16).
+  static constexpr std::uint32_t kCertifiedRechecks = 2;
   /// schedule_edge, or its certified counterpart in certified mode (the test sits in the
   /// callers so that the plain function stays as it was).
   void schedule(triangulation::HalfEdge h, bool just_flipped) {
-    if (certified_) schedule_edge_certified(h, just_flipped, kRechecks);
+    if (certified_) schedule_edge_certified(h, just_flipped, kCertifiedRechecks);
     else schedule_edge(h, just_flipped);
   }
   void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);
