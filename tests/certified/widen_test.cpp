@@ -117,7 +117,14 @@ TEST(CertifiedWiden, RandomBallsWidenOnlyWherePositive) {
     const double s = std::ldexp(1.0, static_cast<int>(rng() % 81) - 40);
     RPoly p = shape(rng, which, s);
     // Coefficient scale 2^-990 .. 2^990 (1e-300 .. 1e300) for a tenth of the trials.
-    if (trial % 10 == 9) p = p * RPoly::constant(Rational(std::ldexp(1.0, static_cast<int>(rng() % 1981) - 990)));
+    // (Clamped so that no coefficient exceeds 2^1000: the ball must be finite.)
+    if (trial % 10 == 9) {
+      int top = -1100;
+      for (int k = 0; k <= 4; ++k)
+        if (p[k] != 0) top = std::max(top, std::ilogb(std::fabs(p[k].convert_to<double>())));
+      const int x = std::min(static_cast<int>(rng() % 1981) - 990, 1000 - top);
+      p = p * RPoly::constant(Rational(std::ldexp(1.0, x)));
+    }
     const double etas[4] = {1e-15, 1e-9, 1e-5, 1e-2};
     const double eta = etas[trial / 5 % 4];
     Ball b = ball_around(p, eta, rng);
@@ -186,6 +193,50 @@ TEST(CertifiedWiden, RungsNextToRootsOfTheLowerCorner) {
   std::cout << "[widen] rungs at roots: " << widened << "/" << asked << " widened; least root / bound " << closest
             << "; bounds within 0.1% below a root " << beyond << "\n";
   EXPECT_GT(widened, asked / 4);
+}
+
+/// Quartics given by their Bernstein coefficients on [0, H], H = b0 2^r: one coefficient
+/// negative enough (or nearly) for a root in [0, H], the others positive, so the test of
+/// every weight C(j, k) / C(4, k) decides (a wrong weight would pass a rung with a root).
+TEST(CertifiedWiden, EveryBernsteinWeightDecides) {
+  std::mt19937_64 rng(63);
+  std::uniform_real_distribution<double> U(0, 1);
+  const int binom[5] = {1, 4, 6, 4, 1};
+  int widened = 0, with_root = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const int j0 = 1 + static_cast<int>(rng() % 4);
+    Rational b[5];
+    for (int j = 0; j <= 4; ++j) b[j] = Rational(0.5 + 1.5 * U(rng));
+    b[j0] = Rational(-4 * U(rng));
+    const double b0 = std::ldexp(0.3 + U(rng), static_cast<int>(rng() % 41) - 20);
+    const int r = 1 + static_cast<int>(rng() % static_cast<unsigned>(pc::kWidenSteps));
+    const Rational H = Rational(std::ldexp(b0, r));
+    // s^k coefficient of sum_j b_j C(4, j) s^j (1 - s)^(4 - j), then t = H s.
+    RPoly p;
+    Rational Hk(1);
+    for (int k = 0; k <= 4; ++k) {
+      Rational a(0);
+      for (int j = 0; j <= k; ++j) {
+        int c = 1;  // C(4 - j, k - j)
+        for (int i = 0; i < k - j; ++i) c = c * (4 - j - i) / (i + 1);
+        a += b[j] * Rational(binom[j] * c * ((k - j) % 2 ? -1 : 1));
+      }
+      p.set(k, a / Hk);
+      Hk *= H;
+    }
+    const Ball ball = ball_around(p, 0.0, rng);
+    const RPoly low = lower_corner(ball);
+    const bool root = !positive_on_closed(low, std::ldexp(b0, r));
+    with_root += root;
+    const double t = pc::widen_positive_until(ball, b0);
+    if (t == b0) continue;
+    ++widened;
+    ASSERT_TRUE(positive_on_closed(low, t)) << "trial " << trial << " j " << j0 << " b " << b[j0].convert_to<double>();
+  }
+  std::cout << "[widen] Bernstein-given quartics: " << with_root << "/6000 with a root in [0, H], " << widened
+            << " widened\n";
+  EXPECT_GT(widened, 1000);
+  EXPECT_GT(with_root, 1000);
 }
 
 /// Special inputs: NaN or infinite coefficients and bounds, b0 outside the range, degree 0
