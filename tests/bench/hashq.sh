@@ -9,7 +9,7 @@ chk 5e0448c7147ceaf7 data/scenes/gas-1024.json --max-events 2000000
 chk cbb4a4fccc9c5dd7 data/scenes/periodic-gas-1024.json --max-events 60000
 chk 94cb2e328da350fa data/scenes/periodic-x-channel.json --max-events 60000
 chk b223dbe9152cf9ad data/scenes/default.json --until 5
-chk 73babe22a04f351b data/scenes/gas-1024.json --number certified --max-events 60000
-chk a203f05d839b0785 data/scenes/seed-shear.json --number certified --max-events 10000
-chk f67f71ef2e254110 data/scenes/seed-vertical.json --number certified --max-events 20000
+chk 63aaf66ef3e09811 data/scenes/gas-1024.json --number certified --max-events 60000
+chk bcf02e4340b38a5a data/scenes/seed-shear.json --number certified --max-events 10000
+chk a07490b553253799 data/scenes/seed-vertical.json --number certified --max-events 20000
 rm -rf $D

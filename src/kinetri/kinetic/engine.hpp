@@ -602,7 +602,7 @@ class Engine {
   // Scratch for schedule_touched_certified's batch: four CertDiscs an interior edge (into
   // ccache_) and the kernel's results (detail::certified_batch_index).
   std::vector<const certified::CertDisc*> cbatch_discs_;
-  std::vector<triangulation::HalfEdge> cbatch_ids_;  // each batched edge's slot and the slot's twin
+  std::vector<triangulation::HalfEdge> cbatch_ids_;  // each batched edge's slot
   std::vector<double> cbatch_out_;
   std::vector<std::uint32_t> candidates_, scratch_;
   struct CachedExact {

@@ -131,7 +131,7 @@ void Engine<T>::schedule_edge_certified_impl(HalfEdge h, bool just_flipped, std:
     namespace pc = polynomial::certified;
     const double inf = std::numeric_limits<double>::infinity();
     const HalfEdge slot = edge_slot(h);
-    queue_.erase(tds_.twin(slot));  // it may have been the canonical half-edge of an earlier pairing
+    // No erase of the twin's event: only an edge's slot holds one (schedule_edge says why).
     VertexId d[4];
     EventKind kind = EventKind::flip;
     kind = edge_certificate(slot, d);  // batched: flip, the discs the kernel read
@@ -322,7 +322,7 @@ void Engine<T>::schedule_touched_certified() {
       const std::size_t n = touched_.size();
       if (batch_index_.size() < n) batch_index_.resize(n);
       if (cbatch_discs_.size() < 4 * n) cbatch_discs_.resize(4 * n);
-      if (cbatch_ids_.size() < 2 * n) cbatch_ids_.resize(2 * n);
+      if (cbatch_ids_.size() < n) cbatch_ids_.resize(n);
       std::uint32_t m = 0;
       for (std::size_t e = 0; e < n; ++e) {
         VertexId d[4];
@@ -333,8 +333,7 @@ void Engine<T>::schedule_touched_certified() {
         }
         const certified::CertDisc** out = &cbatch_discs_[4 * m];
         for (int k = 0; k < 4; ++k) out[k] = &cmoving(d[k]);
-        cbatch_ids_[2 * m] = slot;
-        cbatch_ids_[2 * m + 1] = tds_.twin(slot);
+        cbatch_ids_[m] = slot;
         batch_index_[e] = m++;
       }
       if (cbatch_out_.size() < detail::certified_batch_size(m)) cbatch_out_.resize(detail::certified_batch_size(m));
@@ -357,8 +356,7 @@ void Engine<T>::schedule_touched_certified() {
         if (bound > 0) {
           if (code == detail::kContactRoot && c_hi <= bound) {
             if (beyond_event(c_lo)) {  // set_relative then succeeds
-              const HalfEdge slot = cbatch_ids_[2 * k];
-              queue_.erase(cbatch_ids_[2 * k + 1]);
+              const HalfEdge slot = cbatch_ids_[k];
               begin_slot(slot, false);
               set_relative(slot, EventKind::disc_disc, 0, c_lo, c_hi);
               ++cstats_.filtered;
@@ -366,8 +364,7 @@ void Engine<T>::schedule_touched_certified() {
             }
           } else if ((code == detail::kContactNone || (code == detail::kContactRoot && !(c_lo < bound))) &&
                      beyond_event(bound) && bound != inf) {
-            const HalfEdge slot = cbatch_ids_[2 * k];
-            queue_.erase(cbatch_ids_[2 * k + 1]);
+            const HalfEdge slot = cbatch_ids_[k];
             begin_slot(slot, false);
             ++cstats_.filtered;
             queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kCertifiedRechecks});
