@@ -100,7 +100,7 @@ TEST(CertifiedBatch, PositiveUntilIsTheScalarOneBitForBit) {
         b.c[k] = c[k][l];
         b.e[k] = e[k][l];
       }
-      const double want = polynomial::certified::positive_until(b);
+      const double want = certified::no_root_before(b);
       ASSERT_TRUE(same(got[l], want)) << "trial " << trial << ", lane " << l << ": " << got[l] << " vs " << want;
       paths.count(positive_until_path(b));
     }
@@ -109,121 +109,12 @@ TEST(CertifiedBatch, PositiveUntilIsTheScalarOneBitForBit) {
   paths.expect_taken_more_than(100, 0, 7);
 }
 
-/// A quartic ball from roots (real ones at time scale s, some negative, or complex pairs),
-/// expanded in double, with relative bounds 2^-50 .. 2^-5: positive at 0 mostly, so that
-/// positive_until is finite and the rungs pass or fail near the first root.
-Ball quartic_from_roots(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> U(0, 1);
-  const double s = std::ldexp(1.0, static_cast<int>(rng() % 121) - 60);
-  double c[5] = {rng() % 2 ? 1.0 + U(rng) : -1.0 - U(rng), 0, 0, 0, 0};
-  int deg = 0;
-  const auto times = [&](double a0, double a1, double a2) {  // c *= a0 + a1 t + a2 t^2
-    double r[5] = {0, 0, 0, 0, 0};
-    for (int k = 0; k <= deg; ++k) {
-      r[k] += a0 * c[k];
-      r[k + 1] += a1 * c[k];
-      if (k + 2 <= 4) r[k + 2] += a2 * c[k];
-    }
-    for (int k = 0; k < 5; ++k) c[k] = r[k];
-    deg += a2 != 0 ? 2 : 1;
-  };
-  while (deg < 4) {
-    const int kind = static_cast<int>(rng() % 4);
-    if (kind == 0 && deg <= 2) {  // a complex pair (t - a)^2 + b^2
-      const double a = s * U(rng), b = s * std::ldexp(U(rng), -static_cast<int>(rng() % 30));
-      times(a * a + b * b, -2 * a, 1);
-    } else {  // a real root, negative now and then
-      const double r = s * (kind == 1 ? -U(rng) : 0.05 + U(rng));
-      times(-r, 1, 0);
-    }
-  }
-  if (c[0] < 0)
-    for (double& x : c) x = -x;
-  Ball b;
-  b.n = 4;
-  for (int k = 0; k < 5; ++k) {
-    b.c[k] = c[k];
-    b.e[k] = std::fabs(c[k]) * std::ldexp(1.0, -5 - static_cast<int>(rng() % 46));
-  }
-  if (rng() % 8 == 0) b.c[4] = 0;  // a vanishing leading coefficient (0 +- e)
-  return b;
-}
-
-TEST(CertifiedBatch, WidenIsTheScalarOneBitForBit) {
-  if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
-  namespace pc = polynomial::certified;
-  test::AdversarialDoubles gen(53);
-  std::mt19937_64 rng(54);
-  std::array<int, pc::kWidenSteps + 1> rungs{};
-  int outside = 0;
-  for (int trial = 0; trial < 400000; ++trial) {
-    // Lanes of quartics from roots (the rungs decide near the first root), adversarial
-    // doubles (special values, overflowing rungs, subnormal corners), and b0 from
-    // positive_until or chosen (the ends of the widened range, zero, infinity, NaN).
-    double c[5][4], e[5][4], b0[4];
-    for (int l = 0; l < 4; ++l) {
-      Ball b;
-      if (trial % 3 != 2) {
-        b = quartic_from_roots(rng);
-      } else {
-        b.n = 4;
-        for (int k = 0; k < 5; ++k) {
-          b.c[k] = gen.mixed({.sign = k == 0 ? 1 : 0});
-          const int te = gen.below(16);
-          b.e[k] = te < 4 ? 0.0 : te == 15 ? gen.special() : std::fabs(b.c[k]) * gen.wide(-50, -10);
-        }
-      }
-      double x = pc::positive_until(b);
-      const int pick = gen.below(32);
-      if (pick == 0) x = gen.special();
-      else if (pick == 1) x = pc::kWidenMin;
-      else if (pick == 2) x = std::nextafter(pc::kWidenMin, 0.0);
-      else if (pick == 3) x = pc::kWidenMax;
-      else if (pick == 4) x = std::nextafter(pc::kWidenMax, 1e300);
-      else if (pick == 5) x = gen.wide(-1074, 1023);
-      for (int k = 0; k < 5; ++k) {
-        c[k][l] = b.c[k];
-        e[k][l] = b.e[k];
-      }
-      b0[l] = x;
-    }
-    if (trial % 5 == 0)
-      for (int k = 0; k < 5; ++k) {
-        c[k][3] = c[k][1];
-        e[k][3] = e[k][1];
-      }
-    double got[4];
-    detail::widen_positive_until_x4(c, e, b0, got);
-    for (int l = 0; l < 4; ++l) {
-      Ball b;
-      b.n = 4;
-      for (int k = 0; k < 5; ++k) {
-        b.c[k] = c[k][l];
-        b.e[k] = e[k][l];
-      }
-      const double want = pc::widen_positive_until(b, b0[l]);
-      ASSERT_TRUE(same(got[l], want)) << "trial " << trial << ", lane " << l << ": " << got[l] << " vs " << want
-                                      << " (b0 " << b0[l] << ")";
-      if (!(b0[l] >= pc::kWidenMin && b0[l] <= pc::kWidenMax)) {
-        ++outside;
-        continue;
-      }
-      ++rungs[static_cast<std::size_t>(std::ilogb(want / b0[l]))];
-    }
-  }
-  std::printf("widen: %d lanes outside the range; rungs reached:", outside);
-  for (std::size_t m = 0; m < rungs.size(); ++m) std::printf(" 2^%zu %d", m, rungs[m]);
-  std::printf("\n");
-  EXPECT_GT(outside, 1000);
-  for (std::size_t m = 0; m < rungs.size(); ++m) EXPECT_GT(rungs[m], 100) << "rung 2^" << m;
-}
-
 TEST(CertifiedBatch, BallsBoundsAndContactsAreTheScalarOnesBitForBit) {
   if (!detail::have_avx2()) GTEST_SKIP() << "this CPU has no AVX2: the engine runs the scalar path";
   std::mt19937_64 rng(52);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::uniform_int_distribution<int> expo(-30, 30), pick(0, 7), count(1, 23), which(0, 5), scene(0, 3);
-  int edges = 0, tentative = 0, no_bound = 0, unbounded = 0, widened = 0;
+  int edges = 0, tentative = 0, no_bound = 0, unbounded = 0;
   std::array<int, 5> contacts{};  // none, root, root now, uncertain, left to the scalar function
   for (int trial = 0; trial < 30000; ++trial) {
     // A pool of discs: mixed scales, or a cluster of touching and approaching discs (the
@@ -288,7 +179,6 @@ TEST(CertifiedBatch, BallsBoundsAndContactsAreTheScalarOnesBitForBit) {
       const double bound = certified::no_root_before(want);
       ASSERT_TRUE(same(r[4 * 10], bound)) << "trial " << trial << ", edge " << e << ": " << r[40] << " vs " << bound;
       ++(bound == 0 ? no_bound : bound == std::numeric_limits<double>::infinity() ? unbounded : tentative);
-      widened += bound > polynomial::certified::positive_until(want);
       const Failure f = certified::contact(*q[0], *q[1]);
       const double code = r[4 * 11];
       if (code == detail::kContactScalar) {
@@ -308,12 +198,11 @@ TEST(CertifiedBatch, BallsBoundsAndContactsAreTheScalarOnesBitForBit) {
       ++edges;
     }
   }
-  std::printf("%d edges: bounds %d tentative (%d widened), %d zero, %d infinite; contacts %d none, %d roots, %d now, "
+  std::printf("%d edges: bounds %d tentative, %d zero, %d infinite; contacts %d none, %d roots, %d now, "
               "%d uncertain, %d left to certified::contact\n",
-              edges, tentative, widened, no_bound, unbounded, contacts[0], contacts[1], contacts[2], contacts[3], contacts[4]);
+              edges, tentative, no_bound, unbounded, contacts[0], contacts[1], contacts[2], contacts[3], contacts[4]);
   // (Random quadrilaterals are mostly not legal, so most balls are not valid now: no bound.)
   EXPECT_GT(tentative, edges / 20);
-  EXPECT_GT(widened, tentative / 10);
   EXPECT_GT(no_bound, edges / 20);
   EXPECT_GT(unbounded, 100);
   for (std::size_t k = 0; k < 5; ++k) EXPECT_GT(contacts[k], 100) << "contact outcome " << k;

@@ -393,7 +393,7 @@ Failure contact(const CertDisc& ca, const CertDisc& cb) {
   return {};
 }
 
-double no_root_before(const Ball& p) { return polynomial::certified::positive_until_tight(p); }
+double no_root_before(const Ball& p) { return polynomial::certified::positive_until(p); }
 
 polynomial::MovingDisc<Rational> exact_moving(const Motion<double>& m, double r, const Rational& t, const Rational& gx,
                                               const Rational& gy) {

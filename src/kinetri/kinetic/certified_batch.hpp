@@ -3,7 +3,7 @@
 // engine reschedules about 18 edges; certified mode computes for each interior one its
 // power ball (certified::power_ball: the flip certificate's coefficients and their error
 // bounds), the tentative bound of that ball (certified::no_root_before, i.e.
-// polynomial::certified::positive_until_tight) and the contact enclosure of its endpoints
+// polynomial::certified::positive_until) and the contact enclosure of its endpoints
 // (certified::contact). Here four edges side by side run the scalar operations in the
 // scalar order, each IEEE-rounded (target avx2 alone: GCC contracts to FMA only with fma),
 // so every lane's doubles are the scalar ones bit for bit (tests/kinetic/
@@ -25,7 +25,7 @@ namespace kinetri::kinetic::detail {
 
 /// Field f of edge i of certified_bounds_avx2's output at certified_batch_index(i, f):
 /// f = 0..4 the ball's coefficients c[k], 5..9 its bounds e[k] (n = 4), 10 the ball's
-/// positive_until_tight, 11 the contact's outcome code (kContactNone, kContactRoot,
+/// positive_until, 11 the contact's outcome code (kContactNone, kContactRoot,
 /// kContactUncertain, or kContactScalar: run certified::contact), 12 and 13 its lo and hi
 /// (0 unless a root). Groups of four edges, field-major within a group.
 inline constexpr std::size_t kCertBatchFields = 14;
@@ -198,66 +198,6 @@ __attribute__((target("avx2"), always_inline)) inline __m256d positive_until_x4(
   return double_bound_x4(c0, neg, bad, none, bound);
 }
 
-/// polynomial::certified::widen_positive_until(p, b0) of four balls of degree 4 (c[k], e[k]
-/// per lane), its operations in its order: the lower corner's coefficients l_k at b0, then
-/// per doubling l_k 2^k and the Bernstein test (bernstein_lower_positive), while some lane
-/// still passes; a lane stops at its first failing rung. b0 * 2 * .. * 2 is b0 2^m exactly
-/// (b0 <= kWidenMax).
-__attribute__((target("avx2"), always_inline)) inline __m256d widen_positive_until_x4(const __m256d c[5],
-                                                                                     const __m256d e[5], __m256d b0) {
-  namespace pc = polynomial::certified;
-  constexpr double u = pc::kUnit, up = pc::kUp;
-  const __m256d kup = set1(up);
-  __m256d active = _mm256_and_pd(_mm256_cmp_pd(b0, set1(pc::kWidenMin), _CMP_GE_OQ),
-                                 _mm256_cmp_pd(b0, set1(pc::kWidenMax), _CMP_LE_OQ));
-  if (_mm256_movemask_pd(active) == 0 || pc::kWidenSteps == 0) return b0;
-  const __m256d h2 = _mm256_mul_pd(b0, b0);
-  const __m256d hk[5] = {set1(1.0), b0, h2, _mm256_mul_pd(h2, b0), _mm256_mul_pd(h2, h2)};
-  __m256d l[5];
-  for (int k = 0; k <= 4; ++k) {
-    const __m256d a = _mm256_mul_pd(c[k], hk[k]);
-    const __m256d ea = _mm256_mul_pd(
-        kup, _mm256_add_pd(_mm256_mul_pd(e[k], hk[k]), _mm256_mul_pd(set1((k + 1) * u), abs_x4(a))));
-    l[k] = _mm256_sub_pd(a, ea);
-  }
-  __m256d bound = b0;
-  for (int m = 0; m < pc::kWidenSteps; ++m) {
-    double scale = 2;
-    for (int k = 1; k <= 4; ++k, scale *= 2) l[k] = _mm256_mul_pd(l[k], set1(scale));
-    __m256d M = abs_x4(l[0]);
-    for (int k = 1; k <= 4; ++k) M = _mm256_add_pd(M, abs_x4(l[k]));
-    const __m256d thr = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(kup, _mm256_mul_pd(set1(8 * u), M)), set1(pc::kTiny)), _mm256_mul_pd(l[0], set1(pc::kWidenMargin)));
-    // S_j = l_0 + w_j1 l_1 + .. + w_jj l_j (C(j, k) / C(4, k)), left to right.
-    const __m256d s1 = _mm256_add_pd(l[0], _mm256_mul_pd(set1(0.25), l[1]));
-    const __m256d s2 = _mm256_add_pd(_mm256_add_pd(l[0], _mm256_mul_pd(set1(0.5), l[1])),
-                                     _mm256_mul_pd(set1(1.0 / 6), l[2]));
-    const __m256d s3 = _mm256_add_pd(
-        _mm256_add_pd(_mm256_add_pd(l[0], _mm256_mul_pd(set1(0.75), l[1])), _mm256_mul_pd(set1(0.5), l[2])),
-        _mm256_mul_pd(set1(0.25), l[3]));
-    const __m256d s4 = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(l[0], l[1]), l[2]), l[3]), l[4]);
-    const __m256d pass = _mm256_and_pd(
-        _mm256_and_pd(_mm256_cmp_pd(l[0], thr, _CMP_GT_OQ), _mm256_cmp_pd(s1, thr, _CMP_GT_OQ)),
-        _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(s2, thr, _CMP_GT_OQ), _mm256_cmp_pd(s3, thr, _CMP_GT_OQ)),
-                      _mm256_cmp_pd(s4, thr, _CMP_GT_OQ)));
-    active = _mm256_and_pd(active, pass);
-    if (_mm256_movemask_pd(active) == 0) break;
-    bound = _mm256_blendv_pd(bound, _mm256_mul_pd(bound, set1(2.0)), active);
-  }
-  return bound;
-}
-
-/// widen_positive_until_x4 on arrays (c[k][lane], e[k][lane], b0[lane] in, out[lane] out),
-/// for the tests.
-__attribute__((target("avx2"), noinline)) inline void widen_positive_until_x4(const double c[5][4], const double e[5][4],
-                                                                             const double b0[4], double out[4]) {
-  __m256d vc[5], ve[5];
-  for (int k = 0; k < 5; ++k) {
-    vc[k] = _mm256_loadu_pd(c[k]);
-    ve[k] = _mm256_loadu_pd(e[k]);
-  }
-  _mm256_storeu_pd(out, widen_positive_until_x4(vc, ve, _mm256_loadu_pd(b0)));
-}
-
 /// positive_until_x4 on arrays (c[k][lane], e[k][lane] in, out[lane] out), for the tests.
 __attribute__((target("avx2"), noinline)) inline void positive_until_x4(const double c[5][4], const double e[5][4],
                                                                        double out[4]) {
@@ -364,7 +304,7 @@ __attribute__((target("avx2"), noinline)) inline void certified_bounds_avx2(cons
       _mm256_storeu_pd(out + 4 * k, c[k]);
       _mm256_storeu_pd(out + 4 * (5 + k), err[k]);
     }
-    _mm256_storeu_pd(out + 40, widen_positive_until_x4(c, err, positive_until_x4(c, err)));
+    _mm256_storeu_pd(out + 40, positive_until_x4(c, err));
     __m256d code, lo, hi;
     contact_x4(g, code, lo, hi);
     _mm256_storeu_pd(out + 44, code);

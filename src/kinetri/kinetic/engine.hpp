@@ -275,13 +275,10 @@ class Engine {
     const std::uint32_t left = data & ~kShownPositive;
     schedule_edge(slot, false, left == 0 ? 0 : left - 1, (data & kShownPositive) != 0);
   }
-  /// Certified mode's count (its tentative bound is widened, widen_positive_until: two
-  /// rechecks then a solve measured cheaper than three; docs/certified.md section 16).
-  static constexpr std::uint32_t kCertifiedRechecks = 2;
   /// schedule_edge, or its certified counterpart in certified mode (the test sits in the
   /// callers so that the plain function stays as it was).
   void schedule(triangulation::HalfEdge h, bool just_flipped) {
-    if (certified_) schedule_edge_certified(h, just_flipped, kCertifiedRechecks);
+    if (certified_) schedule_edge_certified(h, just_flipped, kRechecks);
     else schedule_edge(h, just_flipped);
   }
   void schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t j);

@@ -342,7 +342,7 @@ void Engine<T>::schedule_touched_certified() {
       for (std::size_t e = 0; e < n; ++e) {
         const std::uint32_t k = batch_index_[e];
         if (k == kNotBatched) {
-          schedule_edge_certified(touched_[e], false, kCertifiedRechecks);
+          schedule_edge_certified(touched_[e], false, kRechecks);
           continue;
         }
         const double* r = &cbatch_out_[detail::certified_batch_index(k, 0)];
@@ -367,18 +367,18 @@ void Engine<T>::schedule_touched_certified() {
             const HalfEdge slot = cbatch_ids_[k];
             begin_slot(slot, false);
             ++cstats_.filtered;
-            queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kCertifiedRechecks});
+            queue_.set({std::max(now_, certified::next_down(now_ + bound)), EventKind::flip, slot, kRechecks});
             upper_[slot] = inf;
             continue;
           }
         }
-        schedule_edge_certified_impl<true>(touched_[e], false, kCertifiedRechecks, r, nullptr);
+        schedule_edge_certified_impl<true>(touched_[e], false, kRechecks, r, nullptr);
       }
       return;
     }
   }
 #endif
-  for (HalfEdge h : touched_) schedule_edge_certified(h, false, kCertifiedRechecks);
+  for (HalfEdge h : touched_) schedule_edge_certified(h, false, kRechecks);
 }
 
 template <class T>

@@ -316,71 +316,6 @@ double positive_until(const Ball& p) {
 
 namespace {
 
-/// Bernstein weights C(j, k) / C(n, k), k <= j <= n (1/3, 2/3 and 1/6 rounded: one more u).
-constexpr double kWeight[5][5][5] = {
-    {{1}},
-    {{1}, {1, 1}},
-    {{1}, {1, 0.5}, {1, 1, 1}},
-    {{1}, {1, 1.0 / 3}, {1, 2.0 / 3, 1.0 / 3}, {1, 1, 1, 1}},
-    {{1}, {1, 0.25}, {1, 0.5, 1.0 / 6}, {1, 0.75, 0.5, 0.25}, {1, 1, 1, 1, 1}},
-};
-
-/// The Bernstein coefficients on s in [0, 1] of sum_k l_k s^k (computed left to right,
-/// k = 0..j) are all above kUp 8u sum |l_k| + kTiny (their rounding: then certainly
-/// positive) plus kWidenMargin l_0 (the polynomial stays above that fraction of its value
-/// at 0: a recheck at the rung does not land where the certificate is within its error).
-bool bernstein_lower_positive(const double l[5], int n) {
-  double M = std::fabs(l[0]);
-  for (int k = 1; k <= n; ++k) M += std::fabs(l[k]);
-  const double thr = kUp * (8 * u * M) + kTiny + l[0] * kWidenMargin;
-  if (!(l[0] > thr)) return false;
-  for (int j = 1; j <= n; ++j) {
-    double S = l[0];
-    for (int k = 1; k <= j; ++k) S += kWeight[n][j][k] * l[k];
-    if (!(S > thr)) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
-double widen_positive_until(const Ball& p, double b0) {
-  if (!(b0 >= kWidenMin && b0 <= kWidenMax) || p.n < 1) return b0;
-  const int n = p.n;
-  // l_k: the lower corner's coefficient (c_k - e_k) b0^k, rounded down by at most
-  // u |l_k| (docs/certified.md, "The tentative bound"); the rung H = b0 2^m has the
-  // coefficients l_k 2^(m k), exact.
-  double Hk[5];
-  Hk[0] = 1;
-  Hk[1] = b0;
-  Hk[2] = b0 * b0;
-  Hk[3] = Hk[2] * b0;
-  Hk[4] = Hk[2] * Hk[2];
-  double l[5];
-  for (int k = 0; k <= n; ++k) {
-    const double a = p.c[k] * Hk[k];
-    const double ea = kUp * (p.e[k] * Hk[k] + (k + 1) * u * std::fabs(a));
-    l[k] = a - ea;
-  }
-  // Doubling while the next rung passes: positive on [0, b0 2^m].
-  int m = 0;
-  while (m < kWidenSteps) {
-    double scale = 2;
-    for (int k = 1; k <= n; ++k, scale *= 2) l[k] *= scale;
-    if (!bernstein_lower_positive(l, n)) break;
-    ++m;
-  }
-  if (m == 0) return b0;
-  return b0 * power_of_two(m);
-}
-
-double positive_until_tight(const Ball& p) {
-  // 0 and infinity are outside widen_positive_until's range: returned as they are.
-  return widen_positive_until(p, positive_until(p));
-}
-
-namespace {
-
 /// A point at or after b1 (where p > 0, p increasing on [a1, b1]) moved out of the rounding
 /// noise around the turn (p there well above its error bound), if p stays increasing that
 /// far: what follows proves positivity from there on, which the noise would defeat.
@@ -443,7 +378,7 @@ double positive_after_turn_until(const Ball& in, bool negative_at_zero, double& 
   const double r1 = p.c[1] > 0 ? std::max(-p.c[0] / p.c[1], 0.0) : 0.0;
   const double b1 = turn_near_zero(p, r1);
   if (!(b1 > 0)) return 0;
-  const double t = positive_until_tight(shift(p, b1));
+  const double t = positive_until(shift(p, b1));
   if (!(t > 0)) return 0;
   turned = b1;
   return b1 + t * (1 - 0x1p-50);  // b1 + t rounded: stay inside [b1, b1 + t]

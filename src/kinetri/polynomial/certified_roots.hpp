@@ -87,22 +87,6 @@ bool enclose_crossing(const Ball& p, double r, Sign before, double& lo, double& 
 /// no coefficient can be negative.
 double positive_until(const Ball& p);
 
-/// widen_positive_until's rungs: b0 2^m, m = 1 .. kWidenSteps.
-inline constexpr int kWidenSteps = 3;
-/// A rung passes only if every Bernstein coefficient exceeds kWidenMargin times the one at 0.
-inline constexpr double kWidenMargin = 0x1p-8;
-/// The range of b0 widen_positive_until widens (outside it returns b0): H^4 stays normal
-/// and the rungs' scalings exact.
-inline constexpr double kWidenMin = 0x1p-200, kWidenMax = 0x1p180;
-/// Given b0 with the exact polynomial > 0 on [0, b0] (positive_until's), the last rung
-/// H = b0 2^m of m = 1, 2, .. kWidenSteps, each passing, on which the ball's lower corner sum (c_k - e_k) t^k (below
-/// every polynomial of the ball for t >= 0) has certainly positive Bernstein coefficients
-/// (above kWidenMargin times the first), so every polynomial of the ball is > 0 on [0, H];
-/// b0 when rung 1 does not pass.
-double widen_positive_until(const Ball& p, double b0);
-/// positive_until widened by widen_positive_until when finite and > 0.
-double positive_until_tight(const Ball& p);
-
 /// For p < 0 at 0 (certain, or known: `negative_at_zero`) that turns positive within
 /// rounding of 0, as a just-flipped certificate does: a time t > 0 such that p turns
 /// positive exactly once before t and stays positive up to t, so its failure after
