@@ -162,10 +162,8 @@ TEST(ShadowVerifierFaults, SwappedEventsAreAnOrderInversion) {
   const std::uint64_t k = 500;
   bool planted = false;
   FaultHook<double> hook = [&](Engine<double>& e, FaultPhase phase, std::uint64_t event) {
-    if (phase != FaultPhase::before_step || event < k || planted) return;
-    // The next collision trades times with the next flip after it: at the first event from
-    // k on with such a flip queued (most flips' edges wait in rechecks, which are no events:
-    // a new diagonal's too since new_diagonal_bound).
+    if (phase != FaultPhase::before_step || event != k) return;
+    // The next collision trades times with the next flip after it.
     const auto first = earliest_real(e, {EventKind::disc_disc});
     ASSERT_TRUE(first);
     const auto& q = Insp::queue(e);
@@ -175,7 +173,8 @@ TEST(ShadowVerifierFaults, SwappedEventsAreAnOrderInversion) {
       if (!(first->time < q.at(s).time)) continue;
       if (!later || q.at(s).time < later->time) later = q.at(s);
     }
-    if (later) planted = Insp::swap_event_times(e, first->slot, later->slot);
+    ASSERT_TRUE(later);
+    planted = Insp::swap_event_times(e, first->slot, later->slot);
   };
   const VerifyReport r = verify(c, 800, hook);
   ASSERT_TRUE(planted);

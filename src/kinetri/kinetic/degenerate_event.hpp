@@ -962,11 +962,7 @@ bool Engine<T>::rebuild_after_degenerate_event(HalfEdge h) {
   // Every certificate is now positive just after the event or identically zero; in T's
   // arithmetic at now_ it may still read negative (the event's own rounding), so each is
   // sought after it turns valid, as a flip's new diagonal is.
-  // (Plain mode solves them exactly: no new_diagonal_bound recheck, rechecks_left 0.)
-  tds_.for_each_edge([&](HalfEdge k) {
-    if (certified_) schedule(k, true);
-    else schedule_edge(k, true, 0);
-  });
+  tds_.for_each_edge([&](HalfEdge k) { schedule(k, true); });
   if constexpr (std::is_same_v<T, double>) {
     if (certified_ && event_w_ > 0) {
       // The rebuilt triangulation is that of just after the event's exact time F, but the

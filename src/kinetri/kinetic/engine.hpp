@@ -254,27 +254,9 @@ class Engine {
   void build_schedule();
   /// Schedules the earlier of the edge's certificate failure and its contact. An interior
   /// edge's flip time is first bounded cheaply (a recheck event at the bound, Event::data
-  /// = rechecks left) up to kRechecks times before it is solved exactly: no_root_before,
-  /// or for a flip's new diagonal (just_flipped) new_diagonal_bound (diagonal_bound.hpp),
-  /// whose recheck carries kShownPositive. `shown_positive`: such a recheck (the
-  /// certificate was shown positive at this time, so a reading <= 0 here is rounding
-  /// residue: it is handled as just flipped, a positive one as an ordinary certificate).
-  void schedule_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left = kRechecks,
-                     bool shown_positive = false);
+  /// = rechecks left) up to kRechecks times before it is solved exactly.
+  void schedule_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left = kRechecks);
   static constexpr std::uint32_t kRechecks = 3;
-  /// Event::data bit of a new diagonal's recheck (below Event::kDataLimit, above kRechecks).
-  static constexpr std::uint32_t kShownPositive = 1u << 23;
-  /// new_diagonal_bound(c) when a recheck there moves the clock (at now_ it would read the
-  /// same c again), else 0 (then solved exactly). Defined in engine_impl.hpp.
-  double diagonal_bound(const polynomial::Polynomial<T>& c) const;
-  /// Processes a plain-mode flip recheck's event data: schedule_edge with one recheck less.
-  void recheck_edge(std::uint32_t slot, std::uint32_t data) {
-    // Queued with at least one recheck left; a checkpoint's event data is only range-checked,
-    // so kShownPositive alone is solved exactly rather than wrapped around (data - 1 would
-    // exceed Event::kDataLimit).
-    const std::uint32_t left = data & ~kShownPositive;
-    schedule_edge(slot, false, left == 0 ? 0 : left - 1, (data & kShownPositive) != 0);
-  }
   /// schedule_edge, or its certified counterpart in certified mode (the test sits in the
   /// callers so that the plain function stays as it was).
   void schedule(triangulation::HalfEdge h, bool just_flipped) {
@@ -550,8 +532,7 @@ class Engine {
   void build_periodic_triangulation();
   Moving image_of(triangulation::VertexId v, const triangulation::Cell& c) const;
   Vec2<T> cell_shift(const triangulation::Cell& c) const;
-  void schedule_periodic_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left,
-                              bool shown_positive);
+  void schedule_periodic_edge(triangulation::HalfEdge h, bool just_flipped, std::uint32_t rechecks_left);
   /// Whether flipping h would duplicate an edge of the torus (same discs, same offset).
   bool periodic_diagonal_exists(triangulation::HalfEdge h) const;
   /// Whether flipping h would join a disc to its own image (sets error_ if so): the Tds

@@ -16,7 +16,6 @@
 #include <boost/math/constants/constants.hpp>
 
 #include "kinetri/kinetic/certificates.hpp"
-#include "kinetri/kinetic/diagonal_bound.hpp"
 #include "kinetri/kinetic/engine.hpp"
 #include "kinetri/kinetic/exact_geometry.hpp"
 #include "kinetri/kinetic/certified_batch.hpp"
@@ -269,14 +268,8 @@ void Engine<T>::schedule_pair(std::uint32_t slot, std::uint32_t i, std::uint32_t
 }
 
 template <class T>
-[[gnu::always_inline]] inline double Engine<T>::diagonal_bound(const polynomial::Polynomial<T>& c) const {
-  const double b = new_diagonal_bound(c);
-  return b > 0 && now_ < T(now_ + Traits::from_double(b)) ? b : 0.0;
-}
-
-template <class T>
-void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left, bool shown_positive) {
-  if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left, shown_positive);
+void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
+  if (periodic_) return schedule_periodic_edge(h, just_flipped, rechecks_left);
   // Only an edge's slot (its smaller half-edge) ever holds its event: a flip, the one
   // change of pairing (on the plane and the torus), erases both half-edges of the five
   // edges it changes before they are scheduled again (apply_flip), and a rebuild erases
@@ -312,17 +305,13 @@ void Engine<T>::schedule_edge(HalfEdge h, bool just_flipped, std::uint32_t reche
       // Most such certificates are replaced (a disc of the four collides) long before
       // they fail, so the failure time is first bounded cheaply: a recheck at a time
       // before which it cannot fail; the exact solve runs only if it survives.
-      // A flip's new diagonal (mathematically 0 now and rising) likewise, with its own
-      // bound (new_diagonal_bound), and so is its recheck while T reads it <= 0 there.
       const polynomial::Polynomial<T> c = flip_certificate(mu, mw, moving(a), moving(b));
-      const bool fresh = just_flipped || (shown_positive && number::sign_of(c[0]) != Sign::positive);
-      const double bound = rechecks_left == 0 ? 0.0 : fresh ? diagonal_bound(c) : no_root_before(c);
+      const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
       if (bound > 0) {
         tentative = true;
-        if (fresh) rechecks_left |= kShownPositive;
         if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
       } else {
-        t_cert = first_failure_time(c, fresh);
+        t_cert = first_failure_time(c, just_flipped);
       }
     }
   }
@@ -748,11 +737,8 @@ bool Engine<T>::apply_flip(HalfEdge h) {
     queue_.erase(tds_.twin(k));
   }
   const HalfEdge diagonal = periodic_ ? triangulation::flip_periodic(tds_, cells_, h) : tds_.flip(h);
-  // The new diagonal's certificate is the old one negated: it just became valid. Plain
-  // mode bounds it cheaply (a recheck), except after a flip decided exactly (its
-  // diagonal's exact failure is compared with T's event below or after the flip).
-  if (certified_) schedule(diagonal, true);
-  else schedule_edge(diagonal, true, flip_exact_ || diagonal_failure ? 0 : kRechecks);
+  // The new diagonal's certificate is the old one negated: it just became valid.
+  schedule(diagonal, true);
   if (diagonal_failure) {
     // A flip at the clock decided exactly (drop_spurious_flip_at_clock, finding 13): the
     // diagonal's exact failure replaces T's event when T's is later by more than the window.
@@ -903,7 +889,7 @@ bool Engine<T>::step(const T& until, const EventObserver<T>& observer) {
       now_ = r.time;
       ++stamp_;
       ++rechecks_;
-      if (r.kind == EventKind::flip) recheck_edge(r.slot, r.data);
+      if (r.kind == EventKind::flip) schedule_edge(r.slot, false, r.data - 1);
       else schedule_wall(r.slot - wall_slot0_);
     }
     if (wall_search_stuck_ || queue_.empty() || until < queue_.top().time) return false;

@@ -79,7 +79,7 @@ struct EngineInspector {
     ++e.stamp_;
     ++e.rechecks_;
     if (r.kind == EventKind::flip)
-      e.recheck_edge(r.slot, r.data);
+      e.schedule_edge(r.slot, false, r.data - 1);
     else
       e.schedule_wall(r.slot - e.wall_slot0_);
   }

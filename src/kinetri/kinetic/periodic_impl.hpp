@@ -147,8 +147,7 @@ void Engine<T>::shift_exact(polynomial::MovingDisc<number::Rational>& d, const t
 }
 
 template <class T>
-void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left,
-                                       bool shown_positive) {
+void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint32_t rechecks_left) {
   // schedule_edge's interior case on the quadrilateral's images (there is no hull).
   const HalfEdge slot = edge_slot(h);  // its twin holds no event (schedule_edge says why)
   triangulation::Cell q[4];
@@ -160,17 +159,14 @@ void Engine<T>::schedule_periodic_edge(HalfEdge h, bool just_flipped, std::uint3
       padded_seam ? std::nullopt : contact_time(mu.p, mu.v, mu.r, mw.p, mw.v, mw.r);
   const polynomial::Polynomial<T> c =
       flip_certificate(mu, mw, image_of(tds_.apex(slot), q[2]), image_of(tds_.apex(tds_.twin(slot)), q[3]));
-  // A new diagonal (or its recheck while T reads it <= 0) as schedule_edge's.
-  const bool fresh = just_flipped || (shown_positive && number::sign_of(c[0]) != Sign::positive);
-  const double bound = rechecks_left == 0 ? 0.0 : fresh ? diagonal_bound(c) : no_root_before(c);
+  const double bound = rechecks_left == 0 || just_flipped ? 0.0 : no_root_before(c);
   std::optional<T> t_cert;
   bool tentative = false;
   if (bound > 0) {
     tentative = true;
-    if (fresh) rechecks_left |= kShownPositive;
     if (bound < std::numeric_limits<double>::infinity()) t_cert = Traits::from_double(bound);
   } else {
-    t_cert = first_failure_time(c, fresh);
+    t_cert = first_failure_time(c, just_flipped);
   }
   if (t_contact && (!t_cert || *t_contact < *t_cert)) {
     queue_.set({now_ + *t_contact, EventKind::disc_disc, slot, 0});
